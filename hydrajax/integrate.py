@@ -1,0 +1,47 @@
+"""Fixed-step explicit Runge-Kutta integration of pytree vector fields (SPEC 3).
+
+An integrator turns ``rhs(state, inputs, params) -> state_dot`` into a step.  The control
+period is split into an integer number of RK4 substeps with the command held (ZOH), so the
+step is exactly aligned with the sampling instants of the controller.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import jax
+import jax.numpy as jnp
+
+State = TypeVar("State")
+Rhs = Callable[[State, Any, Any], State]
+
+
+def _axpy(a: jnp.ndarray, x: Any, y: Any) -> Any:
+    """y + a x over matching pytrees."""
+    return jax.tree_util.tree_map(lambda xi, yi: yi + a * xi, x, y)
+
+
+def rk4_step(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray) -> State:
+    """One classical 4th-order Runge-Kutta step with inputs held over the step."""
+    k1 = rhs(state, inputs, params)
+    k2 = rhs(_axpy(0.5 * dt_s, k1, state), inputs, params)
+    k3 = rhs(_axpy(0.5 * dt_s, k2, state), inputs, params)
+    k4 = rhs(_axpy(dt_s, k3, state), inputs, params)
+    return jax.tree_util.tree_map(
+        lambda x, a, b, c, d: x + dt_s / 6.0 * (a + 2.0 * b + 2.0 * c + d), state, k1, k2, k3, k4
+    )
+
+
+def hold_period(
+    rhs: Rhs, state: State, inputs: Any, params: Any, period_s: jnp.ndarray, n_substeps: int
+) -> State:
+    """Integrate over one sampling period with ``inputs`` held, in ``n_substeps`` RK4 steps."""
+    if n_substeps < 1:
+        raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
+    dt = period_s / n_substeps
+
+    def body(_, x):
+        return rk4_step(rhs, x, inputs, params, dt)
+
+    return jax.lax.fori_loop(0, n_substeps, body, state)

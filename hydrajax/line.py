@@ -1,0 +1,374 @@
+"""Hydraulic transmission line: exact dissipative model and modal approximation (SPEC 2).
+
+Two causalities of the same line appear in hydrajax:
+
+* eq. (1), inputs (P_u, Q_d) -> outputs (P_d, Q_u): the controller's estimator, driven by
+  the pressure measured at the valve port and an estimate of the chamber inflow;
+* eq. (2), inputs (P_d, Q_u) -> outputs (P_u, Q_d): the plant ("truth") lines, driven by the
+  chamber pressure and the valve flow.  Its outputs are states, so there is no algebraic loop.
+
+The exact model (Bessel-function friction, used for validation) is evaluated in the
+frequency domain.  The modal model (Hullender/Yang type, eqs. 4-10) is a sum of n
+second-order modes with frequency-dependent correction factors alpha_i, beta_i and the
+input modifier G that makes the DC gain exact.
+
+Conventions: ``s`` is the Laplace variable in rad/s (complex); ``s_bar = s r0^2 / nu`` is
+its dimensionless form.  Matrices act on column vectors [pressure (Pa), flow (m^3/s)].
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import jax.numpy as jnp
+
+from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.fluid import FluidProps
+
+ModalMethod = Literal["jw", "linear"]
+MODAL_METHODS: tuple[str, ...] = ("jw", "linear")
+
+# |s_bar| above which the power series of I0/I2 hands over to the Hankel expansion.  At
+# 600 the series loses ~3 digits to cancellation (terms reach ~e^17 for imaginary s_bar)
+# and the 20-term Hankel expansion is accurate to ~1e-15 (|sqrt(s_bar)| >= 24.5).
+_SERIES_LIMIT = 600.0
+_SERIES_TERMS = 64  # |q|^64 / (64!)^2 < 1e-30 at |q| = 150: far below float64 epsilon
+_HANKEL_TERMS = 20
+
+
+@pytree_dataclass
+class LineGeometry:
+    """Geometry of one pipeline (Table 2: d = 4 mm, l = 3.474 m).
+
+    Attributes:
+        diameter_m: inner diameter d, m.
+        length_m: length l, m.
+    """
+
+    diameter_m: jnp.ndarray = 0.004
+    length_m: jnp.ndarray = 3.474
+
+
+@pytree_dataclass
+class LineConstants:
+    """Derived line constants (eqs. 5-8).
+
+    Attributes:
+        c_m_per_s: speed of sound, m/s.
+        z0_pa_s_per_m3: line impedance constant Z0 = 4 rho c / (pi d^2), Pa s/m^3.
+        dissipation_number: Dn = 4 l nu / (c d^2), dimensionless.
+        radius_m: r0 = d/2, m.
+        resistance_pa_s_per_m3: laminar DC resistance R = 8 Z0 Dn = 128 mu l / (pi d^4).
+        nu_m2_per_s: kinematic viscosity (needed to scale s), m^2/s.
+        length_m: line length, m.
+    """
+
+    c_m_per_s: jnp.ndarray
+    z0_pa_s_per_m3: jnp.ndarray
+    dissipation_number: jnp.ndarray
+    radius_m: jnp.ndarray
+    resistance_pa_s_per_m3: jnp.ndarray
+    nu_m2_per_s: jnp.ndarray
+    length_m: jnp.ndarray
+
+    def modal_frequency_rad_per_s(self, n_modes: int) -> jnp.ndarray:
+        """omega_ci = (i - 1/2) pi c / l, i = 1..n (eq. 5), shape (n,)."""
+        i = jnp.arange(1, n_modes + 1)
+        return (i - 0.5) * jnp.pi * self.c_m_per_s / self.length_m
+
+
+def line_constants(fluid: FluidProps, geometry: LineGeometry) -> LineConstants:
+    """Evaluate eqs. (5)-(8) for one fluid state and line geometry."""
+    d = jnp.asarray(geometry.diameter_m)
+    length = jnp.asarray(geometry.length_m)
+    c = fluid.c_m_per_s
+    z0 = 4.0 * fluid.rho_kg_per_m3 * c / (jnp.pi * d**2)
+    dn = 4.0 * length * fluid.nu_m2_per_s / (c * d**2)
+    return LineConstants(
+        c_m_per_s=c,
+        z0_pa_s_per_m3=z0,
+        dissipation_number=dn,
+        radius_m=d / 2.0,
+        resistance_pa_s_per_m3=8.0 * z0 * dn,
+        nu_m2_per_s=jnp.asarray(fluid.nu_m2_per_s),
+        length_m=length,
+    )
+
+
+# ----------------------------------------------------------------------------------------
+# Exact dissipative model
+# ----------------------------------------------------------------------------------------
+
+
+def _bessel_ratio_series(s_bar: jnp.ndarray) -> jnp.ndarray:
+    """I0(sqrt s)/I2(sqrt s) from the two entire power series in q = s/4 (SPEC 2).
+
+    I0 = sum q^k/(k!)^2 and I2 = q sum q^k/(k!(k+2)!), both summed in nested (Horner)
+    form so that no factorial is ever formed (no overflow, also in float32).
+    """
+    q = s_bar / 4.0
+    num = jnp.ones_like(q)
+    den = jnp.ones_like(q)
+    for k in range(_SERIES_TERMS, 0, -1):
+        num = 1.0 + q * num / (k * k)
+        den = 1.0 + q * den / (k * (k + 2))
+    return num / (q * 0.5 * den)
+
+
+def _bessel_ratio_hankel(s_bar: jnp.ndarray) -> jnp.ndarray:
+    """I0(z)/I2(z), z = sqrt(s_bar), from Hankel's large-argument expansion.
+
+    I_v(z) ~ e^z / sqrt(2 pi z) * sum_k (-1)^k a_k(v) / z^k with
+    a_k/a_{k-1} = (4 v^2 - (2k - 1)^2) / (8 k); the common prefactor cancels in the ratio.
+    To first orders this is SPEC's N ~ 1 + 2/z + 3/z^2; the full 20 terms are used so that
+    the switch from the series is seamless to ~1e-15.
+    """
+    z = jnp.sqrt(s_bar)
+    sum_i0 = jnp.ones_like(z)
+    sum_i2 = jnp.ones_like(z)
+    for k in range(_HANKEL_TERMS, 0, -1):
+        odd2 = (2 * k - 1) ** 2
+        sum_i0 = 1.0 - (0.0 - odd2) / (8.0 * k * z) * sum_i0
+        sum_i2 = 1.0 - (16.0 - odd2) / (8.0 * k * z) * sum_i2
+    return sum_i0 / sum_i2
+
+
+def bessel_ratio(s_bar: jnp.ndarray) -> jnp.ndarray:
+    """N(s_bar) = I0(sqrt s_bar) / I2(sqrt s_bar) for complex s_bar != 0.
+
+    Both branches are evaluated on inputs clamped into their own domain (double where),
+    so neither the overflowing series nor the singular expansion can leak inf/NaN into
+    values or gradients.
+    """
+    s_bar = jnp.asarray(s_bar, dtype=jnp.result_type(s_bar, 1j))
+    small = jnp.abs(s_bar) <= _SERIES_LIMIT
+    s_series = jnp.where(small, s_bar, 1.0)
+    s_hankel = jnp.where(small, 2.0 * _SERIES_LIMIT, s_bar)
+    return jnp.where(small, _bessel_ratio_series(s_series), _bessel_ratio_hankel(s_hankel))
+
+
+def exact_transfer_eq1(s: jnp.ndarray, const: LineConstants) -> jnp.ndarray:
+    """Exact transfer matrix of eq. (1): [P_d, Q_u] = H(s) [P_u, Q_d].
+
+    Args:
+        s: Laplace variable in rad/s (complex), any shape S.
+        const: line constants.
+
+    Returns:
+        complex array of shape S + (2, 2).
+    """
+    s = jnp.asarray(s, dtype=jnp.result_type(s, 1j))
+    s_bar = s * const.radius_m**2 / const.nu_m2_per_s
+    n = bessel_ratio(s_bar)
+    root_n = jnp.sqrt(n)
+    gamma = const.dissipation_number * s_bar * root_n  # propagation operator, = s l/c sqrt(N)
+    zc = const.z0_pa_s_per_m3 * root_n  # characteristic impedance
+    sech = 1.0 / jnp.cosh(gamma)
+    tanh = jnp.tanh(gamma)
+    return jnp.stack(
+        [jnp.stack([sech, -zc * tanh], -1), jnp.stack([tanh / zc, sech], -1)], -2
+    )
+
+
+# ----------------------------------------------------------------------------------------
+# Modal approximation
+# ----------------------------------------------------------------------------------------
+
+
+@pytree_dataclass
+class ModalLine:
+    """State-space matrices of an n-mode line (one causality).
+
+    Each mode i has state x_i (2,) and obeys x_i' = A_i x_i + B_i G u; the line outputs
+    are sum_i x_i.  ``bg`` caches B_i G so that the hot loop does one product per mode.
+
+    Attributes:
+        a: (n, 2, 2) feedback matrices A_i.
+        b: (n, 2, 2) input matrices B_i.
+        g: (2, 2) input modifier G.
+        bg: (n, 2, 2) products B_i G.
+        causality: "eq1" (estimator: inputs P_u, Q_d) or "eq2" (plant: inputs P_d, Q_u).
+    """
+
+    a: jnp.ndarray
+    b: jnp.ndarray
+    g: jnp.ndarray
+    bg: jnp.ndarray
+    causality: str = static_field(default="eq1")
+
+    @property
+    def n_modes(self) -> int:
+        return self.a.shape[-3]
+
+
+def modal_factors(
+    dissipation_number: jnp.ndarray, n_modes: int, method: ModalMethod = "jw"
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Frequency-dependent modification factors alpha_i, beta_i, shape (n,) each.
+
+    They depend only on Dn and the mode index (SPEC 2): the dimensionless modal frequency
+    is w_i = omega_ci r0^2 / nu = (i - 1/2) pi / Dn.
+
+    * ``jw``: match the exact friction at s = j w_i: alpha_i^2 = Re N(j w_i),
+      8 alpha_i beta_i = -w_i Im N(j w_i).
+    * ``linear``: alpha = beta = 1 (steady laminar friction, for contrast).
+    """
+    i = jnp.arange(1, n_modes + 1)
+    dn = jnp.asarray(dissipation_number)
+    if method == "linear":
+        ones = jnp.ones(i.shape, dtype=jnp.result_type(dn, float))
+        return ones, ones
+    if method == "jw":
+        w = (i - 0.5) * jnp.pi / dn
+        n_jw = bessel_ratio(1j * w)
+        alpha = jnp.sqrt(jnp.real(n_jw))  # Re N > 1 on the imaginary axis: no sqrt at 0
+        beta = -w * jnp.imag(n_jw) / (8.0 * alpha)
+        return alpha, beta
+    raise ValueError(f"unknown modal method {method!r}; choose one of {MODAL_METHODS}")
+
+
+def _inv2(m: jnp.ndarray) -> jnp.ndarray:
+    """Inverse of a batch of 2x2 matrices (..., 2, 2) by the adjugate formula."""
+    a, b = m[..., 0, 0], m[..., 0, 1]
+    c, d = m[..., 1, 0], m[..., 1, 1]
+    det = a * d - b * c
+    adj = jnp.stack([jnp.stack([d, -b], -1), jnp.stack([-c, a], -1)], -2)
+    return adj / det[..., None, None]
+
+
+def modal_line_eq1(
+    const: LineConstants, n_modes: int, method: ModalMethod = "jw", *, use_g: bool = True
+) -> ModalLine:
+    """Modal matrices for the eq. (1) causality (eqs. 4, 9, with SPEC's corrected B_i).
+
+    Args:
+        const: line constants.
+        n_modes: number of modes n >= 1.
+        method: alpha/beta method, see ``modal_factors``.
+        use_g: apply the input modifier G (SPEC: not optional; False only to show why).
+    """
+    if n_modes < 1:
+        raise ValueError(f"n_modes must be >= 1, got {n_modes}")
+    alpha, beta = modal_factors(const.dissipation_number, n_modes, method)
+    omega = const.modal_frequency_rad_per_s(n_modes)
+    i = jnp.arange(1, n_modes + 1)
+    sign = jnp.where(i % 2 == 1, 1.0, -1.0)  # (-1)^(i+1)
+    z0 = const.z0_pa_s_per_m3
+    d = 2.0 * const.radius_m
+    nu = const.nu_m2_per_s
+    zeros = jnp.zeros_like(omega)
+    a = jnp.stack(
+        [
+            jnp.stack([zeros, sign * z0 * omega], -1),
+            jnp.stack([-sign * omega / (z0 * alpha**2), -32.0 * nu * beta / (d**2 * alpha)], -1),
+        ],
+        -2,
+    )
+    # SPEC 2: 8 nu / (d^2 Dn) = 2 c / l; both printed B21 signs are wrong.
+    k_in = 8.0 * nu / (d**2 * const.dissipation_number)
+    b = jnp.stack(
+        [
+            jnp.stack([zeros, zeros - k_in * z0], -1),
+            jnp.stack([k_in / (z0 * alpha**2), zeros], -1),
+        ],
+        -2,
+    )
+    dc_target = jnp.array([[1.0, 0.0], [0.0, 1.0]]) + jnp.array([[0.0, -1.0], [0.0, 0.0]]) * (
+        8.0 * z0 * const.dissipation_number
+    )
+    if use_g:
+        sum_ainv_b = jnp.sum(_inv2(a) @ b, axis=0)
+        g = -_inv2(sum_ainv_b) @ dc_target
+    else:
+        g = jnp.eye(2, dtype=a.dtype)
+    return ModalLine(a=a, b=b, g=g, bg=b @ g, causality="eq1")
+
+
+def mirror_to_eq2(line: ModalLine) -> ModalLine:
+    """Eq. (2) causality from eq. (1): u <-> d and Q -> -Q, i.e. T (.) T with T = diag(1, -1).
+
+    States become (P_ui, Q_di); inputs (P_d, Q_u); outputs (P_u, Q_d).  SPEC 2: reusing the
+    eq. (1) matrices unchanged would give a negative line resistance.
+    """
+    if line.causality != "eq1":
+        raise ValueError("mirror_to_eq2 expects an eq. (1) line")
+    t = jnp.array([1.0, -1.0])
+    flip = t[:, None] * t[None, :]  # T M T flips the off-diagonal signs
+    a, b, g = line.a * flip[None], line.b * flip[None], line.g * flip
+    return ModalLine(a=a, b=b, g=g, bg=b @ g, causality="eq2")
+
+
+def modal_line_eq2(
+    const: LineConstants, n_modes: int, method: ModalMethod = "jw", *, use_g: bool = True
+) -> ModalLine:
+    """Plant (truth) line in the eq. (2) causality."""
+    return mirror_to_eq2(modal_line_eq1(const, n_modes, method, use_g=use_g))
+
+
+def modal_rhs(modes: jnp.ndarray, line_input: jnp.ndarray, line: ModalLine) -> jnp.ndarray:
+    """Modal state derivative x_i' = A_i x_i + B_i G u (eq. 9).
+
+    Args:
+        modes: (n, 2) modal states.
+        line_input: (2,) inputs [pressure, flow] of the line's causality.
+        line: modal matrices.
+    """
+    return jnp.einsum("nij,nj->ni", line.a, modes) + line.bg @ line_input
+
+
+def modal_output(modes: jnp.ndarray) -> jnp.ndarray:
+    """Line outputs = sum of the modal contributions (eq. 3, without its stray row)."""
+    return jnp.sum(modes, axis=-2)
+
+
+def modal_steady_state(line: ModalLine, line_input: jnp.ndarray) -> jnp.ndarray:
+    """Modal states at rest under a constant input: x_i = -A_i^-1 B_i G u, shape (n, 2)."""
+    return -jnp.einsum("nij,nj->ni", _inv2(line.a), line.bg @ line_input)
+
+
+def modal_dc_gain(line: ModalLine) -> jnp.ndarray:
+    """DC gain of the modal model, -sum_i A_i^-1 B_i G (eq. 10), shape (2, 2)."""
+    return -jnp.sum(_inv2(line.a) @ line.bg, axis=0)
+
+
+def modal_transfer(s: jnp.ndarray, line: ModalLine) -> jnp.ndarray:
+    """Frequency response of the modal model, sum_i (sI - A_i)^-1 B_i G.
+
+    Args:
+        s: Laplace variable in rad/s (complex), shape S.
+        line: modal matrices.
+
+    Returns:
+        complex array of shape S + (2, 2).
+    """
+    s = jnp.asarray(s, dtype=jnp.result_type(s, 1j))
+    lead = (1,) * s.ndim
+    eye = jnp.eye(2).reshape(lead + (1, 2, 2))
+    a = line.a.reshape(lead + line.a.shape)
+    bg = line.bg.reshape(lead + line.bg.shape)
+    resolvent = _inv2(s[..., None, None, None] * eye - a)  # S + (n, 2, 2)
+    return jnp.sum(resolvent @ bg, axis=-3)
+
+
+def first_peak(freq_hz, gain):
+    """Frequency and height of the first local maximum of a sampled |H(f)| curve.
+
+    Uses a parabola through the three samples around the first interior maximum, so the
+    peak is located to a small fraction of the grid spacing.  Inputs are 1-D numpy-like.
+
+    Returns:
+        (peak_freq_hz, peak_gain) as Python floats; (nan, nan) if no interior maximum.
+    """
+    import numpy as np
+
+    f = np.asarray(freq_hz, dtype=float)
+    g = np.asarray(gain, dtype=float)
+    interior = np.nonzero((g[1:-1] > g[:-2]) & (g[1:-1] >= g[2:]))[0]
+    if interior.size == 0:
+        return float("nan"), float("nan")
+    k = interior[0] + 1
+    y0, y1, y2 = g[k - 1], g[k], g[k + 1]
+    denom = y0 - 2.0 * y1 + y2
+    shift = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
+    h = f[k + 1] - f[k]
+    return float(f[k] + shift * h), float(y1 - 0.25 * (y0 - y2) * shift)

@@ -1,0 +1,194 @@
+"""Valve + two modal lines + cylinder + stiff load, composed into one plant (SPEC 2-3).
+
+Data flow inside ``rhs`` (one evaluation, no algebraic loop because line outputs are states):
+
+    spool x_v --.
+    line A modes -> P_1s --> valve flows Q_1s, Q_2s --> line inputs (P_c, +-Q_s)
+    line B modes -> P_2s --'                             line outputs -> Q_1c, Q_2c
+    chambers (Q_1c, Q_2c, piston velocity) -> P_1c', P_2c';  piston <- A1 P_1c - A2 P_2c
+
+``build_plant`` evaluates everything that depends only on depth and parameters (fluid
+properties, line constants, modal matrices including G) once, outside the time loop.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import jax.numpy as jnp
+
+from hydrajax import cylinder as cyl_mod
+from hydrajax import line as line_mod
+from hydrajax import valve as valve_mod
+from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.cylinder import CylinderParams
+from hydrajax.fluid import FluidProps, fluid_at_depth
+from hydrajax.line import LineGeometry, ModalLine
+from hydrajax.valve import ValveParams
+
+DEFAULT_TRUTH_MODES = 6  # SPEC 2: plant lines; n = 6 places the first peak within 1.3 %
+
+
+@pytree_dataclass
+class PlantParams:
+    """Everything that defines one plant instance (one depth, one scenario).
+
+    Attributes:
+        fluid: oil properties (from ``fluid_at_depth`` or overridden).
+        line: geometry shared by both lines.
+        valve: servo-valve data.
+        cylinder: cylinder, piston and load data.
+        n_modes: modes per line (static: sets array shapes).
+        modal_method: alpha/beta method of the modal lines (static).
+    """
+
+    fluid: FluidProps
+    line: LineGeometry = LineGeometry()
+    valve: ValveParams = ValveParams()
+    cylinder: CylinderParams = CylinderParams()
+    n_modes: int = static_field(default=DEFAULT_TRUTH_MODES)
+    modal_method: str = static_field(default="jw")
+
+
+def plant_params_at_depth(depth_m, temperature_c=2.0, **kwargs) -> PlantParams:
+    """Default rig (Table 2) at a working depth; ``kwargs`` override PlantParams fields."""
+    return PlantParams(fluid=fluid_at_depth(depth_m, temperature_c), **kwargs)
+
+
+@pytree_dataclass
+class Plant:
+    """A plant ready to integrate: parameters plus the precomputed modal line matrices.
+
+    Both lines have the same geometry and oil, so one eq. (2) matrix set serves both.
+    """
+
+    params: PlantParams
+    line_eq2: ModalLine
+
+
+def build_plant(params: PlantParams) -> Plant:
+    """Precompute the depth-dependent line matrices (SPEC 2, eq. 2 causality)."""
+    const = line_mod.line_constants(params.fluid, params.line)
+    lines = line_mod.modal_line_eq2(const, params.n_modes, params.modal_method)
+    return Plant(params=params, line_eq2=lines)
+
+
+class PlantState(NamedTuple):
+    """Continuous plant state.
+
+    Attributes:
+        x_v_m: spool displacement, m.
+        x_p_m: piston displacement, m.
+        v_p_m_per_s: piston velocity, m/s.
+        p1c_pa, p2c_pa: chamber pressures, Pa.
+        line_a, line_b: (n, 2) modal states (P_ui in Pa, Q_di in m^3/s) of the two lines.
+    """
+
+    x_v_m: jnp.ndarray
+    x_p_m: jnp.ndarray
+    v_p_m_per_s: jnp.ndarray
+    p1c_pa: jnp.ndarray
+    p2c_pa: jnp.ndarray
+    line_a: jnp.ndarray
+    line_b: jnp.ndarray
+
+
+class PlantOutputs(NamedTuple):
+    """Physical outputs of the plant at one instant (all SI).
+
+    ``p1s_pa``, ``p2s_pa`` and ``x_p_m`` are what the rig's sensors see; ``force_n`` is the
+    load cell (validation only); the rest is ground truth for diagnostics.
+    """
+
+    x_p_m: jnp.ndarray
+    v_p_m_per_s: jnp.ndarray
+    p1s_pa: jnp.ndarray
+    p2s_pa: jnp.ndarray
+    p1c_pa: jnp.ndarray
+    p2c_pa: jnp.ndarray
+    force_n: jnp.ndarray
+    x_v_m: jnp.ndarray
+    q1c_m3_per_s: jnp.ndarray
+    q2c_m3_per_s: jnp.ndarray
+
+
+def _line_outputs(state: PlantState) -> tuple[jnp.ndarray, ...]:
+    """Valve-port pressures and chamber-end flows from the modal states (eq. 2 outputs)."""
+    p1s, q1c = line_mod.modal_output(state.line_a)
+    p2s, minus_q2c = line_mod.modal_output(state.line_b)
+    return p1s, q1c, p2s, -minus_q2c  # SPEC 2: line B's flow output is -Q_2c
+
+
+def outputs(state: PlantState, plant: Plant) -> PlantOutputs:
+    """Evaluate the plant outputs at ``state``."""
+    p1s, q1c, p2s, q2c = _line_outputs(state)
+    force = cyl_mod.piston_force_n(state.p1c_pa, state.p2c_pa, plant.params.cylinder)
+    return PlantOutputs(
+        x_p_m=state.x_p_m,
+        v_p_m_per_s=state.v_p_m_per_s,
+        p1s_pa=p1s,
+        p2s_pa=p2s,
+        p1c_pa=state.p1c_pa,
+        p2c_pa=state.p2c_pa,
+        force_n=force,
+        x_v_m=state.x_v_m,
+        q1c_m3_per_s=q1c,
+        q2c_m3_per_s=q2c,
+    )
+
+
+def rhs(state: PlantState, u_ma: jnp.ndarray, plant: Plant) -> PlantState:
+    """Plant vector field: state_dot for valve command ``u_ma`` (mA, already saturated).
+
+    Args:
+        state: current plant state.
+        u_ma: valve current, mA (scalar).
+        plant: built plant.
+
+    Returns:
+        The time derivative, as a PlantState.
+    """
+    p = plant.params
+    p1s, q1c, p2s, q2c = _line_outputs(state)
+    q1s, q2s = valve_mod.valve_flows(state.x_v_m, p1s, p2s, p.valve)
+    # SPEC 2 flow signs: line A inputs [P_1c, Q_1s]; line B inputs [P_2c, -Q_2s].
+    d_line_a = line_mod.modal_rhs(state.line_a, jnp.stack([state.p1c_pa, q1s]), plant.line_eq2)
+    d_line_b = line_mod.modal_rhs(state.line_b, jnp.stack([state.p2c_pa, -q2s]), plant.line_eq2)
+    dp1, dp2 = cyl_mod.chamber_pressure_rates(
+        state.p1c_pa, state.p2c_pa, q1c, q2c, state.x_p_m, state.v_p_m_per_s,
+        p.fluid.beta_e_pa, p.cylinder,
+    )
+    force = cyl_mod.piston_force_n(state.p1c_pa, state.p2c_pa, p.cylinder)
+    acc = cyl_mod.piston_acceleration(force, state.x_p_m, state.v_p_m_per_s, p.cylinder)
+    return PlantState(
+        x_v_m=valve_mod.spool_rhs(state.x_v_m, u_ma, p.valve),
+        x_p_m=state.v_p_m_per_s,
+        v_p_m_per_s=acc,
+        p1c_pa=dp1,
+        p2c_pa=dp2,
+        line_a=d_line_a,
+        line_b=d_line_b,
+    )
+
+
+def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
+    """The rig at rest (SPEC 3): static equilibrium at ``force_n`` with P1 + P2 = P_s.
+
+    Equal metering-edge drops (P_s - P1 = P2 - P0 with P0 = 0) give P1 + P2 = P_s; with
+    A1 P1 - A2 P2 = F this fixes both pressures.  The piston sits where the spring (and a
+    constant external force) balance F; the spool is at null and each line is at its modal
+    steady state for its chamber pressure with no flow.
+    """
+    p = plant.params
+    cyl = p.cylinder
+    p_sum = p.valve.p_supply_pa + p.valve.p_return_pa
+    p1 = (force_n + cyl.a2_m2 * p_sum) / (cyl.a1_m2 + cyl.a2_m2)
+    p2 = p_sum - p1
+    x_p = (force_n - cyl.f_external_n) / cyl.stiffness_n_per_m
+    zero = jnp.zeros_like(p1)
+    line_a = line_mod.modal_steady_state(plant.line_eq2, jnp.stack([p1, zero]))
+    line_b = line_mod.modal_steady_state(plant.line_eq2, jnp.stack([p2, zero]))
+    return PlantState(
+        x_v_m=zero, x_p_m=x_p + zero, v_p_m_per_s=zero, p1c_pa=p1, p2c_pa=p2,
+        line_a=line_a, line_b=line_b,
+    )

@@ -1,0 +1,97 @@
+"""Open-loop simulation: a sampled valve command in, sampled plant outputs out (SPEC 3-4).
+
+The time loop is a ``jax.lax.scan`` over control periods (outer) with RK4 substeps inside
+(``integrate.hold_period``).  Outputs are taken at the sampling instants t_k = k Ts, before
+command u[k] acts, which is what a controller sampling at t_k would see.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import jax
+import jax.numpy as jnp
+
+from hydrajax import plant as plant_mod
+from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.integrate import hold_period
+from hydrajax.plant import PlantOutputs, PlantParams, PlantState
+
+DEFAULT_SUBSTEPS = 40
+"""RK4 substeps per 10 ms period (0.25 ms).  Chosen by ``experiments/substep_study.py``:
+the force stays within 1e-4 * 4000 N of a 4x finer run over 20 s at all three depths."""
+
+REFERENCE_SUBSTEPS = 160
+"""Substeps of the "reference" accuracy setting (force within 1e-6 * 4000 N of 4x finer)."""
+
+
+@pytree_dataclass
+class SimConfig:
+    """Sampling and integration settings.
+
+    Attributes:
+        ts_s: sampling (control) period Ts, s.  The rig's xPC runs at 0.01 s.
+        n_substeps: RK4 substeps per period (static: it sets the loop length).
+    """
+
+    ts_s: float = 0.01
+    n_substeps: int = static_field(default=DEFAULT_SUBSTEPS)
+
+
+class OpenLoopResult(NamedTuple):
+    """Sampled trajectory of an open-loop run.
+
+    Attributes:
+        t_s: (K,) sampling instants k Ts.
+        outputs: PlantOutputs with (K,) leaves, at the sampling instants.
+        u_ma: (K,) command actually applied (after saturation).
+        final_state: plant state at K Ts.
+    """
+
+    t_s: jnp.ndarray
+    outputs: PlantOutputs
+    u_ma: jnp.ndarray
+    final_state: PlantState
+
+
+def saturate_ma(u_ma: jnp.ndarray, u_max_ma: jnp.ndarray) -> jnp.ndarray:
+    """Clip the command to +-u_max (the servo amplifier's limit)."""
+    return jnp.clip(u_ma, -u_max_ma, u_max_ma)
+
+
+def plant_period_step(
+    state: PlantState, u_ma: jnp.ndarray, plant: plant_mod.Plant, config: SimConfig
+) -> PlantState:
+    """Advance the plant by one sampling period with ``u_ma`` held (ZOH)."""
+    return hold_period(plant_mod.rhs, state, u_ma, plant, config.ts_s, config.n_substeps)
+
+
+@jax.jit
+def simulate_open_loop(
+    params: PlantParams,
+    u_ma: jnp.ndarray,
+    config: SimConfig = SimConfig(),
+    state0: PlantState | None = None,
+) -> OpenLoopResult:
+    """Simulate the plant under a sampled command sequence.
+
+    Args:
+        params: plant parameters (one depth; ``jax.vmap`` over a batch of them).
+        u_ma: (K,) valve command in mA, held over each period and saturated at +-u_max.
+        config: sampling period and substeps.
+        state0: initial state; default: the rig at rest at F = 0 (``equilibrium_state``).
+
+    Returns:
+        OpenLoopResult with outputs at t_k = k Ts, k = 0..K-1.
+    """
+    plant = plant_mod.build_plant(params)
+    x0 = plant_mod.equilibrium_state(plant) if state0 is None else state0
+    u_sat = saturate_ma(jnp.asarray(u_ma), params.valve.u_max_ma)
+
+    def step(state, u_k):
+        y = plant_mod.outputs(state, plant)
+        return plant_period_step(state, u_k, plant, config), y
+
+    final, ys = jax.lax.scan(step, x0, u_sat)
+    t = jnp.arange(u_sat.shape[0]) * config.ts_s
+    return OpenLoopResult(t_s=t, outputs=ys, u_ma=u_sat, final_state=final)

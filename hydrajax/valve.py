@@ -1,0 +1,74 @@
+"""Servo valve: first-order spool and critically lapped four-way metering edges (eqs. 13-15).
+
+The command ``u_ma`` is a current in mA, the only non-SI quantity in hydrajax (SPEC 0).
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+from hydrajax._pytree import pytree_dataclass
+
+
+@pytree_dataclass
+class ValveParams:
+    """Servo-valve data (Table 2 and SPEC 3).
+
+    Attributes:
+        tau_v_s: spool time constant, s (1/1068).
+        k_i_m_per_ma: spool gain, m/mA (+-60 um at 10 mA).
+        k_q: flow gain, m^2 s^-1 Pa^-1/2 (3.14 L/min at full spool and 3.5 MPa per edge).
+        p_supply_pa: supply pressure P_s (gauge to the compensated ambient), Pa.
+        p_return_pa: return pressure P_0, Pa.
+        dp_transition_pa: width of the smooth root's transition around dp = 0, Pa.
+        u_max_ma: command saturation, mA.
+    """
+
+    tau_v_s: jnp.ndarray = 1.0 / 1068.0
+    k_i_m_per_ma: jnp.ndarray = 6e-6
+    k_q: jnp.ndarray = 4.66e-4
+    p_supply_pa: jnp.ndarray = 15e6
+    p_return_pa: jnp.ndarray = 0.0
+    dp_transition_pa: jnp.ndarray = 1e4
+    u_max_ma: jnp.ndarray = 10.0
+
+
+def spool_rhs(x_v_m: jnp.ndarray, u_ma: jnp.ndarray, valve: ValveParams) -> jnp.ndarray:
+    """Spool dynamics x_v' = -x_v/tau_v + (k_i/tau_v) u (eq. 15)."""
+    return (valve.k_i_m_per_ma * u_ma - x_v_m) / valve.tau_v_s
+
+
+def signed_root(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarray:
+    """Sign-preserving square root dp / (dp^2 + dp_t^2)^(1/4) (SPEC 3).
+
+    Smooth (C-infinity) through dp = 0 with slope 1/sqrt(dp_t) there, equal to
+    sign(dp) sqrt|dp| within 0.25 (dp_t/dp)^2 relative (5e-5 at the 0.7 MPa minimum
+    edge drop of normal runs).  The radicand is >= dp_t^2 > 0: no sqrt of zero.
+    """
+    return dp_pa / (dp_pa**2 + dp_transition_pa**2) ** 0.25
+
+
+def valve_flows(
+    x_v_m: jnp.ndarray, p1s_pa: jnp.ndarray, p2s_pa: jnp.ndarray, valve: ValveParams
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Metering-edge flows of eq. (13).
+
+    Args:
+        x_v_m: spool displacement, m.
+        p1s_pa, p2s_pa: pressures at valve ports A and B, Pa.
+        valve: valve data.
+
+    Returns:
+        (q1s, q2s) in m^3/s: q1s flows out of port A toward line A, q2s flows from line B
+        into port B.  A port pressure above supply (or below return) reverses the flow
+        through the open edge; it is not clipped.
+    """
+    root = lambda dp: signed_root(dp, valve.dp_transition_pa)  # noqa: E731
+    p_s, p_0 = valve.p_supply_pa, valve.p_return_pa
+    # s(x_v) switch of eq. (14).  Both branches are finite with finite derivatives for any
+    # pressure, so a plain where cannot leak NaN; the flow itself is continuous (zero) at
+    # x_v = 0, only its slope changes between the edges, as for a real critically lapped spool.
+    opening_to_supply = x_v_m >= 0.0
+    q1s = valve.k_q * x_v_m * jnp.where(opening_to_supply, root(p_s - p1s_pa), root(p1s_pa - p_0))
+    q2s = valve.k_q * x_v_m * jnp.where(opening_to_supply, root(p2s_pa - p_0), root(p_s - p2s_pa))
+    return q1s, q2s
