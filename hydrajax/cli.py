@@ -47,7 +47,9 @@ M2_PER_S_PER_CST = 1e-6
 M_PER_MM = 1e-3
 M3_PER_S_PER_L_PER_MIN = 1e-3 / 60.0
 
-ABSOLUTE_ZERO_C = -273.15
+# Oil temperatures accepted: the MIL-H-5606 service range of the 10# oil class that
+# fluid.py's temperature law is fitted to; far outside it the exponential fit is meaningless.
+TEMPERATURE_RANGE_C = (-54.0, 135.0)
 
 # Dense grid used to locate the first resonance: the same 6001 points as tests/test_line.py,
 # so the reported peak does not depend on which frequencies the user asked for.
@@ -129,10 +131,11 @@ def positive_number(unit: str) -> Callable[[str], float]:
 
 
 def temperature_c(text: str) -> float:
-    """Converter for an oil temperature in degrees C (finite, above absolute zero)."""
-    meaning = f"a finite temperature in degrees C above {ABSOLUTE_ZERO_C:g}"
+    """Converter for an oil temperature in degrees C, inside ``TEMPERATURE_RANGE_C``."""
+    low, high = TEMPERATURE_RANGE_C
+    meaning = f"a temperature from {low:g} to {high:g} degrees C (MIL-H-5606 oil range)"
     value = _parse_finite(text, meaning)
-    if value <= ABSOLUTE_ZERO_C:
+    if not low <= value <= high:
         raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r}")
     return value
 
@@ -224,6 +227,9 @@ class FluidChoice:
         if self.depth_m is None:
             return "given properties"
         note = f", {' '.join(self.overrides)} given" if self.overrides else ""
+        # Keep the extrapolation visible wherever the run is described, not only on stderr.
+        if self.depth_m > fluid.MAX_DEPTH_M:
+            note += ", extrapolated"
         return f"depth {self.depth_m:g} m, {self.temperature_c:g} {degree_c}{note}"
 
 
@@ -263,6 +269,29 @@ def line_fluid(args: argparse.Namespace) -> FluidChoice:
         0.0, nu_m2_per_s=args.nu, beta_e_pa=args.beta_e, rho_kg_per_m3=args.rho
     )
     return FluidChoice(props)
+
+
+def require_finite_results(report: dict[str, Any], inputs: str) -> None:
+    """Refuse a report with inf/NaN numbers: accepted but absurd inputs (e.g. nu = 1e300).
+
+    Each input is checked for sign and finiteness alone; only the computation shows whether
+    a combination leaves float64's range.  Peaks that were not found are None, not NaN.
+    """
+    values = np.array(_numbers(report), dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise UsageError(
+            f"{inputs} give non-finite results; check the values and their SI units "
+            "(nu in m^2/s, beta_e in Pa, rho in kg/m^3, lengths in m)"
+        )
+
+
+def _numbers(tree: Any) -> list[float]:
+    """All numbers in a nested dict/list report, None skipped."""
+    if isinstance(tree, dict):
+        return [x for v in tree.values() for x in _numbers(v)]
+    if isinstance(tree, list | tuple):
+        return [x for v in tree for x in _numbers(v)]
+    return [] if tree is None else [float(tree)]
 
 
 # ----------------------------------------------------------------------------------------
@@ -439,8 +468,8 @@ def plot_grid_hz(report: dict[str, Any], const: line.LineConstants) -> np.ndarra
     """Log grid from 0.5 Hz to a few times the first resonance, covering every requested f.
 
     It has as many points as ``line_report`` evaluated (requested + peak grid): JAX compiles
-    each eager operation once per shape, so the same length reuses those compilations and
-    the plot costs ~0.1 s instead of ~3 s.
+    each eager operation once per shape, so the same length reuses those ~130 compilations
+    (about 1.5 s on a laptop-class CPU) instead of repeating them.
     """
     peak = report["first_peak_hz"]["exact"]
     # Without a resonance, show up to c/l (twice the peak grid) instead.
@@ -494,12 +523,18 @@ def plot_title(
     return f"{fluid_text}\n{line_text}"
 
 
-def _peak_label(name: str, report: dict[str, Any]) -> str:
-    """Legend text with the first resonance, e.g. 'exact: first peak 57.88 Hz, 4.548'."""
+def _peak_label(name: str, shown: str, report: dict[str, Any]) -> str:
+    """Legend text with the first resonance, e.g. 'exact: first peak 57.88 Hz, 4.548'.
+
+    Args:
+        name: model key in the report ("exact" or "modal").
+        shown: how the legend names the model.
+        report: output of ``line_report``.
+    """
     freq, gain = report["first_peak_hz"][name], report["first_peak_gain"][name]
     if freq is None or gain is None:
-        return f"{name}: no resonance below c/(2 l)"
-    return f"{name}: first peak {freq:.2f} Hz, {gain:.4g}"
+        return f"{shown}: no resonance below c/(2 l)"
+    return f"{shown}: first peak {freq:.2f} Hz, {gain:.4g}"
 
 
 def plot_line(
@@ -534,9 +569,8 @@ def plot_line(
     styles = {"exact": ("black", "-", "o"), "modal": ("tab:orange", "--", "s")}
     for name, h in curves.items():
         color, dash, marker = styles[name]
-        label = _peak_label(name, report)
-        if name == "modal":
-            label = label.replace("modal", f"modal (n = {modal.n_modes})", 1)
+        shown = name if name == "exact" else f"modal (n = {modal.n_modes})"
+        label = _peak_label(name, shown, report)
         ax_p.semilogx(grid, 20 * np.log10(np.abs(h[:, 0, 0])), dash, color=color, label=label)
         ax_q.loglog(grid, q_scale * np.abs(h[:, 1, 0]), dash, color=color, label=name)
         # Markers at the requested frequencies, taken from the report (the plot shows what
@@ -559,9 +593,9 @@ def plot_line(
         ax.grid(True, which="major", alpha=0.5)
         ax.grid(True, which="minor", alpha=0.15)
         ax.set_xlim(grid[0], grid[-1])
-    # Upper left is the flat low-frequency part of both curves: the legend hides nothing.
-    ax_p.legend(loc="upper left", fontsize=9)
-    ax_q.legend(loc="upper left", fontsize=9)
+    # "best": a fixed corner hides the markers when the resonance is weak (high viscosity).
+    ax_p.legend(loc="best", fontsize=9)
+    ax_q.legend(loc="best", fontsize=9)
     fig.suptitle(title, fontsize=10)
     save_figure_atomically(fig, path)
 
@@ -577,6 +611,7 @@ def run_fluid(args: argparse.Namespace) -> int:
     warn_if_extrapolated(depth)
     props = fluid.fluid_at_depth(depth, args.temperature_c)
     report = fluid_report(props)
+    require_finite_results(report, f"--depth-m {depth:g} --temperature-c {args.temperature_c:g}")
     if args.json:
         print(to_json(report))
     else:
@@ -594,6 +629,13 @@ def run_line(args: argparse.Namespace) -> int:
     const = line.line_constants(choice.props, geometry)
     modal = line.modal_line_eq1(const, args.modes, args.method)
     report = line_report(const, modal, args.freq_hz)
+    p = choice.props
+    require_finite_results(
+        report,
+        f"--nu {float(p.nu_m2_per_s):g} --beta-e {float(p.beta_e_pa):g} "
+        f"--rho {float(p.rho_kg_per_m3):g} --length-m {args.length_m:g} "
+        f"--diameter-m {args.diameter_m:g}",
+    )
     summary = describe_line(choice, const, geometry)
     if args.json:
         print(to_json(report))
@@ -666,11 +708,15 @@ def build_parser() -> CliParser:
     geom = line.LineGeometry()
     p_line = sub.add_parser("line", parents=[debug_flag], help="exact vs modal line response")
     _add_depth_arguments(p_line, required=False)
-    p_line.add_argument("--nu", type=positive_number("m^2/s"), metavar="N", help="viscosity, m^2/s")
+    p_line.add_argument(
+        "--nu", type=positive_number("m^2/s"), metavar="N", help="kinematic viscosity, m^2/s"
+    )
     p_line.add_argument(
         "--beta-e", type=positive_number("Pa"), metavar="B", help="effective bulk modulus, Pa"
     )
-    p_line.add_argument("--rho", type=positive_number("kg/m^3"), metavar="R", help="density")
+    p_line.add_argument(
+        "--rho", type=positive_number("kg/m^3"), metavar="R", help="density, kg/m^3"
+    )
     p_line.add_argument(
         "--length-m",
         type=positive_number("m"),
@@ -685,10 +731,14 @@ def build_parser() -> CliParser:
         metavar="D",
         help=f"inner diameter, m (default {float(geom.diameter_m):g})",
     )
-    p_line.add_argument("--modes", type=mode_count, required=True, metavar="n", help="modes n")
-    p_line.add_argument("--method", choices=line.MODAL_METHODS, required=True)
     p_line.add_argument(
-        "--freq-hz", type=frequency_list, required=True, metavar="F1,F2,...", help="Hz"
+        "--modes", type=mode_count, required=True, metavar="n", help="modal sections n >= 1"
+    )
+    p_line.add_argument(
+        "--method", choices=line.MODAL_METHODS, required=True, help="alpha/beta method (SPEC 2)"
+    )
+    p_line.add_argument(
+        "--freq-hz", type=frequency_list, required=True, metavar="F1,F2,...", help="frequencies, Hz"
     )
     p_line.add_argument("--json", action="store_true", help="print SI values as JSON")
     p_line.add_argument("--plot", metavar="FILE.png", help="write a Bode magnitude plot")
@@ -730,8 +780,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         # `hydrajax ... | head`: the reader left; stop quietly like other Unix tools do, and
         # point stdout at devnull so the interpreter's final flush does not complain.
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        with contextlib.suppress(OSError, ValueError):  # stdout may have no file descriptor
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FAILURE
     except OSError as exc:
         if args.debug:
