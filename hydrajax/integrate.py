@@ -45,3 +45,39 @@ def hold_period(
         return rk4_step(rhs, x, inputs, params, dt)
 
     return jax.lax.fori_loop(0, n_substeps, body, state)
+
+
+def zoh_discretise(
+    a: jnp.ndarray,
+    b: jnp.ndarray,
+    period_s: jnp.ndarray,
+    state_scale: jnp.ndarray | None = None,
+    input_scale: jnp.ndarray | None = None,
+):
+    """Exact zero-order-hold discretisation of x' = A x + B u over one period.
+
+    Uses the augmented-matrix exponential expm([[A, B], [0, 0]] T) = [[Phi, Gamma], [0, I]],
+    which needs no inverse of A.  Works on batches: a (..., n, n), b (..., n, m).
+
+    Badly scaled systems (a line mixes Pa and m^3/s: entries from 1e-11 to 1e11) overflow
+    the scaling-and-squaring of expm.  ``state_scale`` s and ``input_scale`` v balance it:
+    the exponential is taken of diag(s) A diag(s)^-1 and diag(s) B diag(v)^-1, and the result
+    is transformed back exactly.
+
+    Returns:
+        (Phi, Gamma) with x_{k+1} = Phi x_k + Gamma u_k.
+    """
+    n, m = a.shape[-1], b.shape[-1]
+    s = jnp.ones(n, dtype=a.dtype) if state_scale is None else jnp.asarray(state_scale)
+    v = jnp.ones(m, dtype=a.dtype) if input_scale is None else jnp.asarray(input_scale)
+    s_col, s_row = s[..., :, None], s[..., None, :]
+    a_bal = a * s_col / s_row
+    b_bal = b * s_col / v[..., None, :]
+    batch = a.shape[:-2]
+    top = jnp.concatenate([a_bal, b_bal], axis=-1)
+    bottom = jnp.zeros(batch + (m, n + m), dtype=top.dtype)
+    aug = jnp.concatenate([top, bottom], axis=-2) * period_s
+    e = jax.scipy.linalg.expm(aug)
+    phi = e[..., :n, :n] / s_col * s_row
+    gamma = e[..., :n, n:] / s_col * v[..., None, :]
+    return phi, gamma

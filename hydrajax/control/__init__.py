@@ -1,0 +1,1 @@
+"""Controller side of the rig: sensors, pipeline estimator, ESO and the three control laws."""

@@ -1,0 +1,215 @@
+"""The three force controllers behind one init/step interface (SPEC 5).
+
+Every controller runs the same front end each sample: the eq. (1) pipeline estimator turns
+the measured valve-port pressures into chamber pressures (the "pipeline-model force"), and
+the ESO estimates piston velocity and disturbance from the measured displacement.  Then:
+
+* ``pi``:    u = kp e + ki int(e), e = F_d - F_hat (anti-windup);
+* ``eabc``:  adaptive dynamic-surface backstepping with fixed k1, k2;
+* ``efabc``: the same with k1, k2 scheduled by the fuzzy self-tuner (eq. 36).
+
+EFABC with Delta_k = 0 is exactly EABC.  Configuration (kind, estimator options) is static;
+gains are pytree leaves, so changing their values never recompiles.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import jax.numpy as jnp
+
+from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.control import backstepping as bs
+from hydrajax.control import estimator as est_mod
+from hydrajax.control.backstepping import BacksteppingGains, BacksteppingState
+from hydrajax.control.fuzzy import FuzzyParams, default_fuzzy_params, fuzzy_outputs
+from hydrajax.control.model import ControllerModel
+from hydrajax.control.pi import PIGains, pi_command
+from hydrajax.control.sensors import Measurement
+
+CONTROLLER_KINDS: tuple[str, ...] = ("pi", "eabc", "efabc")
+
+
+@pytree_dataclass
+class GainSchedule:
+    """EFABC gain scheduling k_if = k_i0 + u_i Delta_k_i kept in [k_min, k_max] (eq. 36).
+
+    Attributes:
+        delta_k1_per_s, delta_k2_per_s: scheduling steps Delta_k1, Delta_k2, 1/s.
+        k1_min_per_s, k1_max_per_s, k2_min_per_s, k2_max_per_s: bounds (k_min > 0).
+    """
+
+    delta_k1_per_s: jnp.ndarray = 2.0
+    delta_k2_per_s: jnp.ndarray = 100.0
+    k1_min_per_s: jnp.ndarray = 1.0
+    k1_max_per_s: jnp.ndarray = 60.0
+    k2_min_per_s: jnp.ndarray = 100.0
+    k2_max_per_s: jnp.ndarray = 1500.0
+
+
+@pytree_dataclass
+class ControllerParams:
+    """Everything that defines one controller instance.
+
+    Attributes:
+        kind: "pi", "eabc" or "efabc" (static).
+        w0_rad_per_s: ESO bandwidth (all controllers share the front end).
+        pi: PI gains (used by ``pi``).
+        backstepping: EABC gains (used by ``eabc`` and ``efabc``).
+        fuzzy: fuzzy self-tuner (used by ``efabc``).
+        schedule: EFABC gain scheduling (used by ``efabc``).
+        inflow_model: estimator chamber-inflow form (static), see ``estimator``.
+        include_line_volume: add the line oil to V1, V2 in f1, f2 (static).
+        adapt: run the adaptive laws (static; False freezes theta at its initial value).
+    """
+
+    kind: str = static_field(default="efabc")
+    w0_rad_per_s: jnp.ndarray = 30.0
+    pi: PIGains = PIGains()
+    backstepping: BacksteppingGains = BacksteppingGains()
+    fuzzy: FuzzyParams = default_fuzzy_params()
+    schedule: GainSchedule = GainSchedule()
+    inflow_model: str = static_field(default="velocity_compression")
+    include_line_volume: bool = static_field(default=True)
+    adapt: bool = static_field(default=True)
+
+    def __post_init__(self):
+        # Validate the static configuration once, when the object is built.
+        if self.kind not in CONTROLLER_KINDS:
+            raise ValueError(f"unknown controller kind {self.kind!r}; choose one of {CONTROLLER_KINDS}")
+        if self.inflow_model not in est_mod.INFLOW_MODELS:
+            raise ValueError(
+                f"unknown inflow_model {self.inflow_model!r}; choose one of {est_mod.INFLOW_MODELS}"
+            )
+
+
+class ControllerState(NamedTuple):
+    """Controller memory between samples (plus the run-constant ESO matrices)."""
+
+    frontend: jnp.ndarray
+    pi_integral_n_s: jnp.ndarray
+    backstepping: BacksteppingState
+    e3_prev_pa: jnp.ndarray
+    first_sample: jnp.ndarray
+    frontend_matrices: est_mod.FrontEndMatrices
+
+
+class ControllerDiagnostics(NamedTuple):
+    """Per-sample internals worth plotting."""
+
+    force_pipeline_n: jnp.ndarray
+    force_valve_port_n: jnp.ndarray
+    p1c_hat_pa: jnp.ndarray
+    p2c_hat_pa: jnp.ndarray
+    v_hat_m_per_s: jnp.ndarray
+    d_hat_m_per_s2: jnp.ndarray
+    u_raw_ma: jnp.ndarray
+    k1f_per_s: jnp.ndarray
+    k2f_per_s: jnp.ndarray
+    theta4_hat: jnp.ndarray
+    theta5_hat: jnp.ndarray
+    saturated: jnp.ndarray
+
+
+def controller_init(params: ControllerParams, model: ControllerModel, meas: Measurement) -> ControllerState:
+    """Controller state at the first sample, with the rig at rest."""
+    mats = est_mod.frontend_matrices(params.w0_rad_per_s, model, params.inflow_model)
+    zero = jnp.zeros_like(meas.p1s_pa)
+    return ControllerState(
+        frontend=est_mod.frontend_init(mats, meas),
+        pi_integral_n_s=zero,
+        backstepping=bs.backstepping_init(params.backstepping),
+        e3_prev_pa=zero,
+        first_sample=jnp.asarray(True),
+        frontend_matrices=mats,
+    )
+
+
+def scheduled_gains(
+    e3_pa: jnp.ndarray, de3_pa_per_s: jnp.ndarray, params: ControllerParams
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """k1f, k2f of eq. (36); fixed k1, k2 unless the controller is EFABC."""
+    g = params.backstepping
+    if params.kind != "efabc":
+        return jnp.asarray(g.k1_per_s), jnp.asarray(g.k2_per_s)
+    u1, u2 = fuzzy_outputs(e3_pa, de3_pa_per_s, params.fuzzy)
+    s = params.schedule
+    k1 = jnp.clip(g.k1_per_s + u1 * s.delta_k1_per_s, s.k1_min_per_s, s.k1_max_per_s)
+    k2 = jnp.clip(g.k2_per_s + u2 * s.delta_k2_per_s, s.k2_min_per_s, s.k2_max_per_s)
+    return k1, k2
+
+
+def controller_step(
+    state: ControllerState,
+    meas: Measurement,
+    force_ref_n: jnp.ndarray,
+    force_ref_rate_n_per_s: jnp.ndarray,
+    params: ControllerParams,
+    model: ControllerModel,
+) -> tuple[ControllerState, jnp.ndarray, ControllerDiagnostics]:
+    """One sample of the controller: measurement and reference in, saturated command out.
+
+    Args:
+        state: controller memory.
+        meas: this sample's sensor readings.
+        force_ref_n, force_ref_rate_n_per_s: desired force F_d and its analytic rate.
+        params: controller parameters.
+        model: the controller's nominal plant knowledge.
+
+    Returns:
+        (new state, command u in mA saturated at +-u_max, diagnostics).
+    """
+    # Front end: pipeline estimator + ESO, one exactly discretised linear system.
+    z, est = est_mod.frontend_step(state.frontend, meas, state.frontend_matrices, model)
+    p_l_hat = est.force_n / model.a1_m2
+    v_hat = est.v_hat_m_per_s
+
+    # e3 = P_L_hat - P_Ld with P_Ld = F_d / A1 (eq. 26); its rate by backward difference.
+    e3 = p_l_hat - force_ref_n / model.a1_m2
+    de3 = jnp.where(state.first_sample, 0.0, (e3 - state.e3_prev_pa) / model.ts_s)
+    k1f, k2f = scheduled_gains(e3, de3, params)
+
+    bs_state = state.backstepping
+    pi_integral = state.pi_integral_n_s
+    if params.kind == "pi":
+        pi_integral, u_raw = pi_command(
+            state.pi_integral_n_s, force_ref_n - est.force_n, params.pi, model.ts_s, model.u_max_ma
+        )
+        u = jnp.clip(u_raw, -model.u_max_ma, model.u_max_ma)
+        saturated = jnp.abs(u_raw) > model.u_max_ma
+    else:
+        out = bs.backstepping_command(
+            bs_state, meas, e3, force_ref_rate_n_per_s / model.a1_m2, v_hat,
+            k1f, k2f, params.backstepping, model, state.first_sample, params.include_line_volume,
+        )
+        u_raw = out.u_ma
+        u = jnp.clip(u_raw, -model.u_max_ma, model.u_max_ma)
+        saturated = jnp.abs(u_raw) > model.u_max_ma
+        bs_state = bs.backstepping_update(
+            bs_state, out, e3, v_hat, u, saturated, params.backstepping, model,
+            state.first_sample, params.adapt,
+        )
+
+    new_state = ControllerState(
+        frontend=z,
+        pi_integral_n_s=pi_integral,
+        backstepping=bs_state,
+        e3_prev_pa=e3,
+        first_sample=jnp.asarray(False),
+        frontend_matrices=state.frontend_matrices,
+    )
+    diag = ControllerDiagnostics(
+        force_pipeline_n=est.force_n,
+        force_valve_port_n=est_mod.valve_port_force_n(meas, model),
+        p1c_hat_pa=est.p1c_pa,
+        p2c_hat_pa=est.p2c_pa,
+        v_hat_m_per_s=v_hat,
+        d_hat_m_per_s2=est.d_hat_m_per_s2,
+        u_raw_ma=u_raw,
+        k1f_per_s=k1f,
+        k2f_per_s=k2f,
+        theta4_hat=bs_state.theta4_hat,
+        theta5_hat=bs_state.theta5_hat,
+        saturated=saturated,
+    )
+    return new_state, u, diag
