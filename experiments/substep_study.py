@@ -20,7 +20,7 @@ import numpy as np
 jax.config.update("jax_enable_x64", True)
 
 from hydrajax.excitation import standard_command_ma  # noqa: E402
-from hydrajax.plant import plant_params_at_depth  # noqa: E402
+from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
 from hydrajax.simulate import (  # noqa: E402
     DEFAULT_SUBSTEPS,
     REFERENCE_SUBSTEPS,
@@ -47,17 +47,27 @@ def main() -> None:
     for n in CANDIDATES:
         errs = [force_error_n(z, n) for z in DEPTHS_M]
         rows.append((n, 0.01 / n * 1e3, *errs))
-        print(f"n={n:4d} dt={0.01 / n * 1e3:.4f} ms  max|dF| = " + "  ".join(f"{e:.3e}" for e in errs))
+        print(
+            f"n={n:4d} dt={0.01 / n * 1e3:.4f} ms  max|dF| = " + "  ".join(f"{e:.3e}" for e in errs)
+        )
     with open(OUT / "substep_study.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["n_substeps", "dt_ms", *[f"max_force_err_n_{int(z)}m" for z in DEPTHS_M]])
         w.writerows(rows)
     lines = [
-        "| substeps per 10 ms | dt (ms) | " + " | ".join(f"max dF vs 4x finer, {int(z)} m (N)" for z in DEPTHS_M) + " |",
+        "| substeps per 10 ms | dt (ms) | "
+        + " | ".join(f"max dF vs 4x finer, {int(z)} m (N)" for z in DEPTHS_M)
+        + " |",
         "|---|---|" + "---|" * len(DEPTHS_M),
     ]
     for n, dt, *errs in rows:
-        mark = " (default)" if n == DEFAULT_SUBSTEPS else " (reference)" if n == REFERENCE_SUBSTEPS else ""
+        mark = (
+            " (default)"
+            if n == DEFAULT_SUBSTEPS
+            else " (reference)"
+            if n == REFERENCE_SUBSTEPS
+            else ""
+        )
         lines.append(f"| {n}{mark} | {dt:.4f} | " + " | ".join(f"{e:.2e}" for e in errs) + " |")
     text = (
         "20 s standard open-loop command, 6-mode `jw` lines, float64. Targets: default <= 0.4 N, "

@@ -29,3 +29,10 @@ def pytree_dataclass(cls: type) -> type:
 def replace(obj: Any, **changes: Any) -> Any:
     """``dataclasses.replace`` re-exported so callers need one import for pytrees."""
     return dataclasses.replace(obj, **changes)
+
+
+def broadcast_batch(tree: Any, n: int) -> Any:
+    """Give every leaf a leading batch axis of size ``n`` (for ``vmap`` with in_axes=0)."""
+    import jax.numpy as jnp
+
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), tree)

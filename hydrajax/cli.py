@@ -31,7 +31,7 @@ from typing import Any, NoReturn
 import jax
 import numpy as np
 
-from hydrajax import fluid, line
+from hydrajax.physics import fluid, line
 
 PROG = "hydrajax"
 

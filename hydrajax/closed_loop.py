@@ -13,12 +13,12 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
-from hydrajax import plant as plant_mod
 from hydrajax.control.controller import ControllerParams, controller_init, controller_step
 from hydrajax.control.model import ControllerModel, controller_model
 from hydrajax.control.sensors import SensorParams, measure
-from hydrajax.fluid import FluidProps
-from hydrajax.plant import PlantParams
+from hydrajax.physics import plant as plant_mod
+from hydrajax.physics.fluid import FluidProps
+from hydrajax.physics.plant import PlantParams
 from hydrajax.references import Reference
 from hydrajax.simulate import SimConfig, plant_period_step
 

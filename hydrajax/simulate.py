@@ -12,10 +12,10 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
-from hydrajax import plant as plant_mod
 from hydrajax._pytree import pytree_dataclass, static_field
 from hydrajax.integrate import hold_period
-from hydrajax.plant import PlantOutputs, PlantParams, PlantState
+from hydrajax.physics import plant as plant_mod
+from hydrajax.physics.plant import PlantOutputs, PlantParams, PlantState
 
 DEFAULT_SUBSTEPS = 40
 """RK4 substeps per 10 ms period (0.25 ms).  Chosen by ``experiments/substep_study.py``:

@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from hydrajax import cli, fluid, line
+from hydrajax import cli
+from hydrajax.physics import fluid, line
 
 # The SPEC 2 reference line: nu 44e-6, beta_e 7e8, rho 850, default geometry (Table 2).
 REF_FLUID = ["--nu", "44e-6", "--beta-e", "7e8", "--rho", "850"]

@@ -12,7 +12,7 @@ def test_open_loop_runs_in_float32_without_nan():
     script = textwrap.dedent(
         """
         import jax, jax.numpy as jnp, numpy as np
-        from hydrajax.plant import plant_params_at_depth
+        from hydrajax.physics.plant import plant_params_at_depth
         from hydrajax.simulate import simulate_open_loop
         from hydrajax.excitation import standard_command_ma
         assert not jax.config.jax_enable_x64
@@ -26,5 +26,7 @@ def test_open_loop_runs_in_float32_without_nan():
         print("ok")
         """
     )
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=300
+    )
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

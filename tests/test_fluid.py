@@ -5,7 +5,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from hydrajax import fluid
+from hydrajax.physics import fluid
 
 
 @pytest.mark.parametrize(

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import special
 
-from hydrajax import line
-from hydrajax.fluid import FluidProps
+from hydrajax.physics import line
+from hydrajax.physics.fluid import FluidProps
 
 # SPEC 2 reference conditions (rho = 850, beta_e = 7e8) and the three viscosities.
 NUS = (44e-6, 93e-6, 298e-6)

@@ -7,12 +7,12 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from hydrajax import plant as plant_mod
-from hydrajax import valve as valve_mod
 from hydrajax.excitation import standard_command_ma
-from hydrajax.fluid import fluid_at_depth
 from hydrajax.integrate import hold_period
-from hydrajax.plant import PlantParams, plant_params_at_depth
+from hydrajax.physics import plant as plant_mod
+from hydrajax.physics import valve as valve_mod
+from hydrajax.physics.fluid import fluid_at_depth
+from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig, simulate_open_loop
 
 DEPTHS_M = (0.0, 4500.0, 11000.0)
@@ -58,8 +58,9 @@ def test_chamber_mass_balance():
         y = plant_mod.outputs(acc.plant, plant)
         v1 = cyl.v10_m3 + cyl.a1_m2 * acc.plant.x_p_m
         v2 = cyl.v20_m3 - cyl.a2_m2 * acc.plant.x_p_m
-        return _Accounting(d, y.q1c_m3_per_s, v1 / beta * d.p1c_pa, y.q2c_m3_per_s,
-                           v2 / beta * d.p2c_pa)
+        return _Accounting(
+            d, y.q1c_m3_per_s, v1 / beta * d.p1c_pa, y.q2c_m3_per_s, v2 / beta * d.p2c_pa
+        )
 
     x0 = plant_mod.equilibrium_state(plant)
     zero = jnp.zeros(())
@@ -83,7 +84,14 @@ def test_rk4_fourth_order_convergence():
     ref = simulate_open_loop(params, u, SimConfig(n_substeps=2560)).outputs.force_n
     ns = np.array([40, 80, 160, 320])
     errs = [
-        float(jnp.max(jnp.abs(simulate_open_loop(params, u, SimConfig(n_substeps=int(n))).outputs.force_n - ref)))
+        float(
+            jnp.max(
+                jnp.abs(
+                    simulate_open_loop(params, u, SimConfig(n_substeps=int(n))).outputs.force_n
+                    - ref
+                )
+            )
+        )
         for n in ns
     ]
     slope = -np.polyfit(np.log(ns), np.log(errs), 1)[0]
@@ -108,8 +116,9 @@ def test_vmap_over_depth_equals_loop():
     for k, z in enumerate(DEPTHS_M):
         one = simulate_open_loop(plant_params_at_depth(z), u)
         # Same arithmetic, batched: only reassociation differences (~1e-15 relative).
-        np.testing.assert_allclose(batched.outputs.force_n[k], one.outputs.force_n, rtol=0,
-                                   atol=1e-12 * 4000.0)
+        np.testing.assert_allclose(
+            batched.outputs.force_n[k], one.outputs.force_n, rtol=0, atol=1e-12 * 4000.0
+        )
 
 
 @jax.jit

@@ -10,7 +10,7 @@ import pytest
 from reference_plant import simulate_reference
 
 from hydrajax.excitation import standard_command_ma
-from hydrajax.plant import plant_params_at_depth
+from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.simulate import REFERENCE_SUBSTEPS, SimConfig, simulate_open_loop
 
 

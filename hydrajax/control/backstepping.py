@@ -29,7 +29,7 @@ import jax.numpy as jnp
 from hydrajax._pytree import pytree_dataclass
 from hydrajax.control.model import ControllerModel
 from hydrajax.control.sensors import Measurement
-from hydrajax.valve import signed_root
+from hydrajax.physics.valve import signed_root
 
 
 @pytree_dataclass
@@ -54,7 +54,7 @@ class BacksteppingGains:
     lambda1: jnp.ndarray = 1e-5
     lambda2: jnp.ndarray = 10.0
     tau_s: jnp.ndarray = 0.01
-    kappa: jnp.ndarray = 0.25
+    kappa: jnp.ndarray = 0.0
     gamma: jnp.ndarray = 1e-24
     theta4_init: jnp.ndarray = 7e8
     theta4_min: jnp.ndarray = 6e8
@@ -142,7 +142,9 @@ def backstepping_command(
     e4 = state.x4_hat_m - x4f
     theta6 = 1.0 / model.tau_v_s
     theta7 = model.k_i_m_per_ma / model.tau_v_s
-    u = (theta6 * state.x4_hat_m - gains.gamma * th5 * f2 * e3_pa + x4f_rate - k2_per_s * e4) / theta7
+    u = (
+        theta6 * state.x4_hat_m - gains.gamma * th5 * f2 * e3_pa + x4f_rate - k2_per_s * e4
+    ) / theta7
     return BacksteppingOutput(u_ma=u, x4d_m=x4d, f1=f1, f2=f2)
 
 

@@ -76,7 +76,9 @@ class ControllerParams:
     def __post_init__(self):
         # Validate the static configuration once, when the object is built.
         if self.kind not in CONTROLLER_KINDS:
-            raise ValueError(f"unknown controller kind {self.kind!r}; choose one of {CONTROLLER_KINDS}")
+            raise ValueError(
+                f"unknown controller kind {self.kind!r}; choose one of {CONTROLLER_KINDS}"
+            )
         if self.inflow_model not in est_mod.INFLOW_MODELS:
             raise ValueError(
                 f"unknown inflow_model {self.inflow_model!r}; choose one of {est_mod.INFLOW_MODELS}"
@@ -111,7 +113,9 @@ class ControllerDiagnostics(NamedTuple):
     saturated: jnp.ndarray
 
 
-def controller_init(params: ControllerParams, model: ControllerModel, meas: Measurement) -> ControllerState:
+def controller_init(
+    params: ControllerParams, model: ControllerModel, meas: Measurement
+) -> ControllerState:
     """Controller state at the first sample, with the rig at rest."""
     mats = est_mod.frontend_matrices(params.w0_rad_per_s, model, params.inflow_model)
     zero = jnp.zeros_like(meas.p1s_pa)
@@ -179,15 +183,32 @@ def controller_step(
         saturated = jnp.abs(u_raw) > model.u_max_ma
     else:
         out = bs.backstepping_command(
-            bs_state, meas, e3, force_ref_rate_n_per_s / model.a1_m2, v_hat,
-            k1f, k2f, params.backstepping, model, state.first_sample, params.include_line_volume,
+            bs_state,
+            meas,
+            e3,
+            force_ref_rate_n_per_s / model.a1_m2,
+            v_hat,
+            k1f,
+            k2f,
+            params.backstepping,
+            model,
+            state.first_sample,
+            params.include_line_volume,
         )
         u_raw = out.u_ma
         u = jnp.clip(u_raw, -model.u_max_ma, model.u_max_ma)
         saturated = jnp.abs(u_raw) > model.u_max_ma
         bs_state = bs.backstepping_update(
-            bs_state, out, e3, v_hat, u, saturated, params.backstepping, model,
-            state.first_sample, params.adapt,
+            bs_state,
+            out,
+            e3,
+            v_hat,
+            u,
+            saturated,
+            params.backstepping,
+            model,
+            state.first_sample,
+            params.adapt,
         )
 
     new_state = ControllerState(

@@ -65,8 +65,13 @@ class FrontEndEstimate(NamedTuple):
     d_hat_m_per_s2: jnp.ndarray
 
 
-def _line_block(model: ControllerModel, area_sign: float, area: jnp.ndarray, volume: jnp.ndarray,
-                inflow_model: str):
+def _line_block(
+    model: ControllerModel,
+    area_sign: float,
+    area: jnp.ndarray,
+    volume: jnp.ndarray,
+    inflow_model: str,
+):
     """Continuous equations of one estimator line with its inflow law.
 
     Returns (A_xx (2n, 2n), a_xv (2n,), b_xp (2n,)) such that the line states obey
@@ -149,7 +154,9 @@ def frontend_init(mats: FrontEndMatrices, meas: Measurement) -> jnp.ndarray:
     return jnp.linalg.solve(eye - mats.phi, mats.gamma @ _inputs(meas))
 
 
-def frontend_estimate(z: jnp.ndarray, mats: FrontEndMatrices, model: ControllerModel) -> FrontEndEstimate:
+def frontend_estimate(
+    z: jnp.ndarray, mats: FrontEndMatrices, model: ControllerModel
+) -> FrontEndEstimate:
     """Read the estimates out of the front-end state."""
     p1c = mats.c_p1c @ z
     p2c = mats.c_p2c @ z

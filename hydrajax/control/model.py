@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-from hydrajax import line as line_mod
 from hydrajax._pytree import pytree_dataclass, static_field
-from hydrajax.fluid import FluidProps
-from hydrajax.plant import PlantParams
+from hydrajax.physics import line as line_mod
+from hydrajax.physics.fluid import FluidProps
+from hydrajax.physics.plant import PlantParams
 
 DEFAULT_ESTIMATOR_MODES = 4  # see estimator.py: n = 2 leaves the fused observer unstable at 0 m
 

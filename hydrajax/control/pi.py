@@ -16,8 +16,8 @@ class PIGains:
         ki_ma_per_n_s: integral gain, mA/(N s).
     """
 
-    kp_ma_per_n: jnp.ndarray = 5e-4
-    ki_ma_per_n_s: jnp.ndarray = 5e-4
+    kp_ma_per_n: jnp.ndarray = 6e-4
+    ki_ma_per_n_s: jnp.ndarray = 5e-3
 
 
 def pi_command(

@@ -11,7 +11,7 @@ import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass
-from hydrajax.plant import PlantOutputs
+from hydrajax.physics.plant import PlantOutputs
 
 
 class Measurement(NamedTuple):

@@ -62,11 +62,25 @@ def chamber_pressure_rates(
     """
     v1, v2 = chamber_volumes(x_p_m, cyl)
     leak_internal = cyl.c_internal_m3_per_s_pa * (p1c_pa - p2c_pa)
-    dp1 = beta_e_pa / v1 * (
-        q1c_m3_per_s - cyl.a1_m2 * v_p_m_per_s - leak_internal - cyl.c_external_m3_per_s_pa * p1c_pa
+    dp1 = (
+        beta_e_pa
+        / v1
+        * (
+            q1c_m3_per_s
+            - cyl.a1_m2 * v_p_m_per_s
+            - leak_internal
+            - cyl.c_external_m3_per_s_pa * p1c_pa
+        )
     )
-    dp2 = beta_e_pa / v2 * (
-        -q2c_m3_per_s + cyl.a2_m2 * v_p_m_per_s + leak_internal - cyl.c_external_m3_per_s_pa * p2c_pa
+    dp2 = (
+        beta_e_pa
+        / v2
+        * (
+            -q2c_m3_per_s
+            + cyl.a2_m2 * v_p_m_per_s
+            + leak_internal
+            - cyl.c_external_m3_per_s_pa * p2c_pa
+        )
     )
     return dp1, dp2
 

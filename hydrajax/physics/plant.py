@@ -17,14 +17,14 @@ from typing import NamedTuple
 
 import jax.numpy as jnp
 
-from hydrajax import cylinder as cyl_mod
-from hydrajax import line as line_mod
-from hydrajax import valve as valve_mod
 from hydrajax._pytree import pytree_dataclass, static_field
-from hydrajax.cylinder import CylinderParams
-from hydrajax.fluid import FluidProps, fluid_at_depth
-from hydrajax.line import LineGeometry, ModalLine
-from hydrajax.valve import ValveParams
+from hydrajax.physics import cylinder as cyl_mod
+from hydrajax.physics import line as line_mod
+from hydrajax.physics import valve as valve_mod
+from hydrajax.physics.cylinder import CylinderParams
+from hydrajax.physics.fluid import FluidProps, fluid_at_depth
+from hydrajax.physics.line import LineGeometry, ModalLine
+from hydrajax.physics.valve import ValveParams
 
 DEFAULT_TRUTH_MODES = 6  # SPEC 2: plant lines; n = 6 places the first peak within 1.3 %
 
@@ -155,8 +155,14 @@ def rhs(state: PlantState, u_ma: jnp.ndarray, plant: Plant) -> PlantState:
     d_line_a = line_mod.modal_rhs(state.line_a, jnp.stack([state.p1c_pa, q1s]), plant.line_eq2)
     d_line_b = line_mod.modal_rhs(state.line_b, jnp.stack([state.p2c_pa, -q2s]), plant.line_eq2)
     dp1, dp2 = cyl_mod.chamber_pressure_rates(
-        state.p1c_pa, state.p2c_pa, q1c, q2c, state.x_p_m, state.v_p_m_per_s,
-        p.fluid.beta_e_pa, p.cylinder,
+        state.p1c_pa,
+        state.p2c_pa,
+        q1c,
+        q2c,
+        state.x_p_m,
+        state.v_p_m_per_s,
+        p.fluid.beta_e_pa,
+        p.cylinder,
     )
     force = cyl_mod.piston_force_n(state.p1c_pa, state.p2c_pa, p.cylinder)
     acc = cyl_mod.piston_acceleration(force, state.x_p_m, state.v_p_m_per_s, p.cylinder)
@@ -189,6 +195,11 @@ def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
     line_a = line_mod.modal_steady_state(plant.line_eq2, jnp.stack([p1, zero]))
     line_b = line_mod.modal_steady_state(plant.line_eq2, jnp.stack([p2, zero]))
     return PlantState(
-        x_v_m=zero, x_p_m=x_p + zero, v_p_m_per_s=zero, p1c_pa=p1, p2c_pa=p2,
-        line_a=line_a, line_b=line_b,
+        x_v_m=zero,
+        x_p_m=x_p + zero,
+        v_p_m_per_s=zero,
+        p1c_pa=p1,
+        p2c_pa=p2,
+        line_a=line_a,
+        line_b=line_b,
     )

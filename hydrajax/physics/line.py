@@ -23,7 +23,7 @@ from typing import Literal
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, static_field
-from hydrajax.fluid import FluidProps
+from hydrajax.physics.fluid import FluidProps
 
 ModalMethod = Literal["jw", "linear"]
 MODAL_METHODS: tuple[str, ...] = ("jw", "linear")
@@ -165,9 +165,7 @@ def exact_transfer_eq1(s: jnp.ndarray, const: LineConstants) -> jnp.ndarray:
     zc = const.z0_pa_s_per_m3 * root_n  # characteristic impedance
     sech = 1.0 / jnp.cosh(gamma)
     tanh = jnp.tanh(gamma)
-    return jnp.stack(
-        [jnp.stack([sech, -zc * tanh], -1), jnp.stack([tanh / zc, sech], -1)], -2
-    )
+    return jnp.stack([jnp.stack([sech, -zc * tanh], -1), jnp.stack([tanh / zc, sech], -1)], -2)
 
 
 # ----------------------------------------------------------------------------------------

@@ -1,0 +1,89 @@
+"""Performance indices of Tables 3-4 (SPEC 6), computed on sampled trajectories.
+
+All functions are pure ``jax.numpy`` (vmappable, jittable).  A settling time that never
+happens is ``inf``; a run that diverged is reported by ``finite`` = False, never by NaN.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import jax.numpy as jnp
+
+SETTLING_BAND = 0.05  # SPEC 6: |F - r| <= 5 % of A
+
+
+class SquareMetrics(NamedTuple):
+    """First rising phase of the square wave (Table 3).
+
+    Attributes:
+        t_s_s: settling time, s (inf if the band is not held at the end of the phase).
+        e_s_pct: |mean(F - r)| over the last 1 s of the phase, % of A.
+        delta_pct: (max F - A) / A over the phase, % (signed).
+        finite: the trajectory stayed finite.
+    """
+
+    t_s_s: jnp.ndarray
+    e_s_pct: jnp.ndarray
+    delta_pct: jnp.ndarray
+    finite: jnp.ndarray
+
+
+class SineMetrics(NamedTuple):
+    """Sine tracking over the whole horizon (Table 4), in N.
+
+    Attributes:
+        M_e_n: max |F - r|.
+        mu_n: mean(F - r).
+        sigma_n: std(F - r).
+        finite: the trajectory stayed finite.
+    """
+
+    M_e_n: jnp.ndarray
+    mu_n: jnp.ndarray
+    sigma_n: jnp.ndarray
+    finite: jnp.ndarray
+
+
+def square_metrics(
+    t_s: jnp.ndarray,
+    force_n: jnp.ndarray,
+    ref_n: jnp.ndarray,
+    amplitude_n: float = 4000.0,
+    frequency_hz: float = 0.05,
+) -> SquareMetrics:
+    """t_s, e_s, delta of the first rising phase [0, 1/(2f)) (SPEC 6)."""
+    half_period = 0.5 / frequency_hz
+    in_phase = t_s < half_period - 1e-9
+    finite = jnp.all(jnp.isfinite(force_n))
+    f = jnp.where(jnp.isfinite(force_n), force_n, 0.0)
+    err = f - ref_n
+    idx = jnp.arange(t_s.shape[0])
+    outside = in_phase & (jnp.abs(err) > SETTLING_BAND * amplitude_n)
+    last_out = jnp.max(jnp.where(outside, idx, -1))
+    last_in_phase = jnp.max(jnp.where(in_phase, idx, -1))
+    t_after = t_s[jnp.clip(last_out + 1, 0, t_s.shape[0] - 1)]
+    t_settle = jnp.where(last_out < 0, 0.0, jnp.where(last_out >= last_in_phase, jnp.inf, t_after))
+    tail = in_phase & (t_s >= half_period - 1.0 - 1e-9)
+    e_s = jnp.abs(jnp.sum(jnp.where(tail, err, 0.0)) / jnp.sum(tail)) / amplitude_n * 100.0
+    delta = (jnp.max(jnp.where(in_phase, f, -jnp.inf)) - amplitude_n) / amplitude_n * 100.0
+    inf = jnp.inf
+    return SquareMetrics(
+        t_s_s=jnp.where(finite, t_settle, inf),
+        e_s_pct=jnp.where(finite, e_s, inf),
+        delta_pct=jnp.where(finite, delta, inf),
+        finite=finite,
+    )
+
+
+def sine_metrics(force_n: jnp.ndarray, ref_n: jnp.ndarray) -> SineMetrics:
+    """M_e, mu, sigma of the tracking error over the whole run (SPEC 6)."""
+    finite = jnp.all(jnp.isfinite(force_n))
+    err = jnp.where(jnp.isfinite(force_n), force_n, 0.0) - ref_n
+    inf = jnp.inf
+    return SineMetrics(
+        M_e_n=jnp.where(finite, jnp.max(jnp.abs(err)), inf),
+        mu_n=jnp.where(finite, jnp.mean(err), inf),
+        sigma_n=jnp.where(finite, jnp.std(err), inf),
+        finite=finite,
+    )

@@ -1,0 +1,1 @@
+"""Physics of the rig: oil properties, transmission lines, valve, cylinder, composed plant."""
