@@ -81,3 +81,43 @@ def zoh_discretise(
     phi = e[..., :n, :n] / s_col * s_row
     gamma = e[..., :n, n:] / s_col * v[..., None, :]
     return phi, gamma
+
+
+def foh_discretise(
+    a: jnp.ndarray,
+    b: jnp.ndarray,
+    period_s: jnp.ndarray,
+    state_scale: jnp.ndarray | None = None,
+    input_scale: jnp.ndarray | None = None,
+):
+    """Exact first-order-hold (triangle) discretisation of x' = A x + B u.
+
+    For an input that is linear between samples, u(t) = u_{k-1} + (u_k - u_{k-1}) t / T,
+    x_k = Phi x_{k-1} + Gamma_prev u_{k-1} + Gamma_now u_k exactly.  From one exponential,
+    expm([[A, B, 0], [0, 0, I/T], [0, 0, 0]] T) = [[Phi, G_a, G_b], ...] with
+    G_a = int_0^T e^{As} ds B and G_b = int_0^T e^{As} (T - s)/T ds B, the weights are
+    Gamma_now = G_b and Gamma_prev = G_a - G_b.  Scaling as in ``zoh_discretise``.
+
+    Returns:
+        (Phi, Gamma_prev, Gamma_now).
+    """
+    n, m = a.shape[-1], b.shape[-1]
+    s = jnp.ones(n, dtype=a.dtype) if state_scale is None else jnp.asarray(state_scale)
+    v = jnp.ones(m, dtype=a.dtype) if input_scale is None else jnp.asarray(input_scale)
+    a_bal = a * s[:, None] / s[None, :]
+    b_bal = b * s[:, None] / v[None, :]
+    t = jnp.asarray(period_s, dtype=a.dtype)
+    zero_nm, zero_mn, zero_mm = jnp.zeros((n, m)), jnp.zeros((m, n)), jnp.zeros((m, m))
+    aug = jnp.concatenate(
+        [
+            jnp.concatenate([a_bal * t, b_bal * t, zero_nm], axis=1),
+            jnp.concatenate([zero_mn, zero_mm, jnp.eye(m)], axis=1),
+            jnp.concatenate([zero_mn, zero_mm, zero_mm], axis=1),
+        ],
+        axis=0,
+    )
+    e = jax.scipy.linalg.expm(aug)
+    phi = e[:n, :n] / s[:, None] * s[None, :]
+    g_a = e[:n, n : n + m] / s[:, None] * v[None, :]
+    g_b = e[:n, n + m :] / s[:, None] * v[None, :]
+    return phi, g_a - g_b, g_b

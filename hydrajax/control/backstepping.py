@@ -13,11 +13,12 @@ Adaptive laws from V = e3^2/2 + lam1 th4~^2/2 + lam2 th5~^2/2 + e4^2/(2 gamma) +
 printed th5 law has the wrong sign), projected onto their bounds and frozen while u is
 saturated.  SPEC 5: the cross term of eq. (33) mixes Pa and m, hence the weight gamma.
 
-``kappa`` (1 in the paper) weights the velocity compensation of eq. (28).  Against the
-stiff load the ESO's velocity is poor: its error is driven by the force-estimate error
-divided by the 17.8 kg mass, and at 4500 m and below the full term (kappa = 1) turns the
-estimate error into positive feedback and the loop runs away (see the issue note and
-``experiments/baseline_gains.py``).  kappa is a tunable gain in [0, 1]; kappa = 1 is eq. (28).
+``kappa`` (1 in the paper, the default) weights the velocity compensation of eq. (28).
+The term is as large as the reference feed-forward (about two thirds of the chamber inflow
+moves the piston against the stiff load), so it is only as good as the ESO velocity: with
+a half-sample-delayed (ZOH) front end it turned estimate errors into positive feedback at
+4500 m and below; with the first-order-hold front end every kappa in [0, 1] is stable at all
+three depths (experiments/baseline_gains.py).  kappa is exposed as a tunable in [0, 1].
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ class BacksteppingGains:
     lambda1: jnp.ndarray = 1e-5
     lambda2: jnp.ndarray = 10.0
     tau_s: jnp.ndarray = 0.01
-    kappa: jnp.ndarray = 0.0
+    kappa: jnp.ndarray = 1.0
     gamma: jnp.ndarray = 1e-24
     theta4_init: jnp.ndarray = 7e8
     theta4_min: jnp.ndarray = 6e8

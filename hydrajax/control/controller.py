@@ -88,7 +88,7 @@ class ControllerParams:
 class ControllerState(NamedTuple):
     """Controller memory between samples (plus the run-constant ESO matrices)."""
 
-    frontend: jnp.ndarray
+    frontend: est_mod.FrontEndState
     pi_integral_n_s: jnp.ndarray
     backstepping: BacksteppingState
     e3_prev_pa: jnp.ndarray

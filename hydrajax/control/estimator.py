@@ -32,25 +32,28 @@ import jax.numpy as jnp
 from hydrajax.control.model import ControllerModel
 from hydrajax.control.observer import eso_continuous
 from hydrajax.control.sensors import Measurement
-from hydrajax.integrate import zoh_discretise
+from hydrajax.integrate import foh_discretise
 
 INFLOW_MODELS: tuple[str, ...] = ("velocity", "velocity_compression")
 
 
 class FrontEndMatrices(NamedTuple):
-    """Discrete front end z_k = Phi z_{k-1} + Gamma w_k, w = [x_p, P_1s, P_2s].
+    """Discrete front end z_k = Phi z_{k-1} + Gamma_prev w_{k-1} + Gamma_now w_k.
 
-    The newest measurement is treated as held over the past period, so estimates carry no
-    extra one-sample delay and are exact at DC.
+    w = [x_p, P_1s, P_2s] is the measurement.  The measured signals are taken as linear
+    between samples (first-order hold): exact for ramps, so the estimate neither lags the
+    newest sample (ZOH of w_{k-1}) nor leads it (ZOH of w_k); at 5 Hz the
+    half-sample phase error of ZOH (0.16 rad) vanishes.  Exact at DC.
 
     Attributes:
         phi: (m, m) with m = 3 + 4 n; states [x1h, x2h, d2h, line A (n x 2), line B (n x 2)].
-        gamma: (m, 3).
+        gamma_prev, gamma_now: (m, 3) weights of the previous and the newest measurement.
         c_p1c, c_p2c: (m,) rows reading the estimated chamber pressures from z.
     """
 
     phi: jnp.ndarray
-    gamma: jnp.ndarray
+    gamma_prev: jnp.ndarray
+    gamma_now: jnp.ndarray
     c_p1c: jnp.ndarray
     c_p2c: jnp.ndarray
 
@@ -137,21 +140,30 @@ def frontend_matrices(
     )
     state_scale = jnp.concatenate([eso_scale, line_scale, line_scale])
     input_scale = jnp.stack([eso_scale[0], jnp.ones_like(z0), jnp.ones_like(z0)])
-    phi, gamma = zoh_discretise(a_c, b_c, model.ts_s, state_scale, input_scale)
+    phi, g_prev, g_now = foh_discretise(a_c, b_c, model.ts_s, state_scale, input_scale)
     zeros_line = jnp.zeros(n2)
     c_p1c = jnp.concatenate([jnp.zeros(3), c_p, zeros_line])
     c_p2c = jnp.concatenate([jnp.zeros(3), zeros_line, c_p])
-    return FrontEndMatrices(phi=phi, gamma=gamma, c_p1c=c_p1c, c_p2c=c_p2c)
+    return FrontEndMatrices(phi=phi, gamma_prev=g_prev, gamma_now=g_now, c_p1c=c_p1c, c_p2c=c_p2c)
 
 
 def _inputs(meas: Measurement) -> jnp.ndarray:
     return jnp.stack([meas.x_p_m, meas.p1s_pa, meas.p2s_pa])
 
 
-def frontend_init(mats: FrontEndMatrices, meas: Measurement) -> jnp.ndarray:
-    """Rest state for a constant measurement: z = (I - Phi)^-1 Gamma w."""
+class FrontEndState(NamedTuple):
+    """Front-end memory: the fused state z and the previous measurement w_{k-1}."""
+
+    z: jnp.ndarray
+    w_prev: jnp.ndarray
+
+
+def frontend_init(mats: FrontEndMatrices, meas: Measurement) -> FrontEndState:
+    """Rest state for a constant measurement: z = (I - Phi)^-1 (Gamma_prev + Gamma_now) w."""
     eye = jnp.eye(mats.phi.shape[0])
-    return jnp.linalg.solve(eye - mats.phi, mats.gamma @ _inputs(meas))
+    w = _inputs(meas)
+    z = jnp.linalg.solve(eye - mats.phi, (mats.gamma_prev + mats.gamma_now) @ w)
+    return FrontEndState(z=z, w_prev=w)
 
 
 def frontend_estimate(
@@ -170,11 +182,12 @@ def frontend_estimate(
 
 
 def frontend_step(
-    z: jnp.ndarray, meas: Measurement, mats: FrontEndMatrices, model: ControllerModel
-) -> tuple[jnp.ndarray, FrontEndEstimate]:
+    state: FrontEndState, meas: Measurement, mats: FrontEndMatrices, model: ControllerModel
+) -> tuple[FrontEndState, FrontEndEstimate]:
     """One sample: update with the newest measurement, then read the estimates."""
-    z = mats.phi @ z + mats.gamma @ _inputs(meas)
-    return z, frontend_estimate(z, mats, model)
+    w = _inputs(meas)
+    z = mats.phi @ state.z + mats.gamma_prev @ state.w_prev + mats.gamma_now @ w
+    return FrontEndState(z=z, w_prev=w), frontend_estimate(z, mats, model)
 
 
 def valve_port_force_n(meas: Measurement, model: ControllerModel) -> jnp.ndarray:

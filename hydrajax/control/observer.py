@@ -58,7 +58,10 @@ def eso_continuous(w0_rad_per_s: jnp.ndarray, model: ControllerModel):
 def eso_discrete(w0_rad_per_s: jnp.ndarray, model: ControllerModel):
     """Exact ZOH discretisation (Phi (3, 3), Gamma (3, 2)) at the controller period."""
     a, b = eso_continuous(w0_rad_per_s, model)
-    return zoh_discretise(a, b, model.ts_s)
+    # Balance with the paper's scaled error (eq. 24): (x1, x2/w0, d2/w0^2).
+    w = jnp.asarray(w0_rad_per_s, dtype=a.dtype)
+    state_scale = jnp.stack([jnp.ones_like(w), 1.0 / w, 1.0 / w**2])
+    return zoh_discretise(a, b, model.ts_s, state_scale=state_scale)
 
 
 def eso_init(x1_m: jnp.ndarray) -> EsoState:
