@@ -1,0 +1,126 @@
+"""Closed loop (issue 3): baseline stability, adaptation, gradients, vmap, references."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from hydrajax import metrics
+from hydrajax._pytree import replace
+from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
+from hydrajax.physics.fluid import fluid_at_depth
+from hydrajax.physics.plant import PlantParams, plant_params_at_depth
+from hydrajax.references import make_reference
+
+DEPTHS_M = (0.0, 4500.0, 11000.0)
+A_N = 4000.0
+
+
+def test_references_match_spec():
+    sq = make_reference("square", 20.0)
+    t = np.arange(2000) * 0.01
+    assert np.all(np.asarray(sq.force_n)[t < 10.0] == A_N)
+    assert np.all(np.asarray(sq.force_n)[t >= 10.0] == -A_N)
+    assert np.all(np.asarray(sq.rate_n_per_s) == 0.0)
+    si = make_reference("sine", 20.0)
+    # Analytic derivative vs central difference of the analytic sine: O(Ts^2) = 2e-4 rel.
+    fd = np.gradient(np.asarray(si.force_n), 0.01)
+    np.testing.assert_allclose(np.asarray(si.rate_n_per_s)[1:-1], fd[1:-1], rtol=0, atol=0.05)
+    with pytest.raises(ValueError, match="unknown reference"):
+        make_reference("triangle")
+
+
+def test_metrics_on_synthetic_signals():
+    t = jnp.arange(2000) * 0.01
+    r = make_reference("square").force_n
+    f = A_N * (1.0 - jnp.exp(-t / 0.5)) * (t < 10.0) - A_N * (t >= 10.0)
+    m = metrics.square_metrics(t, f, r)
+    # 5 % band reached at t = 0.5 ln 20 = 1.498 s: first sample inside is 1.50 s.
+    np.testing.assert_allclose(m.t_s_s, 1.50, atol=1e-9)
+    assert float(m.delta_pct) < 0.0 and float(m.e_s_pct) < 1e-6
+    never = metrics.square_metrics(t, 0.5 * r, r)
+    assert np.isinf(never.t_s_s)
+    s = metrics.sine_metrics(r + 10.0, r)
+    np.testing.assert_allclose([s.M_e_n, s.mu_n, s.sigma_n], [10.0, 10.0, 0.0], atol=1e-9)
+    bad = metrics.sine_metrics(r.at[5].set(jnp.nan), r)
+    assert not bool(bad.finite) and np.isinf(bad.M_e_n)  # divergence is flagged, not NaN
+
+
+@pytest.fixture(scope="module")
+def baseline_runs():
+    """Baseline gains (the dataclass defaults) at 3 depths x 2 references, per controller."""
+    plants = jax.vmap(plant_params_at_depth)(jnp.asarray(DEPTHS_M))
+    out = {}
+    for kind in CONTROLLER_KINDS:
+        c = ControllerParams(kind=kind)
+        for ref in ("square", "sine"):
+            reference = make_reference(ref)
+            out[kind, ref] = jax.vmap(lambda p, c=c, r=reference: simulate_closed_loop(p, c, r))(plants)
+    return out
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_KINDS)
+def test_baseline_gains_are_stable_at_all_depths(baseline_runs, kind):
+    for ref in ("square", "sine"):
+        tr = baseline_runs[kind, ref]
+        err = np.asarray(tr.force_n - tr.force_ref_n)
+        assert np.all(np.isfinite(err))
+        # Acceptance: no sustained oscillation, error std over the last 5 s below 25 % of A.
+        assert np.all(err[:, -500:].std(axis=1) < 0.25 * A_N), (kind, ref)
+    sine = baseline_runs[kind, "sine"]
+    m = jax.vmap(metrics.sine_metrics)(sine.force_n, sine.force_ref_n)
+    if kind == "efabc":
+        assert np.all(np.asarray(m.M_e_n) < 400.0)  # acceptance: EFABC sine M_e < 400 N
+
+
+def test_pipeline_force_tracks_true_force_in_closed_loop(baseline_runs):
+    tr = baseline_runs["efabc", "sine"]
+    est_err = np.abs(np.asarray(tr.force_pipeline_n - tr.force_n)).max()
+    port_err = np.abs(np.asarray(tr.force_valve_port_n - tr.force_n)).max()
+    assert est_err < 0.1 * port_err  # the paper's Figs. 8-10 point, measured here ~100x
+
+
+def test_adaptation_helps_against_a_stiffer_oil():
+    nominal = fluid_at_depth(0.0)
+    truth = replace(nominal, beta_e_pa=1.8 * 7e8)  # true beta_e 1.8x theta4_hat(0)
+    plant = PlantParams(fluid=truth)
+    ref = make_reference("sine", 40.0)  # two periods: the second shows the adapted loop
+    runs = {}
+    for adapt in (True, False):
+        c = ControllerParams(kind="eabc", adapt=adapt)
+        runs[adapt] = simulate_closed_loop(plant, c, ref, controller_fluid=nominal)
+    second = slice(2000, None)
+    me = {a: float(np.max(np.abs(np.asarray(tr.force_n - tr.force_ref_n)[second]))) for a, tr in runs.items()}
+    assert me[True] < me[False]  # measured 12.9 N vs 16.1 N over the second period
+    g = ControllerParams().backstepping
+    th4, th5 = np.asarray(runs[True].theta4_hat), np.asarray(runs[True].theta5_hat)
+    assert np.all((th4 >= g.theta4_min) & (th4 <= g.theta4_max))  # projection holds
+    assert np.all((th5 >= g.theta5_min) & (th5 <= g.theta5_max))
+    assert np.ptp(th5) > 0.0  # it really adapted
+
+
+def test_vmap_over_depths_equals_separate_calls():
+    ref = make_reference("sine", 1.0)
+    c = ControllerParams(kind="efabc")
+    plants = jax.vmap(plant_params_at_depth)(jnp.asarray(DEPTHS_M))
+    batched = jax.vmap(lambda p: simulate_closed_loop(p, c, ref))(plants)
+    for i, z in enumerate(DEPTHS_M):
+        one = simulate_closed_loop(plant_params_at_depth(z), c, ref)
+        # Batched XLA linear algebra reorders sums: chamber pressures differ by ~1e-14
+        # relative, the rest-state solve (condition ~1e4, slow observer mode) and the
+        # cancellation in A1 P1 - A2 P2 (7e6 Pa each) lift that to ~1e-11 of A in force.
+        np.testing.assert_allclose(batched.force_n[i], one.force_n, rtol=0, atol=1e-10 * A_N)
+        np.testing.assert_allclose(batched.u_ma[i], one.u_ma, rtol=0, atol=1e-10)
+
+
+def test_changing_gain_values_does_not_recompile():
+    ref = make_reference("sine", 0.2)
+    p = plant_params_at_depth(0.0)
+    c = ControllerParams(kind="efabc")
+    simulate_closed_loop(p, c, ref)
+    before = simulate_closed_loop._cache_size()
+    # Gains are pytree leaves: a new value of the same type reuses the compiled loop.
+    c2 = replace(c, backstepping=replace(c.backstepping, k1_per_s=12.0, kappa=0.5))
+    simulate_closed_loop(p, c2, ref)
+    assert simulate_closed_loop._cache_size() == before
