@@ -698,7 +698,9 @@ def build_parser() -> CliParser:
     )
     parser = CliParser(prog=PROG, description="Deep-sea hydraulic cylinder with long lines.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{fluid,line,tune}")
+    sub = parser.add_subparsers(
+        dest="command", required=True, metavar="{fluid,line,simulate,reproduce,tune}"
+    )
 
     p_fluid = sub.add_parser("fluid", parents=[debug_flag], help="oil properties at a depth")
     _add_depth_arguments(p_fluid, required=True)
@@ -743,6 +745,11 @@ def build_parser() -> CliParser:
     p_line.add_argument("--json", action="store_true", help="print SI values as JSON")
     p_line.add_argument("--plot", metavar="FILE.png", help="write a Bode magnitude plot")
     p_line.set_defaults(handler=run_line)
+
+    # Closed-loop commands live in their own modules (imported here: they import this one).
+    from hydrajax.cli_simulate import add_simulate_parser
+
+    add_simulate_parser(sub, [debug_flag])
 
     p_tune = sub.add_parser("tune", parents=[debug_flag], help="(not yet available)")
     p_tune.set_defaults(handler=run_tune)

@@ -56,7 +56,9 @@ def baseline_runs():
         c = ControllerParams(kind=kind)
         for ref in ("square", "sine"):
             reference = make_reference(ref)
-            out[kind, ref] = jax.vmap(lambda p, c=c, r=reference: simulate_closed_loop(p, c, r))(plants)
+            out[kind, ref] = jax.vmap(lambda p, c=c, r=reference: simulate_closed_loop(p, c, r))(
+                plants
+            )
     return out
 
 
@@ -91,7 +93,10 @@ def test_adaptation_helps_against_a_stiffer_oil():
         c = ControllerParams(kind="eabc", adapt=adapt)
         runs[adapt] = simulate_closed_loop(plant, c, ref, controller_fluid=nominal)
     second = slice(2000, None)
-    me = {a: float(np.max(np.abs(np.asarray(tr.force_n - tr.force_ref_n)[second]))) for a, tr in runs.items()}
+    me = {
+        a: float(np.max(np.abs(np.asarray(tr.force_n - tr.force_ref_n)[second])))
+        for a, tr in runs.items()
+    }
     assert me[True] < me[False]  # measured 12.9 N vs 16.1 N over the second period
     g = ControllerParams().backstepping
     th4, th5 = np.asarray(runs[True].theta4_hat), np.asarray(runs[True].theta5_hat)

@@ -11,13 +11,69 @@ from hydrajax.control.controller import ControllerParams, scheduled_gains
 # Table 1 written out independently of fuzzy.TABLE_1: TABLE[de3][e3] = (u1, u2) terms,
 # rows/columns NB, NM, NS, ZO, PS, PM, PB (the printed "MS" row is NS).
 TABLE = [
-    [("PB", "NB"), ("PB", "NB"), ("PM", "NM"), ("PM", "NM"), ("PS", "NS"), ("ZO", "NS"), ("ZO", "ZO")],
-    [("PB", "NB"), ("PB", "NB"), ("PM", "NM"), ("PM", "NM"), ("PS", "NS"), ("ZO", "ZO"), ("ZO", "ZO")],
-    [("PM", "NM"), ("PM", "NM"), ("PM", "NS"), ("PS", "NS"), ("ZO", "ZO"), ("NS", "PS"), ("NM", "PS")],
-    [("PM", "NM"), ("PS", "NS"), ("PS", "NS"), ("ZO", "ZO"), ("NS", "PS"), ("NM", "PS"), ("NM", "PM")],
-    [("PS", "NS"), ("PS", "NS"), ("ZO", "ZO"), ("NS", "PS"), ("NS", "PS"), ("NM", "PM"), ("NM", "PM")],
-    [("ZO", "ZO"), ("ZO", "ZO"), ("NS", "PS"), ("NM", "PM"), ("NM", "PM"), ("NM", "PB"), ("NB", "PB")],
-    [("ZO", "ZO"), ("NS", "ZO"), ("NS", "PS"), ("NM", "PM"), ("NM", "PM"), ("NB", "PB"), ("NB", "PB")],
+    [
+        ("PB", "NB"),
+        ("PB", "NB"),
+        ("PM", "NM"),
+        ("PM", "NM"),
+        ("PS", "NS"),
+        ("ZO", "NS"),
+        ("ZO", "ZO"),
+    ],
+    [
+        ("PB", "NB"),
+        ("PB", "NB"),
+        ("PM", "NM"),
+        ("PM", "NM"),
+        ("PS", "NS"),
+        ("ZO", "ZO"),
+        ("ZO", "ZO"),
+    ],
+    [
+        ("PM", "NM"),
+        ("PM", "NM"),
+        ("PM", "NS"),
+        ("PS", "NS"),
+        ("ZO", "ZO"),
+        ("NS", "PS"),
+        ("NM", "PS"),
+    ],
+    [
+        ("PM", "NM"),
+        ("PS", "NS"),
+        ("PS", "NS"),
+        ("ZO", "ZO"),
+        ("NS", "PS"),
+        ("NM", "PS"),
+        ("NM", "PM"),
+    ],
+    [
+        ("PS", "NS"),
+        ("PS", "NS"),
+        ("ZO", "ZO"),
+        ("NS", "PS"),
+        ("NS", "PS"),
+        ("NM", "PM"),
+        ("NM", "PM"),
+    ],
+    [
+        ("ZO", "ZO"),
+        ("ZO", "ZO"),
+        ("NS", "PS"),
+        ("NM", "PM"),
+        ("NM", "PM"),
+        ("NM", "PB"),
+        ("NB", "PB"),
+    ],
+    [
+        ("ZO", "ZO"),
+        ("NS", "ZO"),
+        ("NS", "PS"),
+        ("NM", "PM"),
+        ("NM", "PM"),
+        ("NB", "PB"),
+        ("NB", "PB"),
+    ],
 ]
 TERMS = ["NB", "NM", "NS", "ZO", "PS", "PM", "PB"]
 
@@ -68,8 +124,15 @@ def test_product_firing_is_smooth_in_centres_and_scales():
 
     def u1_of(centre3, scale):
         centres = fp.centres_in.at[0, 3].set(centre3)
-        p = fuzzy.FuzzyParams(scale, fp.scale_de3_s_per_pa, centres, fp.widths_in,
-                              fp.centres_u1, fp.centres_u2, "product")
+        p = fuzzy.FuzzyParams(
+            scale,
+            fp.scale_de3_s_per_pa,
+            centres,
+            fp.widths_in,
+            fp.centres_u1,
+            fp.centres_u2,
+            "product",
+        )
         return fuzzy.fuzzy_outputs(jnp.asarray(3e5), jnp.asarray(-2e6), p)[0]
 
     x = (0.1, 6e-6)
@@ -90,4 +153,6 @@ def test_efabc_with_zero_delta_k_is_eabc():
     p = ControllerParams(kind="efabc")
     p = replace(p, schedule=replace(p.schedule, delta_k1_per_s=0.0, delta_k2_per_s=0.0))
     k1, k2 = scheduled_gains(jnp.asarray(1e6), jnp.asarray(-3e7), p)
-    assert float(k1) == float(p.backstepping.k1_per_s) and float(k2) == float(p.backstepping.k2_per_s)
+    assert float(k1) == float(p.backstepping.k1_per_s) and float(k2) == float(
+        p.backstepping.k2_per_s
+    )
