@@ -747,9 +747,11 @@ def build_parser() -> CliParser:
     p_line.set_defaults(handler=run_line)
 
     # Closed-loop commands live in their own modules (imported here: they import this one).
+    from hydrajax.cli_reproduce import add_reproduce_parser
     from hydrajax.cli_simulate import add_simulate_parser
 
     add_simulate_parser(sub, [debug_flag])
+    add_reproduce_parser(sub, [debug_flag])
 
     p_tune = sub.add_parser("tune", parents=[debug_flag], help="(not yet available)")
     p_tune.set_defaults(handler=run_tune)

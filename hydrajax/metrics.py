@@ -18,7 +18,8 @@ class SquareMetrics(NamedTuple):
 
     Attributes:
         t_s_s: settling time, s (inf if the band is not held at the end of the phase).
-        e_s_pct: |mean(F - r)| over the last 1 s of the phase, % of A.
+        e_s_pct: |mean(F - r)| over the last 1 s of the phase, % of A (inf if the horizon
+            ends before that second).
         delta_pct: (max F - A) / A over the phase, % (signed).
         finite: the trajectory stayed finite.
     """
@@ -65,7 +66,11 @@ def square_metrics(
     t_after = t_s[jnp.clip(last_out + 1, 0, t_s.shape[0] - 1)]
     t_settle = jnp.where(last_out < 0, 0.0, jnp.where(last_out >= last_in_phase, jnp.inf, t_after))
     tail = in_phase & (t_s >= half_period - 1.0 - 1e-9)
-    e_s = jnp.abs(jnp.sum(jnp.where(tail, err, 0.0)) / jnp.sum(tail)) / amplitude_n * 100.0
+    n_tail = jnp.sum(tail)
+    # A horizon shorter than the phase has no last second: e_s is undefined, reported as
+    # inf (like a settling that never happens), never as 0/0 = NaN.
+    e_s = jnp.abs(jnp.sum(jnp.where(tail, err, 0.0)) / jnp.maximum(n_tail, 1)) / amplitude_n * 100.0
+    e_s = jnp.where(n_tail > 0, e_s, jnp.inf)
     delta = (jnp.max(jnp.where(in_phase, f, -jnp.inf)) - amplitude_n) / amplitude_n * 100.0
     inf = jnp.inf
     return SquareMetrics(

@@ -325,7 +325,7 @@ BAD_INPUTS = {
         ["--plot", "nonexistent-hydrajax-folder"],
     ),
     "unknown option": ([*BASE, "--colour", "red"], ["--colour"]),
-    "unknown command": (["simulate"], ["simulate", "fluid"]),
+    "unknown command": (["frobnicate"], ["frobnicate", "fluid"]),
     "no command": ([], ["required"]),
     "tune arguments": (["tune", "--iterations", "3"], ["--iterations"]),
 }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import csv
 import math
 import re
@@ -141,3 +142,26 @@ def test_batched_call_is_one_compile_per_kind(result):
         sets, depths_m=DEPTHS_M, references=(REFERENCE,), duration_s=DURATION_S, progress=False
     )
     assert reproduce._batched_kind_jit._cache_size() == before
+
+
+def test_diverged_run_is_reported_not_nan(result, tmp_path):
+    # Fake a divergence of EFABC at 11,000 m from sample 50 on (no new simulation needed).
+    bad = copy.deepcopy(result)
+    tr = bad["trajectories"]["efabc"][REFERENCE]
+    for field in ("force_n", "force_pipeline_n", "force_valve_port_n", "v_p_m_per_s"):
+        getattr(tr, field)[1, 50:] = np.nan
+    bad["diagnostics"]["efabc"][REFERENCE] = {
+        k: np.array([v[0], np.inf]) for k, v in bad["diagnostics"]["efabc"][REFERENCE].items()
+    }
+    for on in reproduce.ON:
+        bad["finite"]["efabc"][REFERENCE][on] = np.array([True, False])
+        m = bad["metrics"]["efabc"][REFERENCE][on]
+        for k in m:
+            m[k] = np.array([m[k][0], np.inf])
+    text = reproduce.table3_markdown(bad) + reproduce.diagnostics_markdown(bad, REFERENCE)
+    assert "diverged" in text and not NAN.search(text)
+    assert "EFABC (diverged)" in reproduce.summary_sentence(bad)
+    reproduce.write_report(bad, tmp_path, "diverged", None)
+    with open(tmp_path / "metrics.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["controller"] == "efabc"]
+    assert {r["status"] for r in rows if r["depth_m"] == "11000"} == {"diverged"}
