@@ -3,8 +3,12 @@
 Every candidate gain set runs square and sine references at the three depths in one
 ``vmap`` call per controller.  A candidate is *admissible* if every run stays finite, the
 sine error std over the last 5 s is below 25 % of A (no sustained oscillation) and the
-square settles (t_s finite).  Among admissible candidates the one with the smallest worst
-sine M_e (ties: worst t_s) is printed; `hydrajax/presets/baseline.yaml` holds the result.
+square settles (t_s finite).  The best admissible candidate (smallest worst sine M_e) is
+printed for reference.  The shipped `baseline` (hydrajax/presets/baseline_<kind>.yaml,
+= the dataclass defaults) is deliberately a mid-grid admissible point, not the grid's best:
+PI kp = 6e-4 (kp K Ts ~ 0.6 of the 2.0 sampled stability limit of the pressure integrator),
+ki = 5e-3; EABC k1 = 10, k2 = 400 1/s, kappa = 1 (eq. 28 as printed).  It leaves stability
+margin at every depth and room for the tuner to show what gradient tuning adds.
 
 Writes experiments/results/baseline_grid_{pi,eabc}.csv.
 Run:  python experiments/baseline_gains.py
