@@ -52,7 +52,7 @@ class BacksteppingGains:
 
     k1_per_s: jnp.ndarray = 10.0
     k2_per_s: jnp.ndarray = 400.0
-    lambda1: jnp.ndarray = 1e-5
+    lambda1: jnp.ndarray = 1e-3
     lambda2: jnp.ndarray = 10.0
     tau_s: jnp.ndarray = 0.01
     kappa: jnp.ndarray = 1.0

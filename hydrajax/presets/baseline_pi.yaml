@@ -15,7 +15,7 @@ gains:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-13T03:01:38Z'
+  created_utc: '2026-12-13T03:21:02Z'
   preset: baseline_pi
   source: experiments/baseline_gains.py
 metrics: {}

@@ -15,7 +15,7 @@ gains:
   w0_rad_per_s: 10.0
   k1_per_s: 500000.0
   k2_per_s: 110000.0
-  lambda1: 1.0e-05
+  lambda1: 0.001
   lambda2: 10.0
   tau_s: 0.01
   kappa: 1.0
@@ -29,7 +29,7 @@ gains:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-13T03:01:38Z'
+  created_utc: '2026-12-13T03:21:02Z'
   preset: paper_literal_eabc
   source: paper section 5.4
 metrics: {}
