@@ -98,10 +98,14 @@ def _line_block(
     return a_xx + jnp.outer(b_q, q_x), b_q * q_v, b_p + b_q * q_p, c_p
 
 
-def frontend_matrices(
+def frontend_continuous(
     w0_rad_per_s: jnp.ndarray, model: ControllerModel, inflow_model: str = "velocity_compression"
-) -> FrontEndMatrices:
-    """Assemble the continuous front end and discretise it exactly at the controller period."""
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """The continuous fused front end z' = A z + B w, w = [x_p, P_1s, P_2s].
+
+    Returns:
+        (A (m, m), B (m, 3)), states ordered [x1h, x2h, d2h, line A, line B].
+    """
     if inflow_model not in INFLOW_MODELS:
         raise ValueError(f"unknown inflow_model {inflow_model!r}; choose one of {INFLOW_MODELS}")
     n2 = 2 * model.line_a.shape[0]
@@ -128,6 +132,16 @@ def frontend_matrices(
         ],
         axis=0,
     )
+    return a_c, b_c
+
+
+def frontend_matrices(
+    w0_rad_per_s: jnp.ndarray, model: ControllerModel, inflow_model: str = "velocity_compression"
+) -> FrontEndMatrices:
+    """Assemble the continuous front end and discretise it exactly at the controller period."""
+    a_c, b_c = frontend_continuous(w0_rad_per_s, model, inflow_model)
+    n2 = 2 * model.line_a.shape[0]
+    c_p = jnp.tile(jnp.array([1.0, 0.0]), n2 // 2)  # P_d = sum of the modal pressures
     # Balance units before the exponential: every state and input measured in Pa.
     z0 = model.z0_pa_s_per_m3
     line_scale = jnp.tile(jnp.stack([jnp.ones_like(z0), z0]), n2 // 2)
