@@ -699,7 +699,7 @@ def build_parser() -> CliParser:
     parser = CliParser(prog=PROG, description="Deep-sea hydraulic cylinder with long lines.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     sub = parser.add_subparsers(
-        dest="command", required=True, metavar="{fluid,line,simulate,reproduce,tune}"
+        dest="command", required=True, metavar="{fluid,line,simulate,reproduce,sweep,tune}"
     )
 
     p_fluid = sub.add_parser("fluid", parents=[debug_flag], help="oil properties at a depth")
@@ -749,9 +749,11 @@ def build_parser() -> CliParser:
     # Closed-loop commands live in their own modules (imported here: they import this one).
     from hydrajax.cli_reproduce import add_reproduce_parser
     from hydrajax.cli_simulate import add_simulate_parser
+    from hydrajax.cli_sweep import add_sweep_parser
 
     add_simulate_parser(sub, [debug_flag])
     add_reproduce_parser(sub, [debug_flag])
+    add_sweep_parser(sub, [debug_flag])
 
     p_tune = sub.add_parser("tune", parents=[debug_flag], help="(not yet available)")
     p_tune.set_defaults(handler=run_tune)

@@ -1,0 +1,117 @@
+"""``hydrajax sweep``: one gain set (or two, compared) over many depths in one batched call."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+import numpy as np
+
+from hydrajax import cli as _cli
+from hydrajax import gains_io, sweep
+from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.physics import fluid
+
+MAX_POINTS = 4096  # one vmap call; beyond this a user wants chunks over several calls
+
+
+def depth_range(text: str) -> np.ndarray:
+    """'start:stop:step' in m (inclusive), or a comma list; checked against 0..11,000 m."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(x) for x in text.split(":"))
+            if step <= 0 or stop < start:
+                raise ValueError
+            vals = np.arange(start, stop + 0.5 * step, step)
+        else:
+            vals = np.array([float(x) for x in text.split(",")])
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected START:STOP:STEP with STEP > 0 or a comma list of depths in m, got {text!r}"
+        ) from None
+    if vals.size == 0 or not np.all(np.isfinite(vals)):
+        raise argparse.ArgumentTypeError(f"no finite depths in {text!r}")
+    if vals.min() < 0 or vals.max() > fluid.MAX_DEPTH_M:
+        raise argparse.ArgumentTypeError(
+            f"depths must lie in [0, {fluid.MAX_DEPTH_M:g}] m, got {vals.min():g}..{vals.max():g}"
+        )
+    return vals
+
+
+def vary_spec(text: str) -> tuple[str, np.ndarray]:
+    """'NAME:START:STOP:N' for the second swept parameter."""
+    parts = text.split(":")
+    names = tuple(sweep.SECOND_PARAMETERS)
+    if len(parts) != 4 or parts[0] not in names:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME:START:STOP:N with NAME in {names}, got {text!r}"
+        )
+    try:
+        start, stop, n = float(parts[1]), float(parts[2]), int(parts[3])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"bad numbers in {text!r}") from None
+    if n < 1 or not (np.isfinite(start) and np.isfinite(stop)) or min(start, stop) <= 0:
+        raise argparse.ArgumentTypeError(f"need N >= 1 and positive finite bounds, got {text!r}")
+    return parts[0], np.linspace(start, stop, n)
+
+
+def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
+    p = sub.add_parser("sweep", parents=parents, help="indices vs depth, one batched call")
+    p.add_argument("--gains", metavar="FILE", help="gains YAML (default: baseline preset)")
+    p.add_argument(
+        "--controller",
+        choices=CONTROLLER_KINDS,
+        default="efabc",
+        help="preset controller when no --gains (default efabc)",
+    )
+    p.add_argument("--compare", metavar="FILE2", help="second gains YAML, plotted alongside")
+    p.add_argument(
+        "--depths-m",
+        type=depth_range,
+        default=depth_range("0:11000:250"),
+        metavar="A:B:STEP",
+        help="depths (default 0:11000:250, 45 depths)",
+    )
+    p.add_argument("--reference", choices=("sine", "square", "both"), default="both")
+    p.add_argument(
+        "--vary",
+        type=vary_spec,
+        metavar="NAME:START:STOP:N",
+        help=f"second parameter, one of {', '.join(sweep.SECOND_PARAMETERS)}",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.set_defaults(handler=run_sweep)
+
+
+def _load(path: str, flag: str):
+    try:
+        return gains_io.load_gains(path).params
+    except gains_io.GainsFileError as exc:
+        raise _cli.UsageError(f"argument {flag}: {exc}") from exc
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    sets = {}
+    if args.gains:
+        sets[args.gains] = _load(args.gains, "--gains")
+    else:
+        sets[f"baseline {args.controller}"] = gains_io.load_preset("baseline", args.controller)
+    if args.compare:
+        sets[args.compare] = _load(args.compare, "--compare")
+    second, values = args.vary if args.vary else (None, None)
+    n_points = len(args.depths_m) * (1 if values is None else len(values))
+    if n_points > MAX_POINTS:
+        raise _cli.UsageError(f"argument --depths-m/--vary: {n_points} points exceed {MAX_POINTS}")
+    refs = ("sine", "square") if args.reference == "both" else (args.reference,)
+    results = {}
+    for label, params in sets.items():
+        t0 = time.perf_counter()
+        results[label] = sweep.sweep(params, args.depths_m, refs, second, values)
+        print(
+            f"{label}: {n_points} points x {len(refs)} reference(s) in "
+            f"{time.perf_counter() - t0:.1f} s"
+        )
+    for path in sweep.write_sweep(results, args.out):
+        print(f"wrote {path}")
+    return _cli.EXIT_OK

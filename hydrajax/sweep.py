@@ -1,0 +1,175 @@
+"""Vectorised sweeps: one gain set over many depths (and optionally a second parameter).
+
+Every (depth, value) point is one closed-loop run; all points of a reference run in ONE
+jitted ``vmap`` call and only the SPEC 6 indices come back (no trajectories), so a 45-depth
+sweep costs one compile and little memory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from hydrajax import metrics
+from hydrajax._pytree import replace
+from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.control.controller import ControllerParams
+from hydrajax.physics.plant import PlantParams, plant_params_at_depth
+from hydrajax.references import make_reference
+
+# Second swept parameter: name -> (description with unit, how it modifies the plant).
+SECOND_PARAMETERS: dict[str, str] = {
+    "beta_scale": "true effective bulk modulus / model value (-)",
+    "stiffness_n_per_m": "load stiffness k (N/m)",
+    "line_length_m": "length of both lines (m)",
+}
+
+
+def _plant_at(depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray) -> PlantParams:
+    """The rig at ``depth_m`` with the second parameter set (traceable)."""
+    p = plant_params_at_depth(depth_m)
+    if name is None:
+        return p
+    if name == "beta_scale":
+        return replace(p, fluid=replace(p.fluid, beta_e_pa=p.fluid.beta_e_pa * value))
+    if name == "stiffness_n_per_m":
+        return replace(p, cylinder=replace(p.cylinder, stiffness_n_per_m=value))
+    if name == "line_length_m":
+        return replace(p, line=replace(p.line, length_m=value))
+    raise ValueError(f"unknown sweep parameter {name!r}; choose one of {tuple(SECOND_PARAMETERS)}")
+
+
+def _indices(ctrl: ControllerParams, depth, name, value, reference, controller_fluid_nominal):
+    plant = _plant_at(depth, name, value)
+    # beta_scale models a mismatch: the controller keeps the oil model of the depth.
+    ctrl_fluid = plant_params_at_depth(depth).fluid if controller_fluid_nominal else None
+    tr = simulate_closed_loop(plant, ctrl, reference, controller_fluid=ctrl_fluid)
+    sq = metrics.square_metrics(tr.t_s, tr.force_n, tr.force_ref_n)
+    si = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
+    return {
+        "t_s_s": sq.t_s_s,
+        "e_s_pct": sq.e_s_pct,
+        "delta_pct": sq.delta_pct,
+        "M_e_n": si.M_e_n,
+        "mu_n": si.mu_n,
+        "sigma_n": si.sigma_n,
+        "finite": si.finite,
+    }
+
+
+def sweep(
+    ctrl: ControllerParams,
+    depths_m: Sequence[float],
+    references: Sequence[str] = ("sine", "square"),
+    second: str | None = None,
+    second_values: Sequence[float] | None = None,
+    duration_s: float = 20.0,
+) -> dict[str, Any]:
+    """Run ``ctrl`` at every depth (x every second-parameter value), one vmap per reference.
+
+    Args:
+        ctrl: controller parameters (any kind).
+        depths_m: depths, m.
+        references: "sine" (M_e, mu, sigma) and/or "square" (t_s, e_s, delta).
+        second: optional second parameter, a key of ``SECOND_PARAMETERS``.
+        second_values: its values (required with ``second``).
+        duration_s: horizon of each run, s.
+
+    Returns:
+        {"depths_m", "second", "second_values", reference: {index: array (n_depth, n_second)}}.
+    """
+    depths = np.asarray(depths_m, dtype=float)
+    if second is not None and second not in SECOND_PARAMETERS:
+        raise ValueError(
+            f"unknown sweep parameter {second!r}; choose one of {tuple(SECOND_PARAMETERS)}"
+        )
+    values = np.asarray([0.0] if second is None else second_values, dtype=float)
+    grid_d, grid_v = (a.ravel() for a in np.meshgrid(depths, values, indexing="ij"))
+    out: dict[str, Any] = {"depths_m": depths, "second": second, "second_values": values}
+    for ref_name in references:
+        ref = make_reference(ref_name, duration_s)
+        run = jax.jit(
+            jax.vmap(
+                lambda z, v, ref=ref: _indices(ctrl, z, second, v, ref, second == "beta_scale")
+            )
+        )
+        res = jax.device_get(run(jnp.asarray(grid_d), jnp.asarray(grid_v)))
+        out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
+    return out
+
+
+def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
+    """CSV (one row per gain set, depth, second value) and PNGs of the indices vs depth.
+
+    Args:
+        results: label -> output of ``sweep`` (all with the same grid).
+        out_dir: folder, created if missing.  Files are written atomically.
+
+    Returns:
+        Paths written.
+    """
+    import csv
+    import io
+    import os
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hydrajax.cli import save_figure_atomically
+
+    os.makedirs(out_dir, exist_ok=True)
+    first = next(iter(results.values()))
+    depths, second, values = first["depths_m"], first["second"], first["second_values"]
+    refs = [r for r in ("sine", "square") if r in first]
+    index_names = {
+        "sine": ("M_e_n", "mu_n", "sigma_n"),
+        "square": ("t_s_s", "e_s_pct", "delta_pct"),
+    }
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    header = ["gains", "depth_m"] + ([second] if second else [])
+    header += [f"{r}_{k}" for r in refs for k in index_names[r]] + ["finite"]
+    w.writerow(header)
+    for label, res in results.items():
+        for i, z in enumerate(depths):
+            for j, v in enumerate(values):
+                row = [label, f"{z:g}"] + ([f"{v:g}"] if second else [])
+                row += [repr(float(res[r][k][i, j])) for r in refs for k in index_names[r]]
+                row.append(str(all(bool(res[r]["finite"][i, j]) for r in refs)))
+                w.writerow(row)
+    paths = []
+    csv_path = os.path.join(out_dir, "sweep.csv")
+    tmp = csv_path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        f.write(buf.getvalue())
+    os.replace(tmp, csv_path)
+    paths.append(csv_path)
+    panels = [
+        (r, k) for r in refs for k in ({"sine": ("M_e_n", "sigma_n"), "square": ("t_s_s",)}[r])
+    ]
+    labels = {"M_e_n": "sine M_e (N)", "sigma_n": "sine sigma (N)", "t_s_s": "square t_s (s)"}
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7.5, 2.4 * len(panels)), sharex=True)
+    axes = np.atleast_1d(axes)
+    for ax, (r, k) in zip(axes, panels, strict=True):
+        for label, res in results.items():
+            for j, v in enumerate(values):
+                y = np.where(np.isfinite(res[r][k][:, j]), res[r][k][:, j], np.nan)
+                name = label if second is None else f"{label}, {second} = {v:g}"
+                ax.plot(depths, y, ".-", ms=3, lw=1, label=name)
+        ax.set_ylabel(labels[k])
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel("working depth (m)")
+    fig.suptitle("depth sweep (gaps: never settled or diverged)", fontsize=10)
+    fig.tight_layout()
+    png = os.path.join(out_dir, "sweep.png")
+    save_figure_atomically(fig, png)
+    plt.close(fig)
+    paths.append(png)
+    return paths

@@ -1,0 +1,71 @@
+"""Depth sweep: one batched call equals a loop; 2-D grid; CLI contract."""
+
+import numpy as np
+
+from hydrajax import cli, gains_io, metrics
+from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.physics.plant import plant_params_at_depth
+from hydrajax.references import make_reference
+from hydrajax.sweep import sweep
+
+CTRL = gains_io.load_preset("baseline", "efabc")
+
+
+def test_batched_sweep_equals_loop_at_three_depths():
+    depths = [0.0, 5500.0, 11000.0]
+    res = sweep(CTRL, depths, references=("sine",), duration_s=2.0)
+    for i, z in enumerate(depths):
+        tr = simulate_closed_loop(plant_params_at_depth(z), CTRL, make_reference("sine", 2.0))
+        m = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
+        # Batched vs single XLA reductions: ~1e-11 of A in force (see test_closed_loop),
+        # i.e. ~1e-9 relative on a ~50 N index.
+        np.testing.assert_allclose(res["sine"]["M_e_n"][i, 0], float(m.M_e_n), rtol=1e-8)
+        np.testing.assert_allclose(res["sine"]["sigma_n"][i, 0], float(m.sigma_n), rtol=1e-8)
+
+
+def test_second_parameter_grid_shape_and_effect():
+    res = sweep(
+        CTRL,
+        [0.0, 11000.0],
+        references=("sine",),
+        second="stiffness_n_per_m",
+        second_values=[2.5e7, 5e7],
+        duration_s=2.0,
+    )
+    assert res["sine"]["M_e_n"].shape == (2, 2)
+    assert np.all(res["sine"]["finite"])
+    # A softer load changes the closed loop: the indices must differ between the columns.
+    assert not np.allclose(res["sine"]["M_e_n"][:, 0], res["sine"]["M_e_n"][:, 1], rtol=1e-3)
+
+
+def test_sweep_cli_writes_csv_and_png(capsys, tmp_path):
+    code = cli.main(
+        [
+            "sweep",
+            "--out",
+            str(tmp_path),
+            "--depths-m",
+            "0,11000",
+            "--reference",
+            "sine",
+            "--controller",
+            "pi",
+        ]
+    )
+    out, _ = capsys.readouterr()
+    assert code == 0 and "2 points" in out
+    lines = (tmp_path / "sweep.csv").read_text().splitlines()
+    assert len(lines) == 3 and "sine_M_e_n" in lines[0]
+    assert (tmp_path / "sweep.png").stat().st_size > 1000
+
+
+def test_sweep_cli_rejects_bad_ranges(capsys, tmp_path):
+    for argv in (
+        ["--depths-m", "0:11000:-5"],
+        ["--depths-m", "0:12000:1000"],
+        ["--vary", "viscosity:1:2:3"],
+        ["--gains", str(tmp_path / "missing.yaml")],
+    ):
+        code = cli.main(["sweep", "--out", str(tmp_path), *argv])
+        _, err = capsys.readouterr()
+        assert code == 2 and err.startswith("hydrajax: error:") and err.count("\n") == 1, argv
