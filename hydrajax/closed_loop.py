@@ -41,6 +41,7 @@ class Trajectory(NamedTuple):
         k1f_per_s, k2f_per_s: gains in use (scheduled for EFABC).
         theta4_hat, theta5_hat: adaptive estimates.
         saturated: command saturated at this sample.
+        measurement_held: a non-finite sensor reading was replaced by the last good one.
         finite: all plant outputs finite at this sample.
     """
 
@@ -65,6 +66,7 @@ class Trajectory(NamedTuple):
     theta4_hat: jnp.ndarray
     theta5_hat: jnp.ndarray
     saturated: jnp.ndarray
+    measurement_held: jnp.ndarray
     finite: jnp.ndarray
 
 
@@ -131,6 +133,7 @@ def simulate_closed_loop(
             theta4_hat=diag.theta4_hat,
             theta5_hat=diag.theta5_hat,
             saturated=diag.saturated,
+            measurement_held=diag.measurement_held,
             finite=jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa),
         )
         return (x_next, c), out

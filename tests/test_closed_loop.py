@@ -129,3 +129,21 @@ def test_changing_gain_values_does_not_recompile():
     c2 = replace(c, backstepping=replace(c.backstepping, k1_per_s=12.0, kappa=0.5))
     simulate_closed_loop(p, c2, ref)
     assert simulate_closed_loop._cache_size() == before
+
+
+def test_nan_measurement_is_held_not_propagated():
+    from hydrajax.control.controller import controller_init, controller_step
+    from hydrajax.control.model import controller_model
+    from hydrajax.control.sensors import Measurement
+
+    p = plant_params_at_depth(4500.0)
+    model = controller_model(p)
+    ctrl = ControllerParams(kind="efabc")
+    good = Measurement(jnp.asarray(0.0), jnp.asarray(6.637e6), jnp.asarray(8.363e6))
+    s = controller_init(ctrl, model, good)
+    s, u_good, _ = controller_step(s, good, 1000.0, 0.0, ctrl, model)
+    dropout = good._replace(p1s_pa=jnp.asarray(jnp.nan))
+    s2, u, diag = controller_step(s, dropout, 1000.0, 0.0, ctrl, model)
+    # A pressure-sensor drop-out: the last good reading is used and the sample flagged.
+    assert bool(diag.measurement_held) and np.isfinite(float(u))
+    assert all(np.all(np.isfinite(np.asarray(x))) for x in jax.tree_util.tree_leaves(s2))

@@ -94,6 +94,7 @@ class ControllerState(NamedTuple):
     e3_prev_pa: jnp.ndarray
     first_sample: jnp.ndarray
     frontend_matrices: est_mod.FrontEndMatrices
+    last_good: Measurement
 
 
 class ControllerDiagnostics(NamedTuple):
@@ -111,6 +112,20 @@ class ControllerDiagnostics(NamedTuple):
     theta4_hat: jnp.ndarray
     theta5_hat: jnp.ndarray
     saturated: jnp.ndarray
+    measurement_held: jnp.ndarray
+
+
+def _hold_bad_readings(
+    meas: Measurement, last_good: Measurement
+) -> tuple[Measurement, jnp.ndarray]:
+    """Replace a non-finite reading by the last good one (a sensor drop-out must not reach u).
+
+    Returns:
+        (measurement to use, True if any reading was held).
+    """
+    ok = [jnp.isfinite(m) for m in meas]
+    held = Measurement(*(jnp.where(k, m, g) for k, m, g in zip(ok, meas, last_good, strict=True)))
+    return held, ~(ok[0] & ok[1] & ok[2])
 
 
 def controller_init(
@@ -126,6 +141,7 @@ def controller_init(
         e3_prev_pa=zero,
         first_sample=jnp.asarray(True),
         frontend_matrices=mats,
+        last_good=meas,
     )
 
 
@@ -163,6 +179,7 @@ def controller_step(
     Returns:
         (new state, command u in mA saturated at +-u_max, diagnostics).
     """
+    meas, measurement_held = _hold_bad_readings(meas, state.last_good)
     # Front end: pipeline estimator + ESO, one exactly discretised linear system.
     z, est = est_mod.frontend_step(state.frontend, meas, state.frontend_matrices, model)
     p_l_hat = est.force_n / model.a1_m2
@@ -218,6 +235,7 @@ def controller_step(
         e3_prev_pa=e3,
         first_sample=jnp.asarray(False),
         frontend_matrices=state.frontend_matrices,
+        last_good=meas,
     )
     diag = ControllerDiagnostics(
         force_pipeline_n=est.force_n,
@@ -232,5 +250,6 @@ def controller_step(
         theta4_hat=bs_state.theta4_hat,
         theta5_hat=bs_state.theta5_hat,
         saturated=saturated,
+        measurement_held=measurement_held,
     )
     return new_state, u, diag
