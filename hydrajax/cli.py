@@ -6,7 +6,8 @@ Subcommands (``hydrajax --help`` and ``hydrajax <command> --help`` list every op
   default line (SPEC 2, Table 2);
 * ``line``: exact vs modal frequency response of one line in the eq. (1) causality
   [P_d, Q_u] = H [P_u, Q_d], its first resonance and the modal DC gain, optionally a Bode plot;
-* ``tune``: placeholder until the tuning issue lands.
+* ``simulate``, ``reproduce``, ``sweep``, ``tune``: closed-loop commands, each in its own
+  module (``cli_simulate``, ``cli_reproduce``, ``cli_sweep``, ``cli_tune``).
 
 This module is the edge of the package: it alone turns on float64 (inside ``main``, never at
 import time) and it alone converts SI values to engineering units (MPa, cSt, GPa, L/min) for
@@ -38,7 +39,6 @@ PROG = "hydrajax"
 EXIT_OK = 0
 EXIT_FAILURE = 1  # the input was valid but something failed (e.g. the plot file not written)
 EXIT_USAGE = 2  # bad command line; same status as argparse's own errors
-EXIT_UNAVAILABLE = 3  # the subcommand exists but is not implemented yet
 
 # Engineering units, used only for human-readable output and plots (STYLE 1).
 PA_PER_MPA = 1e6
@@ -67,7 +67,6 @@ TRANSFER_ENTRIES: dict[str, tuple[int, int]] = {
     "qu_qd": (1, 1),
 }
 
-TUNE_UNAVAILABLE = f"{PROG} tune: not yet available (the tuning issue has not landed)"
 
 
 class UsageError(Exception):
@@ -653,13 +652,6 @@ def run_line(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def run_tune(args: argparse.Namespace) -> int:
-    """``hydrajax tune``: placeholder until the tuning issue lands."""
-    del args
-    print(TUNE_UNAVAILABLE, file=sys.stderr)
-    return EXIT_UNAVAILABLE
-
-
 # ----------------------------------------------------------------------------------------
 # Parser and entry point
 # ----------------------------------------------------------------------------------------
@@ -754,9 +746,9 @@ def build_parser() -> CliParser:
     add_simulate_parser(sub, [debug_flag])
     add_reproduce_parser(sub, [debug_flag])
     add_sweep_parser(sub, [debug_flag])
+    from hydrajax.cli_tune import add_tune_parser
 
-    p_tune = sub.add_parser("tune", parents=[debug_flag], help="(not yet available)")
-    p_tune.set_defaults(handler=run_tune)
+    add_tune_parser(sub, [debug_flag])
     return parser
 
 
@@ -773,8 +765,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: arguments without the program name; ``None`` reads ``sys.argv[1:]``.
 
     Returns:
-        Exit status: 0 success, 1 runtime failure (e.g. plot not writable), 2 bad input,
-        3 subcommand not yet available.
+        Exit status: 0 success, 1 runtime failure (e.g. plot not writable), 2 bad input;
+        ``tune`` also returns 130 when interrupted (a partial result is written).
     """
     # The edge chooses the precision (STYLE 5): float64 before any array is made.
     jax.config.update("jax_enable_x64", True)

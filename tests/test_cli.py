@@ -247,14 +247,8 @@ def test_plot_with_json_keeps_stdout_pure_json(capsys, tmp_path):
 
 
 # ----------------------------------------------------------------------------------------
-# tune placeholder, help, debug
+# help, debug
 # ----------------------------------------------------------------------------------------
-
-
-def test_tune_placeholder(capsys):
-    rc, out, err = run_cli(capsys, ["tune"])
-    assert rc == 3 and out == ""
-    assert err == "hydrajax tune: not yet available (the tuning issue has not landed)\n"
 
 
 def test_help_exits_zero(capsys):
@@ -327,7 +321,7 @@ BAD_INPUTS = {
     "unknown option": ([*BASE, "--colour", "red"], ["--colour"]),
     "unknown command": (["frobnicate"], ["frobnicate", "fluid"]),
     "no command": ([], ["required"]),
-    "tune arguments": (["tune", "--iterations", "3"], ["--iterations"]),
+    "tune arguments": (["tune", "--iterations", "0"], ["--iterations"]),
 }
 
 

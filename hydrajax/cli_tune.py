@@ -1,0 +1,169 @@
+"""``hydrajax tune``: the main job (issue 4) from the command line.
+
+    hydrajax tune [--config FILE] [--controller pi|eabc|efabc] [--out FILE.yaml]
+                  [--iterations N] [--resume] [--quick]
+
+Without options it tunes EFABC from the ``baseline`` preset at 0, 4500 and 11,000 m on
+square + sine (the built-in config, = ``tuning/three_depths.yaml``) and writes
+``tuning/results/tuned_<controller>.yaml`` with its report, plots, CSV log and checkpoint.
+Bad input exits 2 with one line ``hydrajax: error: ...``; Ctrl-C writes a checkpoint and
+the best-so-far gains (``partial: true``) and exits 130.
+
+``hydrajax.cli`` wires it in with :func:`add_tune_parser`; ``python -m hydrajax.cli_tune``
+runs it alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+from collections.abc import Sequence
+
+PROG = "hydrajax"
+EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return n
+
+
+def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ()):
+    """Add the ``tune`` subcommand to ``subparsers`` (handler: :func:`run_tune`)."""
+    p = subparsers.add_parser(
+        "tune",
+        parents=list(parents),
+        help="gradient-tune a controller across depths (writes a gain YAML)",
+        description="Gradient-tune a controller across depths; writes the gain YAML "
+        "(SPEC 8) with before/after metrics, a markdown report and plots next to it.",
+    )
+    p.add_argument("--config", metavar="FILE", help="tuning config YAML (default: built-in)")
+    p.add_argument(
+        "--controller", choices=("pi", "eabc", "efabc"), help="controller to tune (default efabc)"
+    )
+    p.add_argument(
+        "--out",
+        metavar="FILE.yaml",
+        help="gain file to write (default tuning/results/tuned_<controller>.yaml)",
+    )
+    p.add_argument(
+        "--iterations",
+        type=_positive_int,
+        metavar="N",
+        help="total iterations, spread over the stages in the config's proportions",
+    )
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="tiny budget (one 0.5 s stage, 3 iterations) for smoke tests",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=run_tune)
+    return p
+
+
+def _error(message: str) -> int:
+    print(f"{PROG}: error: {' '.join(str(message).split())}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def build_config(args: argparse.Namespace):
+    """The TuneConfig of the command line (raises ConfigError / ValueError)."""
+    from hydrajax.tune import config as cfg
+
+    c = cfg.load_config(args.config) if args.config else cfg.TuneConfig()
+    if args.controller:
+        c = cfg.replace(c, controller=args.controller)
+    if args.quick:
+        c = cfg.replace(
+            c,
+            stages=(cfg.Stage(0.5, 3),),
+            checkpoint_every=1,
+            validate_every=3,
+            warmup_iterations=0,
+        )
+    if args.iterations:
+        if args.iterations < len(c.stages):
+            raise ValueError(
+                f"argument --iterations: needs at least {len(c.stages)} (one per stage), "
+                f"got {args.iterations}"
+            )
+        c = cfg.scale_iterations(c, args.iterations)
+    return c
+
+
+def run_tune(args: argparse.Namespace) -> int:
+    """``hydrajax tune``: run the job; 0 on success, 2 on bad input, 130 on Ctrl-C."""
+    import jax
+
+    # The edge chooses the precision (STYLE 5); hydrajax.cli.main has set it already.
+    jax.config.update("jax_enable_x64", True)
+    from hydrajax.gains_io import GainsFileError
+    from hydrajax.tune import tune
+    from hydrajax.tune.config import ConfigError
+
+    try:
+        config = build_config(args)
+    except (ConfigError, ValueError) as e:
+        return _error(str(e))
+    out = pathlib.Path(args.out or f"tuning/results/tuned_{config.controller}.yaml")
+    if out.suffix not in (".yaml", ".yml"):
+        return _error(f"argument --out: expected a .yaml file, got {str(out)!r}")
+    if not out.parent.exists():
+        try:
+            out.parent.mkdir(parents=True)
+        except OSError as e:
+            return _error(f"argument --out: cannot create {str(out.parent)!r} ({e.strerror})")
+    progress = None if args.quiet else sys.stderr
+    try:
+        result = tune(config, out, resume=args.resume, progress=progress)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; resume with --resume", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (ConfigError, GainsFileError) as e:
+        if getattr(args, "debug", False):
+            raise
+        return _error(str(e))
+    except ValueError as e:  # e.g. a checkpoint from another config, a bad freeze name
+        if getattr(args, "debug", False):
+            raise
+        return _error(str(e))
+    except OSError as e:  # the results could not be written (disk full, permissions)
+        if getattr(args, "debug", False):
+            raise
+        print(f"{PROG}: error: {' '.join(str(e).split())}", file=sys.stderr)
+        return EXIT_FAILURE
+    print(result.paths["yaml"])
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m hydrajax.cli_tune [options]`` (the same as ``hydrajax tune``)."""
+
+    class _Parser(argparse.ArgumentParser):
+        def error(self, message: str):
+            self.exit(EXIT_USAGE, f"{PROG}: error: {' '.join(message.split())}\n")
+
+    parser = _Parser(prog=f"{PROG}")
+    parser.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    add_tune_parser(sub)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] != "tune":
+        argv = ["tune", *argv]
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else EXIT_USAGE
+    return args.handler(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,124 @@
+"""Gradient tuning of the force controllers across depths (SPEC 7, issue 4).
+
+``tune(config, out_path)`` runs the whole job: the horizon-curriculum Adam loop over one
+jitted value-and-grad of the batched loss (all depths x references in one ``vmap``), then
+the Table 3/4 metrics before/after, the gain file (SPEC 8), a markdown report and plots.
+
+Modules, in data-flow order: ``params`` (unconstrained vector <-> ControllerParams),
+``loss`` (batched loss, divergence handling), ``config`` (the job and its YAML),
+``optimizer`` (the loop, checkpoints, progress, CSV log), ``report`` (metrics and files).
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import sys
+import time
+from typing import Any, NamedTuple, TextIO
+
+from hydrajax.control.controller import ControllerParams
+from hydrajax.tune.config import ConfigError, Stage, TuneConfig, load_config
+from hydrajax.tune.optimizer import OptimiseResult, optimise
+from hydrajax.tune.params import from_unconstrained, make_spec, to_unconstrained
+
+__all__ = [
+    "ConfigError",
+    "Stage",
+    "TuneConfig",
+    "TuneResult",
+    "from_unconstrained",
+    "load_config",
+    "make_spec",
+    "to_unconstrained",
+    "tune",
+]
+
+DEFAULT_OUT = pathlib.Path("tuning/results/tuned_efabc.yaml")
+
+
+class TuneResult(NamedTuple):
+    """Outcome of :func:`tune`.
+
+    Attributes:
+        params: best validated controller (as written to the file).
+        loss: its validation loss (1.0 = start parameters).
+        completed: all iterations ran (False: stopped early; the file is ``partial``).
+        paths: files written ("yaml", "markdown", "log", "checkpoint", "plots").
+        metrics: per depth, before/after Table 3/4 indices (empty if not completed).
+        optimisation: the loop's full record.
+        wall_s: wall time of the call.
+    """
+
+    params: ControllerParams
+    loss: float
+    completed: bool
+    paths: dict[str, Any]
+    metrics: dict[str, Any]
+    optimisation: OptimiseResult
+    wall_s: float
+
+
+def tune(
+    config: TuneConfig | None = None,
+    out_path: str | os.PathLike[str] = DEFAULT_OUT,
+    resume: bool = False,
+    *,
+    stop_after: int | None = None,
+    progress: TextIO | None = sys.stderr,
+) -> TuneResult:
+    """Run a tuning job and write its gain file, report and plots.
+
+    Args:
+        config: the job (default: the built-in main job, ``TuneConfig()``).
+        out_path: gain file to write; report, plots, CSV log and checkpoint go next to it.
+        resume: continue from ``<out>.ckpt.npz`` (same config required).
+        stop_after: stop after this many iterations (checkpointed; writes the best-so-far
+            as a ``partial`` file) -- what an interruption does, for tests.
+        progress: progress-bar stream (None: silent).
+
+    Returns:
+        :class:`TuneResult`.
+    """
+    from hydrajax.tune import optimizer as opt_mod
+    from hydrajax.tune import report
+
+    t0 = time.perf_counter()
+    config = TuneConfig() if config is None else config
+    out = pathlib.Path(out_path)
+
+    def on_interrupt(partial: OptimiseResult) -> None:
+        report.write_partial(partial, out)
+        if progress is not None:
+            print(
+                f"interrupted: best-so-far gains in {out} (partial), resume with --resume",
+                file=progress,
+            )
+
+    res = optimise(config, out, resume, stop_after, progress, on_interrupt)
+    paths: dict[str, Any] = {
+        "log": opt_mod.log_path(out),
+        "checkpoint": opt_mod.checkpoint_path(out),
+    }
+    if not res.completed:
+        report.write_partial(res, out)
+        paths["yaml"] = out
+        params = report.best_params(res)
+        return TuneResult(params, res.best_loss, False, paths, {}, res, time.perf_counter() - t0)
+    files = report.write_report(res, out, t0)
+    paths.update(yaml=files["yaml"], markdown=files["markdown"], plots=files["plots"])
+    if progress is not None:
+        print(
+            f"wrote {files['yaml']} (validation loss {res.best_loss:.4f}, 1 = start), "
+            f"{files['markdown']}",
+            file=progress,
+        )
+    return TuneResult(
+        files["params"],
+        res.best_loss,
+        True,
+        paths,
+        files["metrics"],
+        res,
+        time.perf_counter() - t0,
+    )

@@ -1,0 +1,329 @@
+"""Tuning job configuration: a frozen dataclass, its YAML form and its validation.
+
+The defaults *are* the main job (issue 4): EFABC from the ``baseline`` preset at 0, 4500
+and 11,000 m on square + sine, worst-case loss, a 2 -> 5 -> 10 -> 20 s horizon curriculum.
+``tuning/three_depths.yaml`` holds the same values (a test keeps them equal).
+
+YAML keys are the field names; ``stages`` is a list of ``{horizon_s, iterations}``.
+Loading uses ``yaml.safe_load`` and rejects unknown keys, wrong types and out-of-range
+values with a :class:`ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import pathlib
+from collections.abc import Mapping
+from typing import Any
+
+import yaml
+
+from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.references import DURATION_S, REFERENCES
+from hydrajax.tune.loss import REDUCTIONS
+
+SCHEDULES: tuple[str, ...] = ("cosine", "exponential", "constant")
+
+
+class ConfigError(ValueError):
+    """An invalid tuning configuration; the message names the key."""
+
+    def __init__(self, problem: str, key: str = "", source: str = "<config>"):
+        self.problem, self.key, self.source = problem, key, source
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: {problem}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Stage:
+    """One curriculum stage: ``iterations`` optimiser steps on ``horizon_s`` windows."""
+
+    horizon_s: float
+    iterations: int
+
+
+@dataclasses.dataclass(frozen=True)
+class TuneConfig:
+    """A tuning job.
+
+    Attributes:
+        controller: "pi", "eabc" or "efabc".
+        start: preset name ("baseline", "paper_literal") or a gain file to start from.
+        depths_m: depths of the tuning batch, m.
+        references: reference names ("square", "sine").
+        reference_weights: weight of each reference in the per-depth geometric mean.
+        reduction: "worst" (soft worst case over depths) or "mean".
+        temperature: soft-worst temperature on the log-loss.
+        settle_weight, settle_time_s: weight of the settled-error term (error counted from
+            ``settle_time_s`` after each square edge; see ``hydrajax.tune.loss``).
+        effort_weight, overshoot_weight: optional loss terms (0 = off).
+        divergence_force_n: |F| above which a run counts as diverged, N.
+        freeze: tunable names held at their start value.
+        stages: horizon curriculum, short windows first.
+        learning_rate: Adam peak step in the unconstrained (mostly log) coordinates.
+        schedule: "cosine" (per stage: linear warm-up, then cosine decay to
+            ``final_lr_fraction`` of the stage's peak), "exponential" (one decay to
+            ``final_lr_fraction`` over all iterations) or "constant".
+        stage_lr_decay: the cosine peak of stage s is ``learning_rate * stage_lr_decay**s``
+            (longer horizons have sharper losses).
+        warmup_iterations: warm-up length of each cosine stage.
+        final_lr_fraction: learning rate at the end (of each stage for cosine), as a
+            fraction of the peak.
+        clip_norm: global-norm gradient clip (on dJ/dz, J = log L: dimensionless).
+        max_loss_increase: a step is rejected (undone, learning rate halved) if the
+            loss rises above this factor times the last accepted loss of the same stage
+            (gain steps that cross a stability edge; ``inf`` disables the check).
+        lr_recovery: the learning-rate multiplier grows by this factor per accepted
+            step, back up to 1 (1 = halvings are permanent).
+        seed: PRNG seed (sensor-noise keys; recorded in the checkpoint).
+        checkpoint_every: iterations between checkpoints.
+        validate_every: iterations between full-horizon validations (best-so-far).
+        validation_horizon_s: validation (and report) horizon, s.
+    """
+
+    controller: str = "efabc"
+    start: str = "baseline"
+    depths_m: tuple[float, ...] = (0.0, 4500.0, 11000.0)
+    references: tuple[str, ...] = ("square", "sine")
+    reference_weights: tuple[float, ...] = (1.0, 1.0)
+    reduction: str = "worst"
+    temperature: float = 0.1
+    settle_weight: float = 100.0
+    settle_time_s: float = 0.5
+    effort_weight: float = 0.0
+    overshoot_weight: float = 0.0
+    divergence_force_n: float = 1e6
+    freeze: tuple[str, ...] = ()
+    stages: tuple[Stage, ...] = (
+        Stage(2.0, 120),
+        Stage(5.0, 80),
+        Stage(10.0, 45),
+        Stage(20.0, 30),
+    )
+    learning_rate: float = 0.05
+    schedule: str = "cosine"
+    stage_lr_decay: float = 0.7
+    warmup_iterations: int = 5
+    final_lr_fraction: float = 0.1
+    clip_norm: float = 1.0
+    max_loss_increase: float = 1.5
+    lr_recovery: float = 1.05
+    seed: int = 0
+    checkpoint_every: int = 10
+    validate_every: int = 10
+    validation_horizon_s: float = DURATION_S
+
+    def __post_init__(self):
+        validate(self)
+
+    @property
+    def total_iterations(self) -> int:
+        """Iterations over all stages."""
+        return sum(s.iterations for s in self.stages)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain Python data (YAML/JSON-ready), the inverse of :func:`config_from_dict`."""
+        d = dataclasses.asdict(self)
+        for k, v in d.items():
+            if isinstance(v, tuple):
+                d[k] = list(v)
+        d["stages"] = [{"horizon_s": s.horizon_s, "iterations": s.iterations} for s in self.stages]
+        return d
+
+
+def replace(config: TuneConfig, **changes: Any) -> TuneConfig:
+    """A copy of ``config`` with fields changed (validated again)."""
+    return dataclasses.replace(config, **changes)
+
+
+def scale_iterations(config: TuneConfig, total: int) -> TuneConfig:
+    """Spread ``total`` iterations over the stages in the config's proportions (>= 1 each)."""
+    if total < len(config.stages):
+        raise ConfigError(f"needs at least {len(config.stages)} (one per stage)", "iterations")
+    old = config.total_iterations
+    counts = [max(1, round(s.iterations * total / old)) for s in config.stages]
+    counts[-1] = max(1, counts[-1] + total - sum(counts))
+    while sum(counts) > total:  # rounding up of the small stages overshot
+        i = max(range(len(counts)), key=lambda j: counts[j])
+        counts[i] -= 1
+    stages = tuple(Stage(s.horizon_s, n) for s, n in zip(config.stages, counts, strict=True))
+    return replace(config, stages=stages)
+
+
+# --- validation ----------------------------------------------------------------------
+
+_FIELDS = {f.name: f for f in dataclasses.fields(TuneConfig)}
+
+
+def _fail(problem: str, key: str) -> None:
+    raise ConfigError(problem, key)
+
+
+def _real(x: Any, key: str, lo: float | None = None, strict: bool = True) -> float:
+    if isinstance(x, bool) or not isinstance(x, int | float):
+        _fail(f"expected a number, got {type(x).__name__} {x!r}", key)
+    x = float(x)
+    if not math.isfinite(x):
+        _fail(f"expected a finite number, got {x!r}", key)
+    if lo is not None and (x <= lo if strict else x < lo):
+        _fail(f"{x!r} is out of range: must be {'>' if strict else '>='} {lo:g}", key)
+    return x
+
+
+def _integer(x: Any, key: str, lo: int) -> int:
+    if isinstance(x, bool) or not isinstance(x, int):
+        _fail(f"expected an integer, got {type(x).__name__} {x!r}", key)
+    if x < lo:
+        _fail(f"{x!r} is out of range: must be >= {lo}", key)
+    return int(x)
+
+
+def _choice(x: Any, key: str, choices: tuple[str, ...]) -> str:
+    if not isinstance(x, str) or x not in choices:
+        _fail(f"expected one of {', '.join(choices)}, got {x!r}", key)
+    return x
+
+
+def validate(c: TuneConfig) -> None:
+    """Raise :class:`ConfigError` (naming the field) if ``c`` is not a valid job."""
+    _choice(c.controller, "controller", CONTROLLER_KINDS)
+    if not isinstance(c.start, str) or not c.start:
+        _fail("expected a preset name or a gain file path", "start")
+    if not c.depths_m:
+        _fail("needs at least one depth", "depths_m")
+    for i, d in enumerate(c.depths_m):
+        _real(d, f"depths_m[{i}]", 0.0, strict=False)
+    if not c.references:
+        _fail("needs at least one reference", "references")
+    for i, r in enumerate(c.references):
+        _choice(r, f"references[{i}]", REFERENCES)
+    if len(set(c.references)) != len(c.references):
+        _fail("a reference is listed twice", "references")
+    if len(c.reference_weights) != len(c.references):
+        _fail(
+            f"{len(c.reference_weights)} weights for {len(c.references)} references",
+            "reference_weights",
+        )
+    for i, w in enumerate(c.reference_weights):
+        _real(w, f"reference_weights[{i}]", 0.0)
+    _choice(c.reduction, "reduction", REDUCTIONS)
+    _real(c.temperature, "temperature", 0.0)
+    _real(c.settle_weight, "settle_weight", 0.0, strict=False)
+    _real(c.settle_time_s, "settle_time_s", 0.0, strict=False)
+    _real(c.effort_weight, "effort_weight", 0.0, strict=False)
+    _real(c.overshoot_weight, "overshoot_weight", 0.0, strict=False)
+    _real(c.divergence_force_n, "divergence_force_n", 0.0)
+    for i, name in enumerate(c.freeze):
+        if not isinstance(name, str):
+            _fail(f"expected a tunable name, got {name!r}", f"freeze[{i}]")
+    if not c.stages:
+        _fail("needs at least one stage", "stages")
+    for i, s in enumerate(c.stages):
+        _real(s.horizon_s, f"stages[{i}].horizon_s", 0.0)
+        _integer(s.iterations, f"stages[{i}].iterations", 1)
+        if s.horizon_s > c.validation_horizon_s + 1e-12:
+            _fail(
+                f"{s.horizon_s:g} s is longer than validation_horizon_s "
+                f"({c.validation_horizon_s:g} s)",
+                f"stages[{i}].horizon_s",
+            )
+    _real(c.learning_rate, "learning_rate", 0.0)
+    _choice(c.schedule, "schedule", SCHEDULES)
+    _real(c.stage_lr_decay, "stage_lr_decay", 0.0)
+    _integer(c.warmup_iterations, "warmup_iterations", 0)
+    _real(c.final_lr_fraction, "final_lr_fraction", 0.0)
+    _real(c.clip_norm, "clip_norm", 0.0)
+    if c.max_loss_increase != math.inf:
+        _real(c.max_loss_increase, "max_loss_increase", 1.0)
+    _real(c.lr_recovery, "lr_recovery", 1.0, strict=False)
+    _integer(c.seed, "seed", 0)
+    _integer(c.checkpoint_every, "checkpoint_every", 1)
+    _integer(c.validate_every, "validate_every", 1)
+    _real(c.validation_horizon_s, "validation_horizon_s", 0.0)
+
+
+# --- YAML ----------------------------------------------------------------------------
+
+_TUPLE_FIELDS = ("depths_m", "references", "reference_weights", "freeze")
+
+
+def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
+    """Build a config from plain data (missing keys take the defaults).
+
+    Raises:
+        ConfigError: unknown key, wrong type or out-of-range value (naming the key).
+    """
+    try:
+        if d is None:
+            d = {}
+        if not isinstance(d, Mapping):
+            _fail(f"expected a mapping, got {type(d).__name__}", "(top level)")
+        kwargs: dict[str, Any] = {}
+        for k, v in d.items():
+            if k not in _FIELDS:
+                close = difflib.get_close_matches(str(k), list(_FIELDS), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                _fail(f"unknown key{hint}", str(k))
+            if k in _TUPLE_FIELDS:
+                if not isinstance(v, list | tuple):
+                    _fail(f"expected a list, got {type(v).__name__} {v!r}", k)
+                v = tuple(v)
+            elif k == "stages":
+                v = _stages(v)
+            kwargs[k] = v
+        return TuneConfig(**kwargs)
+    except ConfigError as e:
+        raise ConfigError(e.problem, e.key, source) from None
+
+
+def _stages(v: Any) -> tuple[Stage, ...]:
+    if not isinstance(v, list | tuple):
+        _fail(f"expected a list of {{horizon_s, iterations}}, got {type(v).__name__}", "stages")
+    out = []
+    for i, s in enumerate(v):
+        key = f"stages[{i}]"
+        if not isinstance(s, Mapping):
+            _fail(f"expected a mapping {{horizon_s, iterations}}, got {s!r}", key)
+        for k in s:
+            if k not in ("horizon_s", "iterations"):
+                _fail("unknown key; expected horizon_s, iterations", f"{key}.{k}")
+        for k in ("horizon_s", "iterations"):
+            if k not in s:
+                _fail("missing required key", f"{key}.{k}")
+        out.append(
+            Stage(
+                horizon_s=_real(s["horizon_s"], f"{key}.horizon_s", 0.0),
+                iterations=_integer(s["iterations"], f"{key}.iterations", 1),
+            )
+        )
+    return tuple(out)
+
+
+def load_config(path: str | os.PathLike[str]) -> TuneConfig:
+    """Read a tuning config YAML (``yaml.safe_load``)."""
+    source = str(path)
+    try:
+        text = pathlib.Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"cannot read config ({e})", "", source) from None
+    try:
+        d = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"invalid YAML ({' '.join(str(e).split())})", "", source) from None
+    return config_from_dict(d, source)
+
+
+def dump_config(config: TuneConfig, header: str | None = None) -> str:
+    """YAML text of a config (``load_config`` of it gives ``config`` back)."""
+    body = yaml.safe_dump(config.to_dict(), sort_keys=False, default_flow_style=None, width=100)
+    if not header:
+        return body
+    return "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines()) + body
+
+
+def save_config(path: str | os.PathLike[str], config: TuneConfig, header: str | None = None):
+    """Write a config YAML."""
+    pathlib.Path(path).write_text(dump_config(config, header), encoding="utf-8")

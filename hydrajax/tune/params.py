@@ -1,0 +1,289 @@
+"""Tunable parameters as one unconstrained vector (SPEC 7).
+
+The optimiser works on a flat float vector ``z``; :func:`from_unconstrained` maps it to a
+:class:`ControllerParams` with every constraint built in (no clipping):
+
+============================  ===================  ========================================
+name (YAML key)               transform            constraint
+============================  ===================  ========================================
+positive scalars              ``v = exp(z)``       v > 0 (gains, rates, weights, scales)
+``kappa``                     ``v = sigmoid(z)``   0 < v < 1
+``centres_e3/de3`` (7 each)   cumulative softplus  strictly increasing, unbounded
+``widths_e3/de3`` (7 each)    ``exp``              > 0
+``centres_u1/u2`` (6 each)    softplus gaps,       strictly increasing inside [c_NB, c_PB]
+                              normalised
+============================  ===================  ========================================
+
+Output centres: the end terms NB and PB stay where the start parameters put them (the
+universe ends -3, 3 and -1, 1 for the presets); the 6 gaps between the 7 centres are
+``(c_PB - c_NB) * softplus(z) / sum(softplus(z))``.  The overall output scale is
+redundant with Delta_k (eq. 36), so fixing the ends loses nothing but keeps every centre
+inside its universe, as the YAML loader demands.
+
+``kappa`` = 0 or 1 exactly has an infinite logit: :func:`to_unconstrained` pulls it
+``KAPPA_MARGIN`` inside (1 - 1e-4 for the presets' kappa = 1, a 0.01 % change of eq. (28)'s
+velocity term).  Every other value round-trips to rounding error.
+
+Pure ``jax.numpy``: :func:`from_unconstrained` is differentiable and jittable (the spec
+and the base parameters are closed over or passed as pytrees).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from hydrajax._pytree import replace
+from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
+
+KAPPA_MARGIN = 1e-4  # distance kept from kappa's ends, where the logit is infinite
+
+# Per controller: (name, group, field, transform).  group is the ControllerParams
+# attribute ("" for the top level); names are the gain-file keys (SPEC 8).
+_PI = (
+    ("kp_ma_per_n", "pi", "kp_ma_per_n", "log"),
+    ("ki_ma_per_n_s", "pi", "ki_ma_per_n_s", "log"),
+)
+_EABC = (
+    ("k1_per_s", "backstepping", "k1_per_s", "log"),
+    ("k2_per_s", "backstepping", "k2_per_s", "log"),
+    ("w0_rad_per_s", "", "w0_rad_per_s", "log"),
+    ("lambda1", "backstepping", "lambda1", "log"),
+    ("lambda2", "backstepping", "lambda2", "log"),
+    ("tau_s", "backstepping", "tau_s", "log"),
+    ("gamma", "backstepping", "gamma", "log"),
+    ("kappa", "backstepping", "kappa", "logit"),
+)
+_EFABC = _EABC + (
+    ("scale_e3_per_pa", "fuzzy", "scale_e3_per_pa", "log"),
+    ("scale_de3_s_per_pa", "fuzzy", "scale_de3_s_per_pa", "log"),
+    ("centres_e3", "fuzzy", "centres_in[0]", "ordered"),
+    ("centres_de3", "fuzzy", "centres_in[1]", "ordered"),
+    ("widths_e3", "fuzzy", "widths_in[0]", "log"),
+    ("widths_de3", "fuzzy", "widths_in[1]", "log"),
+    ("centres_u1", "fuzzy", "centres_u1", "simplex"),
+    ("centres_u2", "fuzzy", "centres_u2", "simplex"),
+    ("delta_k1_per_s", "schedule", "delta_k1_per_s", "log"),
+    ("delta_k2_per_s", "schedule", "delta_k2_per_s", "log"),
+)
+_TABLE = {"pi": _PI, "eabc": _EABC, "efabc": _EFABC}
+_N_TERMS = 7
+
+
+def tunable_names(kind: str) -> tuple[str, ...]:
+    """All tunable names of a controller kind, in vector order."""
+    _check_kind(kind)
+    return tuple(row[0] for row in _TABLE[kind])
+
+
+@dataclasses.dataclass(frozen=True)
+class ParamSpec:
+    """Layout of the unconstrained vector (hashable: usable as a static jit argument).
+
+    Attributes:
+        kind: controller kind.
+        names: tuned names, in vector order.
+        slices: (start, stop) of each tuned name in the vector.
+        frozen: names kept at the base value.
+    """
+
+    kind: str
+    names: tuple[str, ...]
+    slices: tuple[tuple[int, int], ...]
+    frozen: tuple[str, ...]
+
+    @property
+    def size(self) -> int:
+        """Length of the unconstrained vector."""
+        return self.slices[-1][1] if self.slices else 0
+
+    def labels(self) -> tuple[str, ...]:
+        """One label per vector entry (``k1_per_s``, ``centres_e3[2]``, ...)."""
+        out = []
+        for name, (a, b) in zip(self.names, self.slices, strict=True):
+            out += [name] if b - a == 1 else [f"{name}[{i}]" for i in range(b - a)]
+        return tuple(out)
+
+    def index(self, name: str, element: int = 0) -> int:
+        """Vector index of ``name`` (element ``element`` of a vector-valued name)."""
+        a, b = self.slices[self.names.index(name)]
+        if not 0 <= element < b - a:
+            raise IndexError(f"{name} has {b - a} entries, asked for {element}")
+        return a + element
+
+
+def make_spec(kind: str, freeze: Sequence[str] = ()) -> ParamSpec:
+    """The vector layout of ``kind`` with the names in ``freeze`` held fixed.
+
+    Raises:
+        ValueError: unknown kind or a frozen name that ``kind`` does not tune.
+    """
+    _check_kind(kind)
+    rows = _TABLE[kind]
+    known = [r[0] for r in rows]
+    for name in freeze:
+        if name not in known:
+            raise ValueError(
+                f"cannot freeze {name!r}: not a tunable of {kind} (tunables: {', '.join(known)})"
+            )
+    names, slices, start = [], [], 0
+    for name, _, _, transform in rows:
+        if name in freeze:
+            continue
+        n = _size(transform, name)
+        names.append(name)
+        slices.append((start, start + n))
+        start += n
+    return ParamSpec(kind, tuple(names), tuple(slices), tuple(sorted(set(freeze))))
+
+
+def _check_kind(kind: str) -> None:
+    if kind not in CONTROLLER_KINDS:
+        raise ValueError(f"unknown controller kind {kind!r}; choose one of {CONTROLLER_KINDS}")
+
+
+def _size(transform: str, name: str) -> int:
+    if transform in ("log", "logit"):
+        return 1 if not name.startswith(("centres", "widths")) else _N_TERMS
+    if transform == "ordered":
+        return _N_TERMS
+    return _N_TERMS - 1  # simplex: the 6 gaps between 7 centres
+
+
+def _row(name: str, kind: str) -> tuple[str, str, str, str]:
+    return next(r for r in _TABLE[kind] if r[0] == name)
+
+
+def _get(params: ControllerParams, group: str, field: str) -> jnp.ndarray:
+    """Current value of one tunable (a scalar or a (7,) row)."""
+    obj = params if not group else getattr(params, group)
+    if field.endswith("]"):  # centres_in[0], widths_in[1]
+        attr, i = field[:-1].split("[")
+        return jnp.asarray(getattr(obj, attr))[int(i)]
+    return jnp.asarray(getattr(obj, field))
+
+
+# --- elementary transforms -----------------------------------------------------------
+
+
+def _softplus_inv(y: jnp.ndarray) -> jnp.ndarray:
+    """Inverse of softplus, log(exp(y) - 1), accurate for small and large y."""
+    return y + jnp.log(-jnp.expm1(-y))
+
+
+def _forward(transform: str, z: jnp.ndarray, base_value: jnp.ndarray) -> jnp.ndarray:
+    if transform == "log":
+        return jnp.exp(z)
+    if transform == "logit":
+        return jax.nn.sigmoid(z)
+    if transform == "ordered":
+        # c_0 = z_0, c_k = c_{k-1} + softplus(z_k): strictly increasing.
+        steps = jnp.concatenate([z[:1], jax.nn.softplus(z[1:])])
+        return jnp.cumsum(steps)
+    # simplex: ends fixed at the base's NB and PB centres, gaps a normalised softplus.
+    lo, hi = base_value[0], base_value[-1]
+    gaps = jax.nn.softplus(z)
+    inner = lo + (hi - lo) * jnp.cumsum(gaps)[:-1] / jnp.sum(gaps)
+    return jnp.concatenate([lo[None], inner, hi[None]])
+
+
+def _inverse(transform: str, v: jnp.ndarray, name: str) -> jnp.ndarray:
+    if transform == "log":
+        if not np.all(np.asarray(v) > 0):
+            raise ValueError(f"{name} must be > 0 to be tuned on a log scale, got {v}")
+        return jnp.log(v)
+    if transform == "logit":
+        k = jnp.clip(v, KAPPA_MARGIN, 1.0 - KAPPA_MARGIN)
+        return jnp.log(k) - jnp.log1p(-k)
+    gaps = jnp.diff(v)
+    if not np.all(np.asarray(gaps) > 0):
+        raise ValueError(f"{name} must be strictly increasing, got {np.asarray(v)}")
+    if transform == "ordered":
+        return jnp.concatenate([v[:1], _softplus_inv(gaps)])
+    # simplex: softplus(z) = gap makes the normalisation the identity.
+    return _softplus_inv(gaps)
+
+
+# --- public maps ---------------------------------------------------------------------
+
+
+def to_unconstrained(
+    params: ControllerParams, kind: str | None = None, freeze: Sequence[str] = ()
+) -> tuple[jnp.ndarray, ParamSpec]:
+    """Flatten the tunables of ``params`` into an unconstrained vector.
+
+    Args:
+        params: one (unbatched) controller.
+        kind: controller kind (default ``params.kind``; must agree with it).
+        freeze: names held at their value in ``params`` (not in the vector).
+
+    Returns:
+        (vector z of shape (spec.size,), spec).
+
+    Raises:
+        ValueError: kind mismatch, unknown frozen name, or a value outside its
+            constraint (non-positive gain, unordered centres).
+    """
+    kind = params.kind if kind is None else kind
+    if kind != params.kind:
+        raise ValueError(f"params are {params.kind!r}, asked to tune {kind!r}")
+    spec = make_spec(kind, freeze)
+    parts = []
+    for name in spec.names:
+        _, group, field, transform = _row(name, kind)
+        v = _get(params, group, field)
+        parts.append(jnp.atleast_1d(_inverse(transform, v, name)))
+    z = jnp.concatenate(parts) if parts else jnp.zeros((0,))
+    return z, spec
+
+
+def from_unconstrained(
+    vector: jnp.ndarray, spec: ParamSpec, base: ControllerParams
+) -> ControllerParams:
+    """The controller of an unconstrained vector (differentiable).
+
+    Args:
+        vector: (spec.size,) unconstrained values.
+        spec: layout from :func:`to_unconstrained` / :func:`make_spec`.
+        base: supplies the frozen values, the static options and the output-centre ends.
+
+    Returns:
+        ``base`` with every tuned entry replaced.
+    """
+    if base.kind != spec.kind:
+        raise ValueError(f"base params are {base.kind!r}, spec is for {spec.kind!r}")
+    top: dict = {}
+    groups: dict[str, dict] = {"pi": {}, "backstepping": {}, "fuzzy": {}, "schedule": {}}
+    rows_in: dict[str, list] = {}  # centres_in / widths_in rows, assembled below
+    for name, (a, b) in zip(spec.names, spec.slices, strict=True):
+        _, group, field, transform = _row(name, spec.kind)
+        z = vector[a:b]
+        value = _forward(transform, z if b - a > 1 else z[0], _get(base, group, field))
+        if field.endswith("]"):
+            attr, i = field[:-1].split("[")
+            rows_in.setdefault(attr, [None, None])[int(i)] = value
+        elif group:
+            groups[group][field] = value
+        else:
+            top[field] = value
+    for attr, rows in rows_in.items():
+        old = jnp.asarray(getattr(base.fuzzy, attr))
+        groups["fuzzy"][attr] = jnp.stack([old[i] if r is None else r for i, r in enumerate(rows)])
+    out = replace(base, **top)
+    for group, fields in groups.items():
+        if fields:
+            out = replace(out, **{group: replace(getattr(out, group), **fields)})
+    return out
+
+
+def materialise(params: ControllerParams) -> ControllerParams:
+    """Every array leaf as a concrete float64-or-default numpy-backed jax array.
+
+    Used before writing a file or comparing: leaves computed under ``jit`` come back as
+    device arrays already; Python floats in defaults become arrays too.
+    """
+    return jax.tree_util.tree_map(lambda x: jnp.asarray(np.asarray(x)), params)

@@ -1,0 +1,403 @@
+"""After tuning: Table 3/4 metrics before/after, the gain file, a markdown report, plots.
+
+Metrics are computed on the full 20 s references at every tuning depth, for the start
+parameters ("before") and the best validated parameters ("after"), by
+:func:`depth_metrics`: the same jitted batch run a reader of the gain file repeats to
+check them (``depth_metrics(load_gains(path).params, depths)`` reproduces the recorded
+numbers; the "after" parameters are passed through the file format before they are
+simulated, so the check sees exactly the same inputs).
+
+Files written next to ``<out>.yaml``: ``<out>.md`` (report), ``<out>_loss.png`` (loss
+history), ``<out>_square.png`` and ``<out>_sine.png`` (force tracking before/after per
+depth).  The optimiser adds ``<out>.csv`` (log) and ``<out>.ckpt.npz`` (checkpoint).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import pathlib
+import tempfile
+from collections.abc import Sequence
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+import hydrajax
+from hydrajax import gains_io, metrics
+from hydrajax.closed_loop import Trajectory
+from hydrajax.control.controller import ControllerParams
+from hydrajax.references import AMPLITUDE_N, DURATION_S, FREQUENCY_HZ
+from hydrajax.tune import loss as loss_mod
+from hydrajax.tune.config import dump_config
+from hydrajax.tune.params import from_unconstrained
+
+REPORT_REFERENCES = ("square", "sine")  # Tables 3 and 4
+METRIC_KEYS = {
+    "square": ("t_s_s", "e_s_pct", "delta_pct"),
+    "sine": ("M_e_n", "mu_n", "sigma_n"),
+}
+
+
+def depth_key(depth_m: float) -> str:
+    """Metrics key of a depth: ``depth_4500_m``."""
+    return f"depth_{float(depth_m):g}_m"
+
+
+def _metric_dict(traj: Trajectory, name: str, force: str) -> dict[str, Any]:
+    f = getattr(traj, force)
+    if name == "square":
+        m = metrics.square_metrics(traj.t_s, f, traj.force_ref_n, AMPLITUDE_N, FREQUENCY_HZ)
+    else:
+        m = metrics.sine_metrics(f, traj.force_ref_n)
+    out: dict[str, Any] = {k: float(getattr(m, k)) for k in METRIC_KEYS[name]}
+    out["finite"] = bool(m.finite)
+    return out
+
+
+def simulate_report(
+    params: ControllerParams, depths_m: Sequence[float], seed: int = 0
+) -> Trajectory:
+    """Square and sine, 20 s, at every depth, in one batch: leaves (2, D, K)."""
+    batch = loss_mod.make_batch(depths_m, REPORT_REFERENCES, DURATION_S)
+    settings = loss_mod.LossSettings()
+    _, _, traj = loss_mod.evaluate(params, batch, jax.random.PRNGKey(seed), settings=settings)
+    return traj
+
+
+def depth_metrics(
+    params: ControllerParams, depths_m: Sequence[float], seed: int = 0
+) -> tuple[dict[str, dict[str, Any]], Trajectory]:
+    """Table 3/4 indices per depth (true and estimated force) and the trajectories.
+
+    Returns:
+        ({depth_key: {"square": {...}, "sine": {...}, "square_estimated": {...},
+        "sine_estimated": {...}}}, trajectories with leaves (2, D, K)).
+    """
+    traj = simulate_report(params, depths_m, seed)
+    out: dict[str, dict[str, Any]] = {}
+    for d, depth in enumerate(depths_m):
+        entry: dict[str, Any] = {}
+        for r, name in enumerate(REPORT_REFERENCES):
+            one = jax.tree_util.tree_map(lambda x, r=r, d=d: x[r, d], traj)
+            entry[name] = _metric_dict(one, name, "force_n")
+            entry[f"{name}_estimated"] = _metric_dict(one, name, "force_pipeline_n")
+        out[depth_key(depth)] = entry
+    return out, traj
+
+
+def as_file_params(params: ControllerParams, provenance: dict[str, Any]) -> ControllerParams:
+    """``params`` exactly as a gain file written from them loads back."""
+    return gains_io.params_from_dict(gains_io.gains_to_dict(params, provenance))
+
+
+# --- plots ----------------------------------------------------------------------------
+
+
+def _save_figure(fig: Any, path: pathlib.Path) -> None:
+    """PNG written to a temp file then renamed (a reader never sees half a file)."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=110)
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600 files
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def _figure(size: tuple[float, float]):
+    # Figure + Agg canvas: no pyplot global state, no display.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def plot_loss(path: pathlib.Path, history: list[dict], validation: list[dict], config) -> None:
+    """Training loss per iteration (coloured by stage) and validation loss."""
+    fig = _figure((8.0, 4.5))
+    ax = fig.subplots()
+    it = np.array([h["iteration"] for h in history], dtype=float)
+    loss = np.array([np.nan if h["loss"] is None else h["loss"] for h in history], dtype=float)
+    stage = np.array([h["stage"] for h in history])
+    for s, st in enumerate(config.stages, start=1):
+        m = stage == s
+        if np.any(m):
+            ax.semilogy(
+                it[m], loss[m], ".-", ms=3, lw=1, label=f"train, {st.horizon_s:g} s windows"
+            )
+    if validation:
+        vi = [v["iteration"] for v in validation]
+        vl = [v["loss"] for v in validation]
+        ax.semilogy(
+            vi, vl, "ko--", ms=4, lw=1, label=f"validation ({config.validation_horizon_s:g} s)"
+        )
+    ax.axhline(1.0, color="gray", lw=0.8, ls=":")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("loss  (1 = start parameters)")
+    ax.set_title(
+        f"{config.controller}: {config.reduction} loss over depths "
+        f"{', '.join(f'{d:g}' for d in config.depths_m)} m",
+        fontsize=10,
+    )
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    _save_figure(fig, path)
+
+
+def plot_tracking(
+    path: pathlib.Path,
+    name: str,
+    depths_m: Sequence[float],
+    before: Trajectory,
+    after: Trajectory,
+    kind: str,
+) -> None:
+    """Force before/after per depth: full run left, the detail right (step or error)."""
+    r = REPORT_REFERENCES.index(name)
+    n = len(depths_m)
+    fig = _figure((10.0, 2.6 * n + 0.6))
+    axes = np.atleast_2d(fig.subplots(n, 2, squeeze=False))
+    for d, depth in enumerate(depths_m):
+        t = np.asarray(before.t_s[r, d])
+        ref = np.asarray(before.force_ref_n[r, d])
+        fb, fa = np.asarray(before.force_n[r, d]), np.asarray(after.force_n[r, d])
+        ax = axes[d, 0]
+        ax.plot(t, ref, "k-", lw=0.8, label="reference")
+        ax.plot(t, fb, color="tab:red", lw=0.9, label="before (start)")
+        ax.plot(t, fa, color="tab:blue", lw=0.9, label="after (tuned)")
+        ax.set_ylabel(f"{depth:g} m\nforce (N)")
+        ax = axes[d, 1]
+        if name == "square":
+            m = t <= 2.0
+            band = metrics.SETTLING_BAND * AMPLITUDE_N
+            ax.plot(t[m], ref[m], "k-", lw=0.8)
+            ax.fill_between(t[m], ref[m] - band, ref[m] + band, color="gray", alpha=0.2, lw=0)
+            ax.plot(t[m], fb[m], color="tab:red", lw=0.9)
+            ax.plot(t[m], fa[m], color="tab:blue", lw=0.9)
+            ax.set_title("first step, 5 % band" if d == 0 else "", fontsize=9)
+        else:
+            ax.plot(t, fb - ref, color="tab:red", lw=0.9)
+            ax.plot(t, fa - ref, color="tab:blue", lw=0.9)
+            ax.set_ylabel("F - r (N)")
+            ax.set_title("tracking error" if d == 0 else "", fontsize=9)
+        for a in axes[d]:
+            a.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=8, loc="best")
+    for a in axes[-1]:
+        a.set_xlabel("t (s)")
+    fig.suptitle(f"{kind}: {name} reference, before vs after tuning", fontsize=10)
+    _save_figure(fig, path)
+
+
+# --- markdown -------------------------------------------------------------------------
+
+
+def _num(x: Any, spec: str = ".4g") -> str:
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, float) and math.isinf(x):
+        return "inf"
+    return format(x, spec)
+
+
+def metrics_table(depth_metrics_doc: dict[str, Any], depths_m: Sequence[float]) -> str:
+    """Markdown before/after table of Table 3/4 indices per depth (true force)."""
+    head = (
+        "| depth | | t_s (s) | e_s (%) | delta (%) | M_e (N) | mu (N) | sigma (N) |\n"
+        "|---|---|---|---|---|---|---|---|\n"
+    )
+    rows = []
+    for depth in depths_m:
+        entry = depth_metrics_doc[depth_key(depth)]
+        for when in ("before", "after"):
+            sq, si = entry[when]["square"], entry[when]["sine"]
+            rows.append(
+                f"| {depth:g} m | {when} | {_num(sq['t_s_s'], '.2f')}"
+                f" | {_num(sq['e_s_pct'], '.3f')} | {_num(sq['delta_pct'], '.2f')}"
+                f" | {_num(si['M_e_n'], '.2f')}"
+                f" | {_num(si['mu_n'], '.3f')} | {_num(si['sigma_n'], '.3f')} |"
+            )
+    return head + "\n".join(rows) + "\n"
+
+
+def _history_summary(result) -> str:
+    lines = [
+        "| stage | horizon | iterations | first loss | last loss | compile (s) | s / it |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for t in result.timings:
+        rows = [h for h in result.history if h["stage"] == t["stage"]]
+        if not rows:
+            continue
+        first, last = rows[0]["loss"], rows[-1]["loss"]
+        lines.append(
+            f"| {t['stage']} | {t['horizon_s']:g} s | {len(rows)} | "
+            f"{_num(first) if first is not None else '-'} | "
+            f"{_num(last) if last is not None else '-'} | "
+            f"{_num(t.get('compile_s', math.nan), '.1f') if 'compile_s' in t else '-'} | "
+            f"{_num(t['step_s'], '.2f') if 'step_s' in t else '-'} |"
+        )
+    val = [
+        "| iteration | validation loss | "
+        + " | ".join(f"{d:g} m" for d in result.config.depths_m)
+        + " |",
+        "|---|---|" + "---|" * len(result.config.depths_m),
+    ]
+    for v in result.validation:
+        val.append(
+            f"| {v['iteration']} | {v['loss']:.4f} | "
+            + " | ".join(f"{x:.4f}" for x in v["per_depth"])
+            + " |"
+        )
+    return "\n".join(lines) + "\n\n" + "\n".join(val) + "\n"
+
+
+def write_markdown(
+    path: pathlib.Path,
+    result,
+    doc_metrics: dict,
+    yaml_path: pathlib.Path,
+    wall_s: float,
+    plots: dict[str, pathlib.Path],
+) -> None:
+    c = result.config
+    n_div = sum(h["n_diverged"] for h in result.history)
+    text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
+
+Gradient tuning of `{c.controller}` from `{c.start}` at {", ".join(f"{d:g}" for d in c.depths_m)} m
+on {", ".join(c.references)} (hydrajax {hydrajax.__version__}, jax {jax.__version__}, optax
+{optax.__version__}).  Loss: per (depth, reference) ISE of the true force / A^2, normalised by
+the start parameters, geometric mean over references, `{c.reduction}` over depths
+(temperature {c.temperature:g} on the log-loss).  1.0 = the start parameters.
+
+- best validation loss: **{result.best_loss:.4f}** ({c.validation_horizon_s:g} s horizon) at
+  iteration {result.best_iteration} of {result.iterations_done}
+- rejected steps: {result.n_rejected}; diverged runs seen: {n_div}
+- wall time of the job: {wall_s:.0f} s (tuning loop {result.wall_s:.0f} s)
+
+## Table 3/4 indices before / after (true force, 20 s, Ts = 0.01 s)
+
+{metrics_table(doc_metrics, c.depths_m)}
+Square: first rising phase [0, 10 s); sine: whole 20 s.  Estimated-force indices are in
+the YAML (`square_estimated`, `sine_estimated`).
+
+## Loss history
+
+{_history_summary(result)}
+![loss history]({plots["loss"].name})
+
+## Tracking
+
+![square]({plots["square"].name})
+
+![sine]({plots["sine"].name})
+
+## Configuration
+
+```yaml
+{dump_config(c).rstrip()}
+```
+"""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            with contextlib.suppress(OSError, AttributeError):
+                os.fchmod(f.fileno(), 0o644)  # mkstemp makes 0600 files
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+# --- the whole report -----------------------------------------------------------------
+
+
+def provenance(result, loss_value: float, wall_s: float | None = None) -> dict[str, Any]:
+    """Provenance of a tuned gain file (versions and time are added by ``gains_io``)."""
+    c = result.config
+    prov: dict[str, Any] = {
+        "source": "hydrajax tune",
+        "start": c.start,
+        "depths_m": [float(d) for d in c.depths_m],
+        "references": list(c.references),
+        "loss": f"{c.reduction} over depths of normalised ISE (1 = start), "
+        f"{c.validation_horizon_s:g} s validation",
+        "loss_value": float(loss_value),
+        "iterations": int(result.iterations_done),
+        "best_iteration": int(result.best_iteration),
+        "seed": int(c.seed),
+        "optax_version": optax.__version__,
+        "config": c.to_dict(),
+    }
+    if wall_s is not None:
+        prov["wall_s"] = float(wall_s)
+    return prov
+
+
+def best_params(result) -> ControllerParams:
+    """The best validated parameters as concrete arrays."""
+    p = from_unconstrained(jnp.asarray(result.best_vector), result.spec, result.base)
+    return jax.tree_util.tree_map(lambda x: jnp.asarray(np.asarray(x)), p)
+
+
+def write_partial(result, out_path: str | os.PathLike[str]) -> pathlib.Path:
+    """The best-so-far gains of an interrupted run (``partial: true``, no metrics)."""
+    prov = provenance(result, result.best_loss)
+    return gains_io.save_gains(out_path, best_params(result), prov, {}, partial=True)
+
+
+def write_report(result, out_path: str | os.PathLike[str], t_job_s: float) -> dict[str, Any]:
+    """Metrics, gain file, markdown and plots of a finished run.
+
+    Args:
+        result: :class:`hydrajax.tune.optimizer.OptimiseResult`.
+        out_path: the gain file to write.
+        t_job_s: ``time.perf_counter()`` at the start of the job (for the wall time).
+
+    Returns:
+        {"yaml", "markdown", "plots", "metrics", "params"}.
+    """
+    import time
+
+    out = pathlib.Path(out_path)
+    c = result.config
+    prov = provenance(result, result.best_loss)
+    after = as_file_params(best_params(result), prov)
+    before = result.base
+    m_before, tr_before = depth_metrics(before, c.depths_m, c.seed)
+    m_after, tr_after = depth_metrics(after, c.depths_m, c.seed)
+    doc_metrics = {
+        depth_key(d): {"before": m_before[depth_key(d)], "after": m_after[depth_key(d)]}
+        for d in c.depths_m
+    }
+    plots = {
+        "loss": out.with_name(out.stem + "_loss.png"),
+        "square": out.with_name(out.stem + "_square.png"),
+        "sine": out.with_name(out.stem + "_sine.png"),
+    }
+    plot_loss(plots["loss"], result.history, result.validation, c)
+    for name in REPORT_REFERENCES:
+        plot_tracking(plots[name], name, c.depths_m, tr_before, tr_after, c.controller)
+    wall = time.perf_counter() - t_job_s
+    prov["wall_s"] = float(wall)
+    header = (
+        f"Tuned {c.controller} gains (hydrajax tune): start {c.start}, depths "
+        f"{', '.join(f'{d:g}' for d in c.depths_m)} m, references {', '.join(c.references)}.\n"
+        f"Report: {out.stem}.md.  metrics: Table 3/4 indices per depth, before/after, 20 s."
+    )
+    gains_io.save_gains(out, after, prov, doc_metrics, header=header)
+    md = out.with_suffix(".md")
+    write_markdown(md, result, doc_metrics, out, wall, plots)
+    return {"yaml": out, "markdown": md, "plots": plots, "metrics": doc_metrics, "params": after}

@@ -1,0 +1,363 @@
+"""Gradient tuning (issue 4): transforms, loss gradient vs finite differences, divergence,
+resume, reproducible metrics in the gain file, the command line.
+
+Compiles are shared: every test that runs the loss uses the same static settings and
+shapes (efabc, depths 0 / 4500 / 11,000 m, square + sine, 2 s), so ``loss_and_grad`` is
+compiled once for the module.
+"""
+
+import dataclasses
+import inspect
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+import yaml
+
+from hydrajax import gains_io
+from hydrajax._pytree import replace
+from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.control.fuzzy import U1_LIMIT, U2_LIMIT
+from hydrajax.tune import Stage, TuneConfig, optimizer, report, tune
+from hydrajax.tune import config as cfg
+from hydrajax.tune import loss as loss_mod
+from hydrajax.tune.params import (
+    KAPPA_MARGIN,
+    from_unconstrained,
+    make_spec,
+    to_unconstrained,
+    tunable_names,
+)
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+DEPTHS = (0.0, 4500.0, 11000.0)
+REFS = ("square", "sine")
+HORIZON_S = 2.0
+SETTINGS = loss_mod.LossSettings()  # the default job's: worst case, T = 0.1
+
+
+def _leaves(p):
+    return [np.asarray(x) for x in jax.tree_util.tree_leaves(p)]
+
+
+def _assert_params_close(a, b, rtol, skip=()):
+    """Every leaf of two ControllerParams equal to rtol (relative, absolute at 0)."""
+    paths = jax.tree_util.tree_flatten_with_path(a)[0]
+    for (path, x), y in zip(paths, _leaves(b), strict=True):
+        name = jax.tree_util.keystr(path)
+        if any(s in name for s in skip):
+            continue
+        x = np.asarray(x)
+        np.testing.assert_allclose(y, x, rtol=rtol, atol=rtol * np.max(np.abs(x)), err_msg=name)
+
+
+# --- params ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_KINDS)
+def test_round_trip_of_the_baseline(kind):
+    base = gains_io.load_preset("baseline", kind)
+    # kappa = 1 has an infinite logit (pulled KAPPA_MARGIN inside); use an interior value.
+    base = replace(base, backstepping=replace(base.backstepping, kappa=jnp.asarray(0.8)))
+    z, spec = to_unconstrained(base)
+    assert z.shape == (spec.size,) and np.all(np.isfinite(np.asarray(z)))
+    # 1e-12: exp/log, sigmoid/logit and softplus/inverse each lose a few ulps.
+    _assert_params_close(base, from_unconstrained(z, spec, base), 1e-12)
+
+
+def test_kappa_at_its_end_is_pulled_inside_by_the_margin():
+    base = gains_io.load_preset("baseline", "eabc")  # kappa = 1
+    z, spec = to_unconstrained(base)
+    back = from_unconstrained(z, spec, base)
+    np.testing.assert_allclose(float(back.backstepping.kappa), 1.0 - KAPPA_MARGIN, rtol=1e-12)
+    _assert_params_close(base, back, 1e-12, skip=("kappa",))
+
+
+def test_any_vector_gives_valid_gains_that_round_trip():
+    base = gains_io.load_preset("baseline", "efabc")
+    spec = make_spec("efabc")
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        z = jnp.asarray(rng.normal(0.0, 2.0, spec.size))
+        p = from_unconstrained(z, spec, base)
+        fz = p.fuzzy
+        for row in np.asarray(fz.centres_in):
+            assert np.all(np.diff(row) > 0)
+        for c, lim in ((fz.centres_u1, U1_LIMIT), (fz.centres_u2, U2_LIMIT)):
+            c = np.asarray(c)
+            assert np.all(np.diff(c) > 0) and c[0] == -lim and c[-1] == lim
+        # The gain file accepts it (the schema validates ranges and ordering).
+        gains_io.gains_to_dict(jax.tree_util.tree_map(lambda x: np.asarray(x), p))
+        # Parameters -> vector -> parameters is the identity (the vector itself is not
+        # unique: the output-centre gaps have a free scale).
+        z2, _ = to_unconstrained(p)
+        _assert_params_close(p, from_unconstrained(z2, spec, base), 1e-12)
+
+
+def test_freeze_keeps_values_and_rejects_unknown_names():
+    base = gains_io.load_preset("baseline", "efabc")
+    z, spec = to_unconstrained(base, freeze=("k1_per_s", "centres_u1"))
+    assert "k1_per_s" not in spec.names and spec.size == make_spec("efabc").size - 1 - 6
+    p = from_unconstrained(z + 0.3, spec, base)
+    assert float(p.backstepping.k1_per_s) == float(base.backstepping.k1_per_s)
+    np.testing.assert_array_equal(np.asarray(p.fuzzy.centres_u1), np.asarray(base.fuzzy.centres_u1))
+    assert float(p.backstepping.k2_per_s) != float(base.backstepping.k2_per_s)
+    with pytest.raises(ValueError, match="centres_e3"):
+        make_spec("eabc", freeze=("centres_e3",))
+    assert set(tunable_names("pi")) == {"kp_ma_per_n", "ki_ma_per_n_s"}
+
+
+# --- loss -----------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def problem():
+    """The default job's loss on a 2 s horizon, normalised by the start's terms."""
+    base = gains_io.load_preset("baseline", "efabc")
+    z0, spec = to_unconstrained(base)
+    batch = loss_mod.make_batch(DEPTHS, REFS, HORIZON_S)
+    key = jax.random.PRNGKey(0)
+    ones = jnp.ones((len(REFS), len(DEPTHS)))
+    (_, aux), _ = loss_mod.loss_and_grad(z0, base, batch, ones, key, spec=spec, settings=SETTINGS)
+    scales = aux.terms
+
+    def vg(z, b=batch):
+        (j, aux), g = loss_mod.loss_and_grad(
+            jnp.asarray(z), base, b, scales, key, spec=spec, settings=SETTINGS
+        )
+        return float(j), np.asarray(g), aux
+
+    return {"base": base, "z0": np.asarray(z0), "spec": spec, "batch": batch, "vg": vg}
+
+
+# (name, element, step h in the unconstrained coordinate).  Steps chosen from a
+# convergence study (central differences at h, h/2, h/4 agree with AD to < 1e-6 here):
+# the log-gains are smooth on the scale 1e-4; the fuzzy coordinates move centres by
+# ~h and need the same; smaller h lets the loop's rounding (~1e-13 of J) in.
+FD_PARAMS = [
+    ("k1_per_s", 0, 1e-4),  # backstepping gain
+    ("k2_per_s", 0, 1e-4),  # spool-loop gain
+    ("centres_e3", 4, 1e-4),  # fuzzy input centre
+    ("centres_u1", 2, 1e-4),  # fuzzy output centre (a gap of u1)
+    ("lambda2", 0, 1e-4),  # adaptation rate of theta5
+    ("delta_k1_per_s", 0, 1e-4),  # scheduling rate of k1
+]
+
+
+def test_loss_gradient_matches_central_differences(problem):
+    vg, z0, spec = problem["vg"], problem["z0"], problem["spec"]
+    j0, g, aux = vg(z0)
+    assert abs(math.exp(j0) - 1.0) < 1e-3  # normalised by the start (kappa margin aside)
+    assert int(aux.n_diverged) == 0
+    for name, element, h in FD_PARAMS:
+        i = spec.index(name, element)
+
+        def fd(step, i=i):
+            e = np.zeros_like(z0)
+            e[i] = step
+            return (vg(z0 + e)[0] - vg(z0 - e)[0]) / (2 * step)
+
+        fd_h, fd_h2 = fd(h), fd(h / 2)
+        assert g[i] != 0.0, name
+        # Converged: halving h changes the estimate far less than the tolerance.
+        assert abs(fd_h - fd_h2) <= 2e-5 * abs(g[i]), (name, fd_h, fd_h2)
+        # Acceptance: rel 1e-4 (truncation ~h^2 ~ 1e-8, rounding ~1e-13 / h ~ 1e-9).
+        np.testing.assert_allclose(g[i], fd_h2, rtol=1e-4, err_msg=name)
+
+
+def test_divergence_gives_a_large_finite_loss_and_finite_gradients(problem):
+    vg, z0, spec = problem["vg"], problem["z0"], problem["spec"]
+    batch = problem["batch"]
+    # A plant that RK4 cannot integrate (the piston mode at 7e6 rad/s, 0.25 ms steps):
+    # its states overflow to inf/NaN inside the scan, at 0 m only.
+    cyl = batch.plants.cylinder
+    bad = replace(cyl, mass_kg=jnp.asarray(cyl.mass_kg).at[0].set(1e-6))
+    broken = batch._replace(plants=replace(batch.plants, cylinder=bad))
+    j, g, aux = vg(z0, broken)
+    div = np.asarray(aux.diverged)
+    assert div[:, 0].all() and not div[:, 1:].any() and int(aux.n_diverged) == 2
+    assert math.isfinite(j) and j > 10.0  # the penalty dominates the soft worst case
+    assert np.all(np.isfinite(g))
+    assert np.all(np.isfinite(np.asarray(aux.terms)))
+    # The healthy depths still contribute a gradient.
+    assert np.any(g != 0.0)
+    # A gain that makes the loop unstable (k1 x 1e4, saturating limit cycle) is costly
+    # (measured: 2.6 x the start's loss) but finite, with finite gradients.
+    z = z0.copy()
+    z[spec.index("k1_per_s")] += math.log(1e4)
+    j, g, aux = vg(z)
+    assert math.isfinite(j) and j > math.log(1.5) and np.all(np.isfinite(g))
+
+
+def test_reductions_bracket_the_mean_and_the_max():
+    terms = jnp.asarray([[1.0, 2.0, 4.0], [1.0, 2.0, 4.0]])
+    ones = jnp.ones_like(terms)
+    mean = loss_mod.reduce_terms(terms, ones, dataclasses.replace(SETTINGS, reduction="mean"))[0]
+    np.testing.assert_allclose(float(mean), math.log(7.0 / 3.0), rtol=1e-14)
+    worst = float(loss_mod.reduce_terms(terms, ones, SETTINGS)[0])
+    assert math.log(7.0 / 3.0) < worst <= math.log(4.0)
+    cold = dataclasses.replace(SETTINGS, temperature=1e-3)
+    # T -> 0: the max, less T log(D) (the soft max is normalised by the count).
+    np.testing.assert_allclose(
+        float(loss_mod.reduce_terms(terms, ones, cold)[0]),
+        math.log(4.0) - 1e-3 * math.log(3),
+        rtol=1e-6,
+    )
+
+
+# --- config ---------------------------------------------------------------------------
+
+
+def test_default_config_file_is_the_builtin_default():
+    assert cfg.load_config(ROOT / "tuning" / "three_depths.yaml") == TuneConfig()
+    text = cfg.dump_config(TuneConfig())
+    assert cfg.config_from_dict(yaml.safe_load(text)) == TuneConfig()
+
+
+@pytest.mark.parametrize(
+    ("doc", "key"),
+    [
+        ({"learnig_rate": 0.1}, "learnig_rate"),
+        ({"depths_m": [0, "deep"]}, "depths_m[1]"),
+        ({"stages": [{"horizon_s": 2.0, "iterations": 0}]}, "stages[0].iterations"),
+        ({"stages": [{"horizon_s": 2.0, "iters": 3}]}, "stages[0].iters"),
+        ({"reduction": "median"}, "reduction"),
+        ({"references": ["sine"]}, "reference_weights"),
+        ({"temperature": float("nan")}, "temperature"),
+    ],
+)
+def test_config_errors_name_the_key(doc, key):
+    with pytest.raises(cfg.ConfigError) as e:
+        cfg.config_from_dict(doc, "x.yaml")
+    assert e.value.key == key and key in str(e.value) and "x.yaml" in str(e.value)
+
+
+def test_scale_iterations_keeps_proportions():
+    c = cfg.scale_iterations(TuneConfig(), 49)
+    assert c.total_iterations == 49 and all(s.iterations >= 1 for s in c.stages)
+    assert [s.horizon_s for s in c.stages] == [s.horizon_s for s in TuneConfig().stages]
+
+
+# --- loop: resume, files --------------------------------------------------------------
+
+TINY = TuneConfig(
+    stages=(Stage(HORIZON_S, 4),),
+    validation_horizon_s=HORIZON_S,
+    checkpoint_every=3,  # the stop at 2 is not on a checkpoint boundary
+    validate_every=2,
+    warmup_iterations=1,
+)
+
+
+@pytest.fixture(scope="module")
+def resumed(tmp_path_factory, problem):
+    """An uninterrupted tiny run, and the same run stopped after 2 iterations and resumed."""
+    del problem  # shares its compiled loss
+    d = tmp_path_factory.mktemp("tune")
+    full = optimizer.optimise(TINY, d / "full.yaml", progress=None)
+    first = tune(TINY, d / "resumed.yaml", stop_after=2, progress=None)
+    interrupted = gains_io.load_gains(d / "resumed.yaml")
+    second = tune(TINY, d / "resumed.yaml", resume=True, progress=None)
+    return {"dir": d, "full": full, "first": first, "interrupted": interrupted, "second": second}
+
+
+def test_resume_gives_the_same_parameters(resumed):
+    full, first, second = resumed["full"], resumed["first"], resumed["second"]
+    assert not first.completed and first.optimisation.iterations_done == 2
+    # The interrupted run left its best-so-far as a partial gain file.
+    assert resumed["interrupted"].partial and resumed["interrupted"].metrics == {}
+    res = second.optimisation
+    assert second.completed and res.iterations_done == 4
+    # Bit-for-bit in practice; 1e-12 is the acceptance.
+    np.testing.assert_allclose(res.final_vector, full.final_vector, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(res.best_vector, full.best_vector, rtol=1e-12, atol=1e-12)
+    assert [h["loss"] for h in res.history] == pytest.approx([h["loss"] for h in full.history])
+    rows = (resumed["dir"] / "resumed.csv").read_text().splitlines()
+    assert len(rows) == 1 + 4 and rows[0].startswith("iteration,stage,horizon_s,loss")
+    assert not any("nan" in r.lower() for r in rows)
+    # The loss went down, and the best validated point is what the file holds.
+    assert res.best_loss < 1.0
+
+
+def test_resume_refuses_a_checkpoint_of_another_config(resumed):
+    other = cfg.replace(TINY, learning_rate=0.01)
+    with pytest.raises(ValueError, match="different config"):
+        optimizer.optimise(other, resumed["dir"] / "resumed.yaml", resume=True, progress=None)
+
+
+def test_gain_file_metrics_are_reproducible(resumed):
+    path = resumed["dir"] / "resumed.yaml"
+    loaded = gains_io.load_gains(path)
+    assert not loaded.partial and loaded.params.kind == "efabc"
+    prov = loaded.provenance
+    assert prov["depths_m"] == list(DEPTHS) and prov["references"] == list(REFS)
+    assert prov["iterations"] == 4 and prov["seed"] == 0 and "config" in prov
+    assert math.isfinite(prov["loss_value"])
+    recorded = loaded.metrics
+    after, _ = report.depth_metrics(loaded.params, DEPTHS)
+    before, _ = report.depth_metrics(gains_io.load_preset("baseline", "efabc"), DEPTHS)
+    for depth in DEPTHS:
+        key = report.depth_key(depth)
+        for when, fresh in (("after", after), ("before", before)):
+            for ref, indices in fresh[key].items():
+                for name, value in indices.items():
+                    rec = recorded[key][when][ref][name]
+                    if isinstance(value, bool) or math.isinf(value):
+                        assert rec == value, (key, when, ref, name)
+                    else:
+                        # Acceptance: 1e-9 relative (the same inputs give the same bits).
+                        assert rec == pytest.approx(value, rel=1e-9, abs=1e-12), (key, ref, name)
+    d = resumed["dir"]
+    for f in ("resumed.md", "resumed_loss.png", "resumed_square.png", "resumed_sine.png"):
+        assert (d / f).stat().st_size > 0
+    assert "| 4500 m | after |" in (d / "resumed.md").read_text()
+
+
+# --- command line ---------------------------------------------------------------------
+
+
+def _tune_command() -> list[str]:
+    """``hydrajax tune`` once hydrajax.cli wires it in, else the module's own entry point."""
+    from hydrajax import cli
+
+    if "add_tune_parser" in inspect.getsource(cli.build_parser):
+        return [sys.executable, "-m", "hydrajax.cli", "tune"]
+    return [sys.executable, "-m", "hydrajax.cli_tune"]
+
+
+def test_cli_quick_writes_a_loadable_gain_file(tmp_path):
+    out = tmp_path / "quick.yaml"
+    env = {**os.environ, "JAX_PLATFORMS": "cpu"}
+    proc = subprocess.run(
+        [*_tune_command(), "--quick", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=170,
+        env=env,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "nan" not in (proc.stdout + proc.stderr).lower()
+    loaded = gains_io.load_gains(out)
+    assert loaded.params.kind == "efabc" and not loaded.partial
+    assert set(loaded.metrics) == {report.depth_key(d) for d in DEPTHS}
+
+
+def test_cli_bad_input_is_one_line_and_exit_2(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("controller: efabc\nlearnig_rate: 0.1\n")
+    proc = subprocess.run(
+        [*_tune_command(), "--config", str(bad), "--out", str(tmp_path / "x.yaml")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "learnig_rate" in lines[0] and "error" in lines[0]

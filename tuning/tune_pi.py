@@ -1,0 +1,39 @@
+"""Tune PI (with the pipeline-model force feedback) -- same job, same budget.
+
+Gradient tuning through the whole closed loop at 0, 4500 and 11,000 m on the square and
+sine references of Tables 3-4, starting from the ``baseline`` preset, with the config in
+``tuning/three_depths.yaml`` (the built-in default of ``hydrajax tune``).  Writes
+``tuning/results/tuned_pi.yaml`` (gain file, schema hydrajax.gains/v1, with provenance
+and before/after metrics), ``tuned_pi.md`` (report), ``tuned_pi_*.png`` (plots),
+``tuned_pi.csv`` (per-iteration log) and ``tuned_pi.ckpt.npz`` (checkpoint).
+
+Run from the repository root::
+
+    python tuning/tune_pi.py              # the full job (< 15 min on 2 cores)
+    python tuning/tune_pi.py --resume     # continue an interrupted run
+    python tuning/tune_pi.py --quick      # smoke test (a few iterations)
+
+Extra options are those of ``hydrajax tune`` (``--iterations N``, ``--out FILE``, ...);
+this script is the same as::
+
+    hydrajax tune --config tuning/three_depths.yaml --controller pi \\
+        --out tuning/results/tuned_pi.yaml
+"""
+
+import pathlib
+import sys
+
+from hydrajax.cli_tune import main
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+if __name__ == "__main__":
+    defaults = [
+        "--config",
+        str(HERE / "three_depths.yaml"),
+        "--controller",
+        "pi",
+        "--out",
+        str(HERE / "results" / "tuned_pi.yaml"),
+    ]
+    raise SystemExit(main(["tune", *defaults, *sys.argv[1:]]))
