@@ -136,10 +136,11 @@ def problem():
     return {"base": base, "z0": np.asarray(z0), "spec": spec, "batch": batch, "vg": vg}
 
 
-# (name, element, step h in the unconstrained coordinate).  Steps chosen from a
-# convergence study (central differences at h, h/2, h/4 agree with AD to < 1e-6 here):
-# the log-gains are smooth on the scale 1e-4; the fuzzy coordinates move centres by
-# ~h and need the same; smaller h lets the loop's rounding (~1e-13 of J) in.
+# (name, element, step h in the unconstrained coordinate).  Steps from a convergence study
+# (AD vs central differences at h = 1e-3, 1e-4, 5e-5, 2.5e-5): at 1e-3 truncation shows
+# (k1: 1.7e-4 relative), at 1e-4 and 5e-5 all six agree with AD to < 2e-6, below that the
+# loop's rounding (~1e-13 of J, divided by h) starts to show.  (w0 is left out: J depends
+# on it so weakly that rounding dominates every step, see test_closed_loop_grad.py.)
 FD_PARAMS = [
     ("k1_per_s", 0, 1e-4),  # backstepping gain
     ("k2_per_s", 0, 1e-4),  # spool-loop gain
