@@ -20,20 +20,7 @@ this script is the same as::
         --out tuning/results/tuned_pi.yaml
 """
 
-import pathlib
-import sys
-
-from hydrajax.cli_tune import main
-
-HERE = pathlib.Path(__file__).resolve().parent
+from _entry import run
 
 if __name__ == "__main__":
-    defaults = [
-        "--config",
-        str(HERE / "three_depths.yaml"),
-        "--controller",
-        "pi",
-        "--out",
-        str(HERE / "results" / "tuned_pi.yaml"),
-    ]
-    raise SystemExit(main(["tune", *defaults, *sys.argv[1:]]))
+    raise SystemExit(run("pi"))
