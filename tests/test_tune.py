@@ -100,6 +100,46 @@ def test_any_vector_gives_valid_gains_that_round_trip():
         _assert_params_close(p, from_unconstrained(z2, spec, base), 1e-12)
 
 
+def test_schedule_upper_bounds_are_tunable_and_stay_above_the_lower_bounds():
+    # eq. (36)'s k_max must be free, or EFABC cannot reach the k1 a tuned EABC uses.
+    base = gains_io.load_preset("baseline", "efabc")
+    z, spec = to_unconstrained(base)
+    i1, i2 = spec.index("k1_max_per_s"), spec.index("k2_max_per_s")
+    back = from_unconstrained(z, spec, base)
+    # exp(log(60 - 1)) + 1 round-trips to rounding error.
+    np.testing.assert_allclose(float(back.schedule.k1_max_per_s), 60.0, rtol=1e-14)
+    np.testing.assert_allclose(float(back.schedule.k2_max_per_s), 1500.0, rtol=1e-14)
+    low = from_unconstrained(z.at[i1].set(-20.0).at[i2].set(-20.0), spec, base)
+    # exp(-20) = 2e-9, well above float64 rounding of 1 and 100: just above k_min.
+    assert float(low.schedule.k1_max_per_s) > float(base.schedule.k1_min_per_s)
+    assert float(low.schedule.k2_max_per_s) > float(base.schedule.k2_min_per_s)
+    high = from_unconstrained(z.at[i1].set(np.log(999.0)), spec, base)
+    np.testing.assert_allclose(float(high.schedule.k1_max_per_s), 1000.0, rtol=1e-14)
+    bad = replace(base, schedule=replace(base.schedule, k1_max_per_s=jnp.asarray(0.5)))
+    with pytest.raises(ValueError, match="k1_max_per_s"):
+        to_unconstrained(bad)
+
+
+def test_efabc_with_zero_delta_k_and_open_bounds_is_eabc():
+    # EFABC contains EABC: Delta_k -> 0 and k_max above k gives EABC's gains exactly,
+    # whatever the fuzzy outputs are.
+    from hydrajax.control.controller import scheduled_gains
+
+    base = gains_io.load_preset("baseline", "efabc")
+    big = replace(base.backstepping, k1_per_s=jnp.asarray(147.0), k2_per_s=jnp.asarray(1375.0))
+    sched = replace(
+        base.schedule,
+        delta_k1_per_s=jnp.asarray(0.0),
+        delta_k2_per_s=jnp.asarray(0.0),
+        k1_max_per_s=jnp.asarray(500.0),
+        k2_max_per_s=jnp.asarray(5000.0),
+    )
+    p = replace(base, backstepping=big, schedule=sched)
+    for e3, de3 in ((0.0, 0.0), (3e6, -1e7), (-2e5, 4e6)):
+        k1, k2 = scheduled_gains(jnp.asarray(e3), jnp.asarray(de3), p)
+        assert float(k1) == 147.0 and float(k2) == 1375.0  # exact: 147 + 0 * u1
+
+
 def test_freeze_keeps_values_and_rejects_unknown_names():
     base = gains_io.load_preset("baseline", "efabc")
     z, spec = to_unconstrained(base, freeze=("k1_per_s", "centres_u1"))

@@ -12,6 +12,7 @@ positive scalars              ``v = exp(z)``       v > 0 (gains, rates, weights,
 ``widths_e3/de3`` (7 each)    ``exp``              > 0
 ``centres_u1/u2`` (6 each)    softplus gaps,       strictly increasing inside [c_NB, c_PB]
                               normalised
+``k1_max/k2_max``             ``v = k_min + exp``  v > k_min (eq. 36 clip; k_min fixed)
 ============================  ===================  ========================================
 
 Output centres: the end terms NB and PB stay where the start parameters put them (the
@@ -69,6 +70,11 @@ _EFABC = _EABC + (
     ("centres_u2", "fuzzy", "centres_u2", "simplex"),
     ("delta_k1_per_s", "schedule", "delta_k1_per_s", "log"),
     ("delta_k2_per_s", "schedule", "delta_k2_per_s", "log"),
+    # eq. (36)'s upper clip is tunable too: with it fixed, EFABC could not reach the gains
+    # a tuned EABC uses (k1 = 147 1/s against the preset's k1_max = 60), so EFABC would not
+    # contain EABC.  Kept above the (fixed) lower bound: k_max = k_min + exp(z).
+    ("k1_max_per_s", "schedule", "k1_max_per_s", "above:k1_min_per_s"),
+    ("k2_max_per_s", "schedule", "k2_max_per_s", "above:k2_min_per_s"),
 )
 _TABLE = {"pi": _PI, "eabc": _EABC, "efabc": _EFABC}
 _N_TERMS = 7
@@ -147,7 +153,7 @@ def _check_kind(kind: str) -> None:
 
 
 def _size(transform: str, name: str) -> int:
-    if transform in ("log", "logit"):
+    if transform in ("log", "logit") or transform.startswith("above:"):
         return 1 if not name.startswith(("centres", "widths")) else _N_TERMS
     if transform == "ordered":
         return _N_TERMS
@@ -167,6 +173,13 @@ def _get(params: ControllerParams, group: str, field: str) -> jnp.ndarray:
     return jnp.asarray(getattr(obj, field))
 
 
+def _lower(params: ControllerParams, group: str, transform: str) -> jnp.ndarray | None:
+    """The bound an ``above:<field>`` tunable stays over (None for other transforms)."""
+    if not transform.startswith("above:"):
+        return None
+    return _get(params, group, transform[len("above:") :])
+
+
 # --- elementary transforms -----------------------------------------------------------
 
 
@@ -175,9 +188,13 @@ def _softplus_inv(y: jnp.ndarray) -> jnp.ndarray:
     return y + jnp.log(-jnp.expm1(-y))
 
 
-def _forward(transform: str, z: jnp.ndarray, base_value: jnp.ndarray) -> jnp.ndarray:
+def _forward(
+    transform: str, z: jnp.ndarray, base_value: jnp.ndarray, lower: jnp.ndarray | None = None
+) -> jnp.ndarray:
     if transform == "log":
         return jnp.exp(z)
+    if transform.startswith("above:"):
+        return lower + jnp.exp(z)
     if transform == "logit":
         return jax.nn.sigmoid(z)
     if transform == "ordered":
@@ -191,7 +208,14 @@ def _forward(transform: str, z: jnp.ndarray, base_value: jnp.ndarray) -> jnp.nda
     return jnp.concatenate([lo[None], inner, hi[None]])
 
 
-def _inverse(transform: str, v: jnp.ndarray, name: str) -> jnp.ndarray:
+def _inverse(
+    transform: str, v: jnp.ndarray, name: str, lower: jnp.ndarray | None = None
+) -> jnp.ndarray:
+    if transform.startswith("above:"):
+        gap = np.asarray(v) - np.asarray(lower)
+        if not np.all(gap > 0):
+            raise ValueError(f"{name} must be above {transform[6:]} ({lower}), got {v}")
+        return jnp.log(v - lower)
     if transform == "log":
         if not np.all(np.asarray(v) > 0):
             raise ValueError(f"{name} must be > 0 to be tuned on a log scale, got {v}")
@@ -236,7 +260,8 @@ def to_unconstrained(
     for name in spec.names:
         _, group, field, transform = _row(name, kind)
         v = _get(params, group, field)
-        parts.append(jnp.atleast_1d(_inverse(transform, v, name)))
+        lower = _lower(params, group, transform)
+        parts.append(jnp.atleast_1d(_inverse(transform, v, name, lower)))
     z = jnp.concatenate(parts) if parts else jnp.zeros((0,))
     return z, spec
 
@@ -262,7 +287,12 @@ def from_unconstrained(
     for name, (a, b) in zip(spec.names, spec.slices, strict=True):
         _, group, field, transform = _row(name, spec.kind)
         z = vector[a:b]
-        value = _forward(transform, z if b - a > 1 else z[0], _get(base, group, field))
+        value = _forward(
+            transform,
+            z if b - a > 1 else z[0],
+            _get(base, group, field),
+            _lower(base, group, transform),
+        )
         if field.endswith("]"):
             attr, i = field[:-1].split("[")
             rows_in.setdefault(attr, [None, None])[int(i)] = value
