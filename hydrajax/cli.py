@@ -770,6 +770,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     # The edge chooses the precision (STYLE 5): float64 before any array is made.
     jax.config.update("jax_enable_x64", True)
+    terminate_like_interrupt()
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error already printed (2)
@@ -780,6 +781,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.debug:
             raise
         return report_error(str(exc))
+    except KeyboardInterrupt:  # commands without a partial result (tune, sweep handle theirs)
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:
         # `hydrajax ... | head`: the reader left; stop quietly like other Unix tools do, and
         # point stdout at devnull so the interpreter's final flush does not complain.
@@ -791,6 +795,34 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"{PROG}: error: {_one_line(str(exc))}", file=sys.stderr)
         return EXIT_FAILURE
+    except Exception as exc:  # a bug, not bad input: one line, and how to see the traceback
+        if args.debug:
+            raise
+        print(
+            f"{PROG}: internal error in {args.command}: {type(exc).__name__}: "
+            f"{_one_line(str(exc))} (rerun with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_FAILURE
+
+
+def _raise_interrupt(signum: int, frame: Any) -> NoReturn:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def terminate_like_interrupt() -> None:
+    """Make SIGTERM (a batch system's stop, ``kill PID``) act like Ctrl-C.
+
+    ``tune`` and ``sweep`` then write their checkpoint / finished part and exit 130.  Python
+    runs the handler between bytecodes, so a signal that arrives inside one compiled XLA call
+    takes effect when that call returns (one tuning iteration: seconds).  Only the main thread
+    may install handlers; elsewhere (an embedding application) the default is kept.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _raise_interrupt)
 
 
 if __name__ == "__main__":

@@ -15,8 +15,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import cli as _cli
+from hydrajax import faults as faults_mod
 from hydrajax import gains_io, metrics
-from hydrajax.closed_loop import Trajectory, simulate_closed_loop
+from hydrajax.closed_loop import Trajectory, divergence_time_s, simulate_closed_loop
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import AMPLITUDE_N, REFERENCES, make_reference
@@ -49,6 +50,15 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
         metavar="T",
         help="horizon, s (default 20)",
     )
+    p.add_argument(
+        "--fault",
+        action="append",
+        default=[],
+        metavar="SPEC",
+        help="inject a fault (repeatable): "
+        + "; ".join(faults_mod.FAULT_SYNTAX.values())
+        + f"; CHANNEL is one of {', '.join(faults_mod.CHANNELS)}",
+    )
     p.add_argument("--plot", metavar="FILE.png", help="write force tracking / error / command")
     p.add_argument("--json", action="store_true", help="print SI metrics as JSON")
     p.set_defaults(handler=run_simulate)
@@ -73,7 +83,11 @@ def _controller(args: argparse.Namespace) -> ControllerParams:
 
 
 def _metrics_dict(tr: Trajectory, force: Any, reference: str) -> dict[str, float | None]:
-    """Table 3 (square) or Table 4 (sine) indices; inf (never settled) becomes null in JSON."""
+    """Table 3 (square) or Table 4 (sine) indices; inf (never settled) becomes null in JSON.
+
+    A diverged run has no indices: every one is null (the report's ``diverged`` says why),
+    never the small number an exploded-and-clipped trajectory could give.
+    """
     if reference == "square":
         m = metrics.square_metrics(tr.t_s, force, tr.force_ref_n)
         out = {"t_s_s": m.t_s_s, "e_s_pct": m.e_s_pct, "delta_pct": m.delta_pct}
@@ -81,6 +95,8 @@ def _metrics_dict(tr: Trajectory, force: Any, reference: str) -> dict[str, float
         m = metrics.sine_metrics(force, tr.force_ref_n)
         out = {"M_e_n": m.M_e_n, "mu_n": m.mu_n, "sigma_n": m.sigma_n}
     values = {k: float(v) for k, v in out.items()}
+    if bool(np.any(np.asarray(tr.diverged))):
+        values = dict.fromkeys(values, math.inf)
     return {k: (v if math.isfinite(v) else None) for k, v in values.items()}
 
 
@@ -96,6 +112,13 @@ def _text(report: dict[str, Any]) -> str:
         fmt = lambda v: "never" if v is None else f"{v:.4g}"  # noqa: E731
         lines.append(f"{key:<12}{fmt(value):>14}{fmt(est):>14}")
     lines.append(f"finite: {report['finite']}, saturated samples: {report['saturated_samples']}")
+    if report["diverged"]:
+        lines.append(f"DIVERGED at t = {report['diverged_at_s']:g} s: the indices are undefined")
+    if report["faults"]:
+        lines.append(
+            f"faults: {', '.join(report['faults'])}; readings held (non-finite): "
+            f"{report['measurement_held_samples']} samples"
+        )
     return "\n".join(lines)
 
 
@@ -138,6 +161,12 @@ def run_simulate(args: argparse.Namespace) -> int:
         raise _cli.UsageError(
             f"argument --duration-s: {args.duration_s:g} s exceeds {MAX_DURATION_S:g} s"
         )
+    scenario = None
+    for spec in args.fault:
+        try:
+            scenario = faults_mod.parse_fault(spec, scenario)
+        except faults_mod.FaultSpecError as exc:
+            raise _cli.UsageError(f"argument {exc}") from exc
     ctrl = _controller(args)
     reference = make_reference(args.reference, args.duration_s)
     if args.reference == "square" and args.duration_s < 10.0:
@@ -146,7 +175,10 @@ def run_simulate(args: argparse.Namespace) -> int:
             "it is cut short",
             file=sys.stderr,
         )
-    tr = simulate_closed_loop(plant_params_at_depth(jnp.asarray(depth)), ctrl, reference)
+    tr = simulate_closed_loop(
+        plant_params_at_depth(jnp.asarray(depth)), ctrl, reference, faults=scenario
+    )
+    t_div = float(divergence_time_s(tr))
     report = {
         "controller": ctrl.kind,
         "depth_m": depth,
@@ -158,6 +190,10 @@ def run_simulate(args: argparse.Namespace) -> int:
         "metrics_estimated": _metrics_dict(tr, tr.force_pipeline_n, args.reference),
         "finite": bool(np.all(np.asarray(tr.finite))),
         "saturated_samples": int(np.sum(np.asarray(tr.saturated))),
+        "diverged": math.isfinite(t_div),
+        "diverged_at_s": t_div if math.isfinite(t_div) else None,
+        "faults": list(args.fault),
+        "measurement_held_samples": int(np.sum(np.asarray(tr.measurement_held))),
     }
     if args.json:
         print(json.dumps(report, indent=2))

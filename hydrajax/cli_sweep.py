@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from typing import Any
 
@@ -13,6 +14,7 @@ from hydrajax import gains_io, sweep
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
 
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, what shells report for Ctrl-C
 MAX_POINTS = 4096  # one vmap call; beyond this a user wants chunks over several calls
 
 
@@ -104,14 +106,50 @@ def run_sweep(args: argparse.Namespace) -> int:
     if n_points > MAX_POINTS:
         raise _cli.UsageError(f"argument --depths-m/--vary: {n_points} points exceed {MAX_POINTS}")
     refs = ("sine", "square") if args.reference == "both" else (args.reference,)
-    results = {}
-    for label, params in sets.items():
-        t0 = time.perf_counter()
-        results[label] = sweep.sweep(params, args.depths_m, refs, second, values)
+    results: dict[str, dict[str, Any]] = {}
+    done: list[str] = []
+    try:
+        # One vmap call per (gain set, reference): an interruption keeps the finished calls.
+        for label, params in sets.items():
+            for ref in refs:
+                t0 = time.perf_counter()
+                res = sweep.sweep(params, args.depths_m, (ref,), second, values)
+                results.setdefault(label, {k: v for k, v in res.items() if k not in refs})
+                results[label][ref] = res[ref]
+                done.append(f"{label}: {ref}")
+                n_div = int(np.sum(res[ref]["diverged"]))
+                print(
+                    f"{label}: {n_points} points, {ref}, in {time.perf_counter() - t0:.1f} s"
+                    + (f" ({n_div} diverged)" if n_div else "")
+                )
+    except KeyboardInterrupt:
+        # Keep what is complete: only gain sets with every reference done go to the CSV.
+        complete = {k: v for k, v in results.items() if all(r in v for r in refs)}
+        if complete:
+            sweep.write_sweep(complete, args.out)
+        _write_status(args.out, partial=True, done=done, requested=len(sets) * len(refs))
         print(
-            f"{label}: {n_points} points x {len(refs)} reference(s) in "
-            f"{time.perf_counter() - t0:.1f} s"
+            f"{_cli.PROG}: interrupted after {len(done)} of {len(sets) * len(refs)} batched "
+            f"calls; complete gain sets written to {args.out} (sweep_status.yaml: partial)",
+            file=sys.stderr,
         )
+        return EXIT_INTERRUPTED
     for path in sweep.write_sweep(results, args.out):
         print(f"wrote {path}")
+    print(f"wrote {_write_status(args.out, partial=False, done=done, requested=len(done))}")
     return _cli.EXIT_OK
+
+
+def _write_status(out_dir: str, *, partial: bool, done: list[str], requested: int) -> str:
+    """``sweep_status.yaml``: whether the CSV/PNG beside it hold every requested call."""
+    import os
+
+    import yaml
+
+    from hydrajax.reproduce import atomic_write_text
+
+    os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(out_dir, "sweep_status.yaml")
+    text = yaml.safe_dump({"partial": partial, "calls_done": done, "calls_requested": requested})
+    atomic_write_text(path, text)
+    return path

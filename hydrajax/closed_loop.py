@@ -16,6 +16,7 @@ import jax.numpy as jnp
 from hydrajax.control.controller import ControllerParams, controller_init, controller_step
 from hydrajax.control.model import ControllerModel, controller_model
 from hydrajax.control.sensors import SensorParams, measure
+from hydrajax.faults import FaultScenario, faulty_period_step, sensed
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
@@ -43,6 +44,8 @@ class Trajectory(NamedTuple):
         saturated: command saturated at this sample.
         measurement_held: a non-finite sensor reading was replaced by the last good one.
         finite: all plant outputs finite at this sample.
+        diverged: the run has diverged at or before this sample (a non-finite output, or
+            |F| > ``DIVERGENCE_FORCE_N``); it stays True once set (see ``divergence_time_s``).
     """
 
     t_s: jnp.ndarray
@@ -68,6 +71,18 @@ class Trajectory(NamedTuple):
     saturated: jnp.ndarray
     measurement_held: jnp.ndarray
     finite: jnp.ndarray
+    diverged: jnp.ndarray
+
+
+DIVERGENCE_FORCE_N = 1e6
+"""|F| beyond which a run counts as diverged: 250x the 4 kN amplitude, 6x the largest force
+the chambers can make at 15 MPa (A1 P_s ~ 0.12 MN), so only an unstable numerical run gets
+there.  The tuning loss uses the same default (``LossSettings.divergence_force_n``)."""
+
+
+def divergence_time_s(traj: Trajectory) -> jnp.ndarray:
+    """First sample time at which the run diverged, s; +inf if it never did (vmappable)."""
+    return jnp.min(jnp.where(traj.diverged, traj.t_s, jnp.inf), axis=-1)
 
 
 @jax.jit
@@ -79,6 +94,7 @@ def simulate_closed_loop(
     sensors: SensorParams = SensorParams(),
     key: jax.Array | None = None,
     controller_fluid: FluidProps | None = None,
+    faults: FaultScenario | None = None,
 ) -> Trajectory:
     """Run one controller against one plant on one reference.
 
@@ -90,6 +106,7 @@ def simulate_closed_loop(
         sensors: sensor noise / quantisation (off by default).
         key: PRNG key for sensor noise (default PRNGKey(0)).
         controller_fluid: oil the controller assumes; default: the plant's (depth known).
+        faults: sensor and plant faults (``hydrajax.faults``); None: the healthy rig.
 
     Returns:
         Trajectory sampled at t_k = k Ts.
@@ -102,17 +119,30 @@ def simulate_closed_loop(
 
     x0 = plant_mod.equilibrium_state(plant)
     y0 = plant_mod.outputs(x0, plant)
-    c0 = controller_init(ctrl_params, model, measure(y0, keys[0], sensors))
+    m0 = measure(y0, keys[0], sensors)
+    frozen0 = jnp.stack(list(m0))
+    if faults is not None:
+        m0, _ = sensed(m0, frozen0, 0.0, faults)
+    c0 = controller_init(ctrl_params, model, m0)
+    t = jnp.arange(n) * config.ts_s
 
     def step(carry, inputs):
-        x, c = carry
-        r, r_dot, k = inputs
+        x, c, frozen, diverged = carry
+        r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)
         meas = measure(y, k, sensors)
-        c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
-        x_next = plant_period_step(x, u, plant, config)
+        if faults is None:
+            c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
+            x_next = plant_period_step(x, u, plant, config)
+        else:
+            meas, frozen = sensed(meas, frozen, t_k, faults)
+            c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
+            x_next = faulty_period_step(x, u, plant, t_k, config.ts_s, config.n_substeps, faults)
+        finite = jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa)
+        # |F| <= limit is False for NaN too; the flag latches.
+        diverged = diverged | ~(finite & (jnp.abs(y.force_n) <= DIVERGENCE_FORCE_N))
         out = Trajectory(
-            t_s=jnp.zeros_like(r),  # filled in after the scan
+            t_s=t_k,
             force_ref_n=r,
             force_n=y.force_n,
             force_pipeline_n=diag.force_pipeline_n,
@@ -134,9 +164,12 @@ def simulate_closed_loop(
             theta5_hat=diag.theta5_hat,
             saturated=diag.saturated,
             measurement_held=diag.measurement_held,
-            finite=jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa),
+            finite=finite,
+            diverged=diverged,
         )
-        return (x_next, c), out
+        return (x_next, c, frozen, diverged), out
 
-    _, traj = jax.lax.scan(step, (x0, c0), (reference.force_n, reference.rate_n_per_s, keys))
-    return traj._replace(t_s=jnp.arange(n) * config.ts_s)
+    carry0 = (x0, c0, frozen0, jnp.asarray(False))
+    xs = (reference.force_n, reference.rate_n_per_s, keys, t)
+    _, traj = jax.lax.scan(step, carry0, xs)
+    return traj

@@ -13,6 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.faults import FaultScenario, faulty_period_step
 from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.plant import PlantOutputs, PlantParams, PlantState
@@ -72,6 +73,7 @@ def simulate_open_loop(
     u_ma: jnp.ndarray,
     config: SimConfig = SimConfig(),
     state0: PlantState | None = None,
+    faults: FaultScenario | None = None,
 ) -> OpenLoopResult:
     """Simulate the plant under a sampled command sequence.
 
@@ -80,6 +82,8 @@ def simulate_open_loop(
         u_ma: (K,) valve command in mA, held over each period and saturated at +-u_max.
         config: sampling period and substeps.
         state0: initial state; default: the rig at rest at F = 0 (``equilibrium_state``).
+        faults: plant faults (``hydrajax.faults.FaultScenario``: supply sag, stuck spool,
+            cavitation; its sensor faults do not apply without a controller); None: healthy.
 
     Returns:
         OpenLoopResult with outputs at t_k = k Ts, k = 0..K-1.
@@ -88,10 +92,14 @@ def simulate_open_loop(
     x0 = plant_mod.equilibrium_state(plant) if state0 is None else state0
     u_sat = saturate_ma(jnp.asarray(u_ma), params.valve.u_max_ma)
 
-    def step(state, u_k):
-        y = plant_mod.outputs(state, plant)
-        return plant_period_step(state, u_k, plant, config), y
-
-    final, ys = jax.lax.scan(step, x0, u_sat)
     t = jnp.arange(u_sat.shape[0]) * config.ts_s
+
+    def step(state, inputs):
+        u_k, t_k = inputs
+        y = plant_mod.outputs(state, plant)
+        if faults is None:
+            return plant_period_step(state, u_k, plant, config), y
+        return faulty_period_step(state, u_k, plant, t_k, config.ts_s, config.n_substeps, faults), y
+
+    final, ys = jax.lax.scan(step, x0, (u_sat, t))
     return OpenLoopResult(t_s=t, outputs=ys, u_ma=u_sat, final_state=final)

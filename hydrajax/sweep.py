@@ -16,7 +16,7 @@ import numpy as np
 
 from hydrajax import metrics
 from hydrajax._pytree import replace
-from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import make_reference
@@ -50,14 +50,20 @@ def _indices(ctrl: ControllerParams, depth, name, value, reference, controller_f
     tr = simulate_closed_loop(plant, ctrl, reference, controller_fluid=ctrl_fluid)
     sq = metrics.square_metrics(tr.t_s, tr.force_n, tr.force_ref_n)
     si = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
+    t_div = divergence_time_s(tr)
+    diverged = jnp.isfinite(t_div)
+    # A diverged run has no indices: inf, never the small number a clipped blow-up could give.
+    undefined = lambda x: jnp.where(diverged, jnp.inf, x)  # noqa: E731
     return {
-        "t_s_s": sq.t_s_s,
-        "e_s_pct": sq.e_s_pct,
-        "delta_pct": sq.delta_pct,
-        "M_e_n": si.M_e_n,
-        "mu_n": si.mu_n,
-        "sigma_n": si.sigma_n,
+        "t_s_s": undefined(sq.t_s_s),
+        "e_s_pct": undefined(sq.e_s_pct),
+        "delta_pct": undefined(sq.delta_pct),
+        "M_e_n": undefined(si.M_e_n),
+        "mu_n": undefined(si.mu_n),
+        "sigma_n": undefined(si.sigma_n),
         "finite": si.finite,
+        "diverged": diverged,
+        "diverged_at_s": t_div,
     }
 
 
@@ -122,6 +128,7 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     import matplotlib.pyplot as plt
 
     from hydrajax.cli import save_figure_atomically
+    from hydrajax.reproduce import atomic_write_text
 
     os.makedirs(out_dir, exist_ok=True)
     first = next(iter(results.values()))
@@ -134,7 +141,8 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     buf = io.StringIO()
     w = csv.writer(buf)
     header = ["gains", "depth_m"] + ([second] if second else [])
-    header += [f"{r}_{k}" for r in refs for k in index_names[r]] + ["finite"]
+    header += [f"{r}_{k}" for r in refs for k in index_names[r]]
+    header += ["finite"] + [f"{r}_diverged_at_s" for r in refs]
     w.writerow(header)
     for label, res in results.items():
         for i, z in enumerate(depths):
@@ -142,13 +150,14 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
                 row = [label, f"{z:g}"] + ([f"{v:g}"] if second else [])
                 row += [repr(float(res[r][k][i, j])) for r in refs for k in index_names[r]]
                 row.append(str(all(bool(res[r]["finite"][i, j]) for r in refs)))
+                # Empty: never diverged.
+                for r in refs:
+                    t_div = float(res[r]["diverged_at_s"][i, j])
+                    row.append(repr(t_div) if np.isfinite(t_div) else "")
                 w.writerow(row)
     paths = []
     csv_path = os.path.join(out_dir, "sweep.csv")
-    tmp = csv_path + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        f.write(buf.getvalue())
-    os.replace(tmp, csv_path)
+    atomic_write_text(csv_path, buf.getvalue())
     paths.append(csv_path)
     panels = [
         (r, k) for r in refs for k in ({"sine": ("M_e_n", "sigma_n"), "square": ("t_s_s",)}[r])

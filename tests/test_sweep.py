@@ -69,3 +69,32 @@ def test_sweep_cli_rejects_bad_ranges(capsys, tmp_path):
         code = cli.main(["sweep", "--out", str(tmp_path), *argv])
         _, err = capsys.readouterr()
         assert code == 2 and err.startswith("hydrajax: error:") and err.count("\n") == 1, argv
+
+
+def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path, monkeypatch):
+    import yaml
+
+    from hydrajax import sweep as sweep_mod
+
+    real = sweep_mod.sweep
+    calls = []
+
+    def interrupted_on_second_call(*args, **kwargs):
+        calls.append(args[2])
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # what SIGINT / SIGTERM raise between XLA calls
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep_mod, "sweep", interrupted_on_second_call)
+    argv = ["sweep", "--out", str(tmp_path), "--depths-m", "0,11000", "--controller", "pi"]
+    argv += ["--compare", "pi-baseline.yaml"]
+    gains_io.save_gains(tmp_path / "pi-baseline.yaml", gains_io.load_preset("baseline", "pi"))
+    argv[-1] = str(tmp_path / "pi-baseline.yaml")
+    code = cli.main([*argv, "--reference", "sine"])
+    _, err = capsys.readouterr()
+    assert code == 130 and "interrupted after 1 of 2" in err
+    status = yaml.safe_load((tmp_path / "sweep_status.yaml").read_text())
+    assert status["partial"] is True and status["calls_requested"] == 2
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()
+    # Only the finished gain set is in the CSV: header + its 2 depths.
+    assert len(rows) == 3 and all(r.startswith("baseline pi,") for r in rows[1:])
