@@ -79,8 +79,22 @@ def build_config(args: argparse.Namespace):
     from hydrajax.tune import config as cfg
 
     c = cfg.load_config(args.config) if args.config else cfg.TuneConfig()
-    if args.controller:
-        c = cfg.replace(c, controller=args.controller)
+    if args.controller and args.controller != c.controller:
+        from hydrajax.tune.params import tunable_names
+
+        # The config's freeze list was written for its own controller: names the other
+        # controller does not have (the EFABC clips for EABC or PI) are dropped, and said so.
+        names = set(tunable_names(args.controller))
+        dropped = [n for n in c.freeze if n not in names]
+        if dropped:
+            print(
+                f"{PROG}: note: --controller {args.controller}: freeze entries "
+                f"{', '.join(dropped)} are not {args.controller} tunables; not applied",
+                file=sys.stderr,
+            )
+        c = cfg.replace(
+            c, controller=args.controller, freeze=tuple(n for n in c.freeze if n in names)
+        )
     if args.quick:
         c = cfg.replace(
             c,
@@ -155,6 +169,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     add_tune_parser(sub)
+    from hydrajax.cli import terminate_like_interrupt
+
+    terminate_like_interrupt()
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] != "tune":
         argv = ["tune", *argv]

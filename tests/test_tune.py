@@ -326,6 +326,17 @@ def test_resume_gives_the_same_parameters(resumed):
     assert res.best_loss < 1.0
 
 
+def test_same_config_and_seed_give_bit_identical_results(resumed, tmp_path):
+    # Issue 6, determinism: the loop has no hidden state (the PRNG key and Adam moments are
+    # in the checkpointed carry), so a second run on the same machine repeats every float.
+    again = optimizer.optimise(TINY, tmp_path / "again.yaml", progress=None)
+    full = resumed["full"]
+    np.testing.assert_array_equal(again.best_vector, full.best_vector)
+    np.testing.assert_array_equal(again.final_vector, full.final_vector)
+    assert [h["loss"] for h in again.history] == [h["loss"] for h in full.history]
+    assert [h["grad_norm"] for h in again.history] == [h["grad_norm"] for h in full.history]
+
+
 def test_resume_refuses_a_checkpoint_of_another_config(resumed):
     other = cfg.replace(TINY, learning_rate=0.01)
     with pytest.raises(ValueError, match="different config"):

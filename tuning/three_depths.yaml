@@ -18,7 +18,7 @@ settle_time_s: 0.5
 effort_weight: 0.0
 overshoot_weight: 0.0
 divergence_force_n: 1000000.0
-freeze: []
+freeze: [k1_max_per_s, k2_max_per_s]
 stages:
 - {horizon_s: 2.0, iterations: 120}
 - {horizon_s: 5.0, iterations: 80}

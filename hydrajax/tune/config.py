@@ -28,6 +28,14 @@ from hydrajax.tune.loss import REDUCTIONS
 SCHEDULES: tuple[str, ...] = ("cosine", "exponential", "constant")
 
 
+DEFAULT_FREEZE: dict[str, tuple[str, ...]] = {
+    # eq. (36)'s upper clips stay at the preset's 60 / 1500 1/s: one main-job run with them
+    # free ended at validation loss 0.042 against 0.022 with them fixed (issue 4 note; the
+    # landscape is multi-modal).  ``freeze: []`` opens them.
+    "efabc": ("k1_max_per_s", "k2_max_per_s"),
+}
+
+
 class ConfigError(ValueError):
     """An invalid tuning configuration; the message names the key."""
 
@@ -96,7 +104,8 @@ class TuneConfig:
     effort_weight: float = 0.0
     overshoot_weight: float = 0.0
     divergence_force_n: float = 1e6
-    freeze: tuple[str, ...] = ()
+    # None: the controller's default, DEFAULT_FREEZE (resolved in __post_init__).
+    freeze: tuple[str, ...] | None = None
     stages: tuple[Stage, ...] = (
         Stage(2.0, 120),
         Stage(5.0, 80),
@@ -117,6 +126,8 @@ class TuneConfig:
     validation_horizon_s: float = DURATION_S
 
     def __post_init__(self):
+        if self.freeze is None:
+            object.__setattr__(self, "freeze", DEFAULT_FREEZE.get(self.controller, ()))
         validate(self)
 
     @property
