@@ -47,7 +47,7 @@ fuzzy:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-13T04:46:28Z'
+  created_utc: '2026-12-16T06:12:33Z'
   source: hydrajax tune
   start: baseline
   depths_m: [0.0, 4500.0, 11000.0]
@@ -71,7 +71,7 @@ provenance:
     effort_weight: 0.0
     overshoot_weight: 0.0
     divergence_force_n: 1000000.0
-    freeze: []
+    freeze: [k1_max_per_s, k2_max_per_s]
     stages: [{horizon_s: 2.0, iterations: 120}, {horizon_s: 5.0, iterations: 80}, {horizon_s: 10.0, iterations: 45},
       {horizon_s: 20.0, iterations: 30}]
     learning_rate: 0.05
@@ -86,7 +86,7 @@ provenance:
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
-  wall_s: 736.644379577001
+  wall_s: 776.7736228880001
 metrics:
   depth_0_m:
     before:
