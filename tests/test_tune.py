@@ -337,6 +337,32 @@ def test_same_config_and_seed_give_bit_identical_results(resumed, tmp_path):
     assert [h["grad_norm"] for h in again.history] == [h["grad_norm"] for h in full.history]
 
 
+def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkeypatch):
+    # SIGTERM after the last iteration (the report's 20 s metric runs take seconds): the
+    # checkpoint is final, so the best gains must still land on disk, marked partial, and
+    # --resume must then finish the report with the same gains.
+    d = resumed["dir"]
+    import shutil
+
+    for suffix in (".yaml", ".ckpt.npz", ".csv"):
+        shutil.copy(d / f"resumed{suffix}", d / f"late{suffix}")
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    with monkeypatch.context() as m:
+        m.setattr(report, "write_report", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            tune(TINY, d / "late.yaml", resume=True, progress=None)
+    partial = gains_io.load_gains(d / "late.yaml")
+    assert partial.partial and partial.metrics == {}
+    done = tune(TINY, d / "late.yaml", resume=True, progress=None)
+    assert done.completed and not gains_io.load_gains(d / "late.yaml").partial
+    np.testing.assert_array_equal(
+        done.optimisation.best_vector, resumed["second"].optimisation.best_vector
+    )
+
+
 def test_resume_refuses_a_checkpoint_of_another_config(resumed):
     other = cfg.replace(TINY, learning_rate=0.01)
     with pytest.raises(ValueError, match="different config"):

@@ -105,7 +105,19 @@ def tune(
         paths["yaml"] = out
         params = report.best_params(res)
         return TuneResult(params, res.best_loss, False, paths, {}, res, time.perf_counter() - t0)
-    files = report.write_report(res, out, t0)
+    try:
+        files = report.write_report(res, out, t0)
+    except KeyboardInterrupt:
+        # Interrupted while simulating the before/after metrics: the loop is finished and
+        # checkpointed, so keep its best gains as a partial file; --resume writes the report.
+        report.write_partial(res, out)
+        if progress is not None:
+            print(
+                f"interrupted while writing the report: best gains in {out} (partial), "
+                "resume with --resume to finish it",
+                file=progress,
+            )
+        raise
     paths.update(yaml=files["yaml"], markdown=files["markdown"], plots=files["plots"])
     if progress is not None:
         print(
