@@ -82,8 +82,31 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         metavar="NAME:START:STOP:N",
         help=f"second parameter, one of {', '.join(sweep.SECOND_PARAMETERS)}",
     )
+    p.add_argument(
+        "--devices",
+        type=_devices,
+        default=1,
+        metavar="N",
+        help="shard the batch over N local devices (default 1; see README, Performance)",
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.set_defaults(handler=run_sweep)
+
+
+def _devices(text: str) -> int:
+    import jax
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    available = len(jax.devices())
+    if not 1 <= n <= available:
+        raise argparse.ArgumentTypeError(
+            f"expected 1 to {available} (the local devices), got {text!r}; on a CPU, "
+            "XLA_FLAGS=--xla_force_host_platform_device_count=N makes N devices"
+        )
+    return n
 
 
 def _load(path: str, flag: str):
@@ -113,7 +136,9 @@ def run_sweep(args: argparse.Namespace) -> int:
         for label, params in sets.items():
             for ref in refs:
                 t0 = time.perf_counter()
-                res = sweep.sweep(params, args.depths_m, (ref,), second, values)
+                res = sweep.sweep(
+                    params, args.depths_m, (ref,), second, values, devices=args.devices
+                )
                 results.setdefault(label, {k: v for k, v in res.items() if k not in refs})
                 results[label][ref] = res[ref]
                 done.append(f"{label}: {ref}")

@@ -67,6 +67,30 @@ def _indices(ctrl: ControllerParams, depth, name, value, reference, controller_f
     }
 
 
+def _place(values: np.ndarray, devices: int) -> jax.Array:
+    """The grid as one array, sharded over ``devices`` local devices along its only axis.
+
+    jit then partitions the vmapped closed loop (GSPMD): each device runs its block of
+    points, and the indices come back in grid order.
+    """
+    if devices < 1:
+        raise ValueError(f"devices must be >= 1, got {devices}")
+    if devices == 1:
+        return jnp.asarray(values)
+    available = len(jax.devices())
+    if devices > available:
+        raise ValueError(
+            f"devices = {devices} but only {available} are available "
+            "(on a CPU, XLA_FLAGS=--xla_force_host_platform_device_count=N makes N)"
+        )
+    pad = (-values.size) % devices
+    padded = np.concatenate([values, np.repeat(values[-1:], pad)])
+    from jax.sharding import AxisType, NamedSharding, PartitionSpec
+
+    mesh = jax.make_mesh((devices,), ("points",), axis_types=(AxisType.Auto,))
+    return jax.device_put(jnp.asarray(padded), NamedSharding(mesh, PartitionSpec("points")))
+
+
 def sweep(
     ctrl: ControllerParams,
     depths_m: Sequence[float],
@@ -74,6 +98,7 @@ def sweep(
     second: str | None = None,
     second_values: Sequence[float] | None = None,
     duration_s: float = 20.0,
+    devices: int = 1,
 ) -> dict[str, Any]:
     """Run ``ctrl`` at every depth (x every second-parameter value), one vmap per reference.
 
@@ -84,6 +109,8 @@ def sweep(
         second: optional second parameter, a key of ``SECOND_PARAMETERS``.
         second_values: its values (required with ``second``).
         duration_s: horizon of each run, s.
+        devices: shard the grid points over this many local devices (``jax.sharding``;
+            the grid is padded with copies of its last point to a multiple of ``devices``).
 
     Returns:
         {"depths_m", "second", "second_values", reference: {index: array (n_depth, n_second)}}.
@@ -103,8 +130,12 @@ def sweep(
                 lambda z, v, ref=ref: _indices(ctrl, z, second, v, ref, second == "beta_scale")
             )
         )
-        res = jax.device_get(run(jnp.asarray(grid_d), jnp.asarray(grid_v)))
-        out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
+        zs, vs = _place(grid_d, devices), _place(grid_v, devices)
+        res = jax.device_get(run(zs, vs))
+        n = grid_d.size
+        out[ref_name] = {
+            k: np.asarray(v)[:n].reshape(len(depths), len(values)) for k, v in res.items()
+        }
     return out
 
 

@@ -98,3 +98,36 @@ def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path
     rows = (tmp_path / "sweep.csv").read_text().splitlines()
     # Only the finished gain set is in the CSV: header + its 2 depths.
     assert len(rows) == 3 and all(r.startswith("baseline pi,") for r in rows[1:])
+
+
+def test_sharded_sweep_over_four_host_devices_equals_one_device():
+    # Issue 5: a fresh interpreter with 4 forced host devices; the 5-point grid is padded to
+    # 8 and split 2 per device.  Not bit-equal: XLA's CPU matmuls of the modal lines reorder
+    # their sums with the per-device batch and thread pool (README finding 5), measured
+    # 9.7e-10 relative on M_e ~ 20 N, i.e. 5e-12 of A.  Asserted at 1e-10 of A = 4e-7 N,
+    # the closed-loop batched-vs-loop tolerance; the issue's 1e-12 is not met (issue 5 note).
+    import subprocess
+    import sys
+    import textwrap
+
+    script = textwrap.dedent(
+        """
+        import jax, numpy as np
+        jax.config.update("jax_enable_x64", True)
+        assert len(jax.devices()) == 4
+        from hydrajax import gains_io
+        from hydrajax.sweep import sweep
+        ctrl = gains_io.load_preset("baseline", "pi")
+        z = [0.0, 2750.0, 5500.0, 8250.0, 11000.0]
+        one = sweep(ctrl, z, ("sine",), duration_s=0.5)
+        four = sweep(ctrl, z, ("sine",), duration_s=0.5, devices=4)
+        for k in ("M_e_n", "sigma_n", "mu_n"):
+            np.testing.assert_allclose(four["sine"][k], one["sine"][k], rtol=0, atol=4e-7)
+        print("ok")
+        """
+    )
+    env = {**__import__("os").environ, "XLA_FLAGS": "--xla_force_host_platform_device_count=4"}
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=600, env=env
+    )
+    assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-3000:]
