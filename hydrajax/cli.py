@@ -691,7 +691,7 @@ def build_parser() -> CliParser:
     parser = CliParser(prog=PROG, description="Deep-sea hydraulic cylinder with long lines.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     sub = parser.add_subparsers(
-        dest="command", required=True, metavar="{fluid,line,simulate,reproduce,sweep,tune}"
+        dest="command", required=True, metavar="{fluid,line,simulate,reproduce,sweep,tune,bench}"
     )
 
     p_fluid = sub.add_parser("fluid", parents=[debug_flag], help="oil properties at a depth")
@@ -749,6 +749,9 @@ def build_parser() -> CliParser:
     from hydrajax.cli_tune import add_tune_parser
 
     add_tune_parser(sub, [debug_flag])
+    from hydrajax.cli_bench import add_bench_parser
+
+    add_bench_parser(sub, [debug_flag])
     return parser
 
 

@@ -1,0 +1,295 @@
+"""Benchmark of the real closed loop (issue 5): ``hydrajax bench [--json] [--quick]``.
+
+Every timing is the median of ``repeats`` runs after one warm-up call, each ended with
+``block_until_ready``; compile time is the first call minus that median.  Measured:
+
+* forward throughput of EFABC (``baseline`` preset, default modes and substeps) on a sine,
+  batched over depths with ``vmap``: trajectory-steps/s (one trajectory-step = one RK4
+  substep of one trajectory, 0.25 ms of simulated time) and simulated seconds per wall
+  second, at batch 1, 3, 64 and 1024;
+* the tuning loss (the main job's: 3 depths x 2 references) forward and value-and-grad, and
+  their ratio ``grad_over_forward``, with the XLA temp memory of the compiled gradient;
+* float32 against float64 at batch 64 (float32 runs in a fresh interpreter: x64 is global);
+* baselines a user would otherwise write, driven by the same (jitted) controller: the
+  independent numpy plant of ``tests/reference_plant.py`` with a plain fixed-step RK4 loop
+  (same 0.25 ms step), and ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6 with per-state
+  atol, restarted every 10 ms period), as per-trajectory speed ratios against batch 64.
+  They need the repository checkout (``tests/``) and scipy; otherwise they are null.
+
+Only ``run_benchmark`` does work; ``hydrajax.cli_bench`` is the command-line edge and
+``experiments/benchmark.py`` writes BENCHMARKS.md from the same numbers.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import pathlib
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from hydrajax import gains_io
+from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.physics.plant import plant_params_at_depth
+from hydrajax.references import make_reference
+from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
+
+TS_S = 0.01
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
+    """(first-call seconds, median of ``repeats`` later calls)."""
+    t0 = time.perf_counter()
+    jax.block_until_ready(fn())
+    first = time.perf_counter() - t0
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        jax.block_until_ready(fn())
+        times.append(time.perf_counter() - t0)
+    return first, statistics.median(times)
+
+
+def _forward_fn(horizon_s: float):
+    ctrl = gains_io.load_preset("baseline", "efabc")
+    ref = make_reference("sine", horizon_s)
+
+    @jax.jit
+    def run(depths):
+        def one(z):
+            tr = simulate_closed_loop(plant_params_at_depth(z), ctrl, ref)
+            return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n))
+
+        return jax.vmap(one)(depths)
+
+    return run
+
+
+def forward_throughput(batches, horizon_s: float, repeats: int) -> dict[str, Any]:
+    """Closed-loop forward runs per batch size."""
+    run = _forward_fn(horizon_s)
+    steps = round(horizon_s / TS_S) * DEFAULT_SUBSTEPS
+    out = {}
+    for b in batches:
+        depths = jnp.linspace(0.0, 11000.0, b)
+        first, med = _timed(lambda d=depths: run(d), repeats)
+        out[str(b)] = {
+            "median_s": med,
+            "compile_s": max(first - med, 0.0),
+            "traj_steps_per_s": b * steps / med,
+            "sim_s_per_wall_s": b * horizon_s / med,
+        }
+    return out
+
+
+def tuning_loss(horizon_s: float, repeats: int) -> dict[str, Any]:
+    """Forward and value-and-grad of the main job's loss (3 depths x 2 references)."""
+    from hydrajax.tune import loss as loss_mod
+    from hydrajax.tune import optimizer as opt_mod
+    from hydrajax.tune.config import TuneConfig
+    from hydrajax.tune.params import to_unconstrained
+
+    config = TuneConfig()
+    settings = opt_mod.loss_settings(config)
+    base = loss_mod.canonical(opt_mod.start_params(config))
+    z0, spec = to_unconstrained(base, config.controller, config.freeze)
+    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s)
+    key = jax.random.PRNGKey(0)
+    scales = jnp.ones((len(config.references), len(config.depths_m)))
+
+    forward = jax.jit(
+        lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
+    )
+    value_and_grad = jax.jit(
+        jax.value_and_grad(
+            lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
+        )
+    )
+    f_first, f_med = _timed(lambda: forward(z0), repeats)
+    g_first, g_med = _timed(lambda: value_and_grad(z0), repeats)
+    try:
+        mem = value_and_grad.lower(z0).compile().memory_analysis()
+        temp_mb = float(mem.temp_size_in_bytes) / 2**20
+    except (AttributeError, NotImplementedError):  # not every backend reports it
+        temp_mb = None
+    return {
+        "horizon_s": horizon_s,
+        "batch": len(config.depths_m) * len(config.references),
+        "parameters": int(z0.size),
+        "forward_s": f_med,
+        "value_and_grad_s": g_med,
+        "grad_over_forward": g_med / f_med,
+        "compile_forward_s": max(f_first - f_med, 0.0),
+        "compile_value_and_grad_s": max(g_first - g_med, 0.0),
+        "xla_temp_mb": temp_mb,
+    }
+
+
+_FLOAT32_WORKER = """
+import json, sys, jax
+assert not jax.config.jax_enable_x64
+from hydrajax.bench import forward_throughput
+print(json.dumps(forward_throughput([int(sys.argv[1])], float(sys.argv[2]), int(sys.argv[3]))))
+"""
+
+
+def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, Any] | None:
+    """Forward throughput in float32, measured in a fresh interpreter."""
+    env = {k: v for k, v in os.environ.items() if k != "JAX_ENABLE_X64"}
+    proc = subprocess.run(
+        [sys.executable, "-c", _FLOAT32_WORKER, str(batch), str(horizon_s), str(repeats)],
+        capture_output=True, text=True, env=env, timeout=1200,
+    )
+    if proc.returncode != 0:
+        return {"error": proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"}
+    return json.loads(proc.stdout.strip().splitlines()[-1])[str(batch)]
+
+
+def _reference_plant():
+    """tests/reference_plant.py of the checkout (independent numpy plant), or None."""
+    path = REPO / "tests" / "reference_plant.py"
+    if not path.exists() or importlib.util.find_spec("scipy") is None:
+        return None
+    spec = importlib.util.spec_from_file_location("hydrajax_reference_plant", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def baselines(horizon_s: float) -> dict[str, Any] | None:
+    """Seconds per simulated trajectory-second of the numpy-RK4 and scipy loops (depth 0)."""
+    ref_mod = _reference_plant()
+    if ref_mod is None:
+        return None
+    from scipy.integrate import solve_ivp
+
+    from hydrajax.control.controller import controller_init, controller_step
+    from hydrajax.control.model import controller_model
+    from hydrajax.control.sensors import Measurement
+
+    plant_params = plant_params_at_depth(0.0)
+    fl = plant_params.fluid
+    rhs = ref_mod.make_rhs(float(fl.nu_m2_per_s), float(fl.beta_e_pa), float(fl.rho_kg_per_m3))
+    ctrl = gains_io.load_preset("baseline", "efabc")
+    model = controller_model(plant_params, TS_S)
+    step = jax.jit(lambda c, m, r, rd: controller_step(c, m, r, rd, ctrl, model))
+    ref = make_reference("sine", horizon_s)
+    r, rd = np.asarray(ref.force_n), np.asarray(ref.rate_n_per_s)
+    n_mech, nz = ref_mod.N_MECH, 12
+
+    def sensors(y):
+        return Measurement(
+            jnp.asarray(y[0]), jnp.asarray(y[n_mech : n_mech + nz : 2].sum()),
+            jnp.asarray(y[n_mech + nz :: 2].sum()),
+        )
+
+    def run(integrate):
+        y = ref_mod.initial_state(6)
+        c = controller_init(ctrl, model, sensors(y))
+        t0 = time.perf_counter()
+        for k in range(r.shape[0]):
+            c, u, _ = step(c, sensors(y), r[k], rd[k])
+            y = integrate(y, float(u), k * TS_S)
+        return time.perf_counter() - t0
+
+    dt = TS_S / DEFAULT_SUBSTEPS
+
+    def rk4(y, u, t):
+        for i in range(DEFAULT_SUBSTEPS):
+            s = t + i * dt
+            k1 = rhs(s, y, u)
+            k2 = rhs(s, y + 0.5 * dt * k1, u)
+            k3 = rhs(s, y + 0.5 * dt * k2, u)
+            k4 = rhs(s, y + dt * k3, u)
+            y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return y
+
+    atol = 1e-6 * ref_mod.state_scale(6)
+
+    def scipy_period(y, u, t):
+        sol = solve_ivp(rhs, (t, t + TS_S), y, method="RK45", rtol=1e-6, atol=atol, args=(u,))
+        return sol.y[:, -1]
+
+    run(rk4)  # warm the jitted controller
+    numpy_s = run(rk4)
+    scipy_s = run(scipy_period)
+    return {
+        "horizon_s": horizon_s,
+        "numpy_rk4_s_per_traj_s": numpy_s / horizon_s,
+        "scipy_rk45_s_per_traj_s": scipy_s / horizon_s,
+        "scipy_setting": "solve_ivp RK45, rtol 1e-6, atol 1e-6 x state scale, per 10 ms period",
+    }
+
+
+def machine_info() -> dict[str, Any]:
+    return {
+        "python": platform.python_version(),
+        "jax": jax.__version__,
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpu_count": os.cpu_count(),
+        "devices": [str(d) for d in jax.devices()],
+        "x64": bool(jax.config.jax_enable_x64),
+    }
+
+
+def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
+    """Every measurement of the module docstring; ``quick`` shrinks batches and horizons."""
+    repeats = 3 if quick else 5
+    batches = (1, 3, 64) if quick else (1, 3, 64, 1024)
+    fwd_h = 0.5 if quick else 2.0
+    loss_h = 2.0 if quick else 20.0
+
+    def say(text):
+        if progress is not None:
+            print(f"bench: {text}", file=progress, flush=True)
+
+    say(f"forward closed loop, batches {batches}, {fwd_h:g} s sine")
+    fwd = forward_throughput(batches, fwd_h, repeats)
+    say(f"tuning loss value-and-grad, {loss_h:g} s")
+    loss = tuning_loss(loss_h, repeats)
+    peak_rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    say("float32 forward at batch 64 (fresh interpreter)")
+    f32 = float32_throughput(64, fwd_h, repeats)
+    say("numpy / scipy baselines")
+    base = baselines(0.2 if quick else 0.5)
+    per64 = fwd["64"]["median_s"] / (64 * fwd_h)  # wall s per simulated trajectory-second
+    big = fwd.get("1024")
+    result = {
+        "machine": machine_info(),
+        "quick": quick,
+        "repeats": repeats,
+        "forward": fwd,
+        "forward_traj_steps_per_s": {b: v["traj_steps_per_s"] for b, v in fwd.items()},
+        "batch1024_cost_over_batch64": (
+            fwd["64"]["traj_steps_per_s"] / big["traj_steps_per_s"] if big else None
+        ),
+        "tuning_loss": loss,
+        "grad_over_forward": loss["grad_over_forward"],
+        "compile_s": {
+            "forward_batch64": fwd["64"]["compile_s"],
+            "tuning_value_and_grad": loss["compile_value_and_grad_s"],
+        },
+        "peak_rss_mb": peak_rss_mb,
+        "float32_batch64": f32,
+        "float32_speedup_batch64": (
+            f32["traj_steps_per_s"] / fwd["64"]["traj_steps_per_s"]
+            if f32 and "traj_steps_per_s" in f32 else None
+        ),
+        "baselines": base,
+        "speedup_vs_numpy": base["numpy_rk4_s_per_traj_s"] / per64 if base else None,
+        "speedup_vs_scipy": base["scipy_rk45_s_per_traj_s"] / per64 if base else None,
+    }
+    return result

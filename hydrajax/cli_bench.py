@@ -1,0 +1,57 @@
+"""``hydrajax bench [--json] [--quick]``: the issue-5 benchmark (see ``hydrajax.bench``).
+
+Registered by ``hydrajax.cli.build_parser``.  Prints a summary table, or the full result as
+JSON (SI seconds, MB) with ``--json``; progress goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+
+def add_bench_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
+    """Add the ``bench`` subcommand to ``sub``."""
+    p = sub.add_parser(
+        "bench",
+        parents=parents,
+        help="speed / memory benchmark of the closed loop and the tuning gradient",
+    )
+    p.add_argument("--json", action="store_true", help="print the full result as JSON")
+    p.add_argument(
+        "--quick", action="store_true", help="small batches and horizons (about a minute)"
+    )
+    p.set_defaults(handler=run_bench)
+
+
+def summary(r: dict[str, Any]) -> str:
+    """Human-readable table of a ``run_benchmark`` result."""
+    fmt = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
+    lines = [f"hydrajax bench ({'quick' if r['quick'] else 'full'}, median of {r['repeats']})"]
+    for b, v in r["forward"].items():
+        lines.append(
+            f"forward batch {b:>5}: {v['traj_steps_per_s'] / 1e6:7.2f} M traj-steps/s, "
+            f"{v['sim_s_per_wall_s']:8.1f} sim s / wall s, compile {v['compile_s']:.1f} s"
+        )
+    t = r["tuning_loss"]
+    lines += [
+        f"tuning loss ({t['batch']} runs x {t['horizon_s']:g} s, {t['parameters']} params): "
+        f"forward {t['forward_s']:.3f} s, value-and-grad {t['value_and_grad_s']:.3f} s, "
+        f"grad_over_forward {t['grad_over_forward']:.2f}",
+        f"compile value-and-grad {t['compile_value_and_grad_s']:.1f} s; XLA temp "
+        f"{fmt(t['xla_temp_mb'], '.0f')} MB; peak RSS {r['peak_rss_mb']:.0f} MB",
+        f"float32 / float64 at batch 64: {fmt(r['float32_speedup_batch64'], '.2f')}x",
+        f"speedup vs numpy RK4 loop: {fmt(r['speedup_vs_numpy'], '.0f')}x, "
+        f"vs scipy solve_ivp: {fmt(r['speedup_vs_scipy'], '.0f')}x (per trajectory, batch 64)",
+    ]
+    return "\n".join(lines)
+
+
+def run_bench(args: argparse.Namespace) -> int:
+    from hydrajax.bench import run_benchmark
+
+    result = run_benchmark(quick=args.quick, progress=sys.stderr)
+    print(json.dumps(result, indent=2) if args.json else summary(result))
+    return 0
