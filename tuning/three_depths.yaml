@@ -5,7 +5,7 @@
 # by the start parameters, geometric mean over references, soft worst case over depths
 # (temperature on the log-loss).  Horizon curriculum 2 -> 5 -> 10 -> 20 s; Adam on
 # log / cumulative-softplus coordinates, per-stage warm restarts (peak learning_rate x
-# stage_lr_decay^s).  About 8 min on 2 CPU cores.  Keys: hydrajax.tune.config.TuneConfig.
+# stage_lr_decay^s).  About 10-13 min on 2 CPU cores (README: median of 3 runs).  Keys: hydrajax.tune.config.TuneConfig.
 controller: efabc
 start: baseline
 depths_m: [0.0, 4500.0, 11000.0]

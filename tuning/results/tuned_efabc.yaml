@@ -47,7 +47,7 @@ fuzzy:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-16T06:12:33Z'
+  created_utc: '2026-12-16T06:52:03Z'
   source: hydrajax tune
   start: baseline
   depths_m: [0.0, 4500.0, 11000.0]
@@ -86,7 +86,7 @@ provenance:
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
-  wall_s: 776.7736228880001
+  wall_s: 610.7852878979998
 metrics:
   depth_0_m:
     before:
