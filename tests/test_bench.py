@@ -41,3 +41,19 @@ def test_bench_is_a_subcommand(capsys):
     with pytest.raises(SystemExit) as e:
         cli.build_parser().parse_args(["bench", "--help"])
     assert e.value.code == 0 and "--quick" in capsys.readouterr().out
+
+
+def test_gpu_benchmark_script_skips_cleanly_without_a_gpu(tmp_path):
+    import pathlib
+    import subprocess
+
+    import jax
+
+    if any(d.platform == "gpu" for d in jax.devices()):
+        pytest.skip("a GPU is present: the script would run the full benchmark")
+    script = pathlib.Path(__file__).resolve().parents[1] / "experiments" / "gpu_benchmark.sh"
+    proc = subprocess.run(
+        ["bash", str(script), str(tmp_path / "gpu")], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0 and "skipped" in proc.stdout, proc.stderr
+    assert not (tmp_path / "gpu").exists()  # nothing written when skipped
