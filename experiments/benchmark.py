@@ -55,11 +55,13 @@ def markdown(r: dict) -> str:
         f"{t['parameters']} parameters)",
         "",
         "| forward (s) | value-and-grad (s) | grad_over_forward | compile forward (s) "
-        "| compile value-and-grad (s) | XLA temp (MB) | peak RSS of the process (MB) |",
-        "|---|---|---|---|---|---|---|",
+        "| compile value-and-grad (s) | XLA temp (MB) | peak RSS, one iteration alone (MB) "
+        "| peak RSS of the whole benchmark (MB) |",
+        "|---|---|---|---|---|---|---|---|",
         f"| {t['forward_s']:.3f} | {t['value_and_grad_s']:.3f} | {t['grad_over_forward']:.2f} "
         f"| {t['compile_forward_s']:.1f} | {t['compile_value_and_grad_s']:.1f} "
-        f"| {fmt(t['xla_temp_mb'], '.0f')} | {r['peak_rss_mb']:.0f} |",
+        f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} "
+        f"| {r['peak_rss_mb']:.0f} |",
         "",
         "## float32 and baselines",
         "",

@@ -9,6 +9,8 @@ Every timing is the median of ``repeats`` runs after one warm-up call, each ende
   second, at batch 1, 3, 64 and 1024;
 * the tuning loss (the main job's: 3 depths x 2 references) forward and value-and-grad, and
   their ratio ``grad_over_forward``, with the XLA temp memory of the compiled gradient;
+* peak RSS: of the whole benchmark process, and of a fresh process that runs one tuning
+  value-and-grad (what a tuning iteration needs);
 * float32 against float64 at batch 64 (float32 runs in a fresh interpreter: x64 is global);
 * baselines a user would otherwise write, driven by the same (jitted) controller: the
   independent numpy plant of ``tests/reference_plant.py`` with a plain fixed-step RK4 loop
@@ -157,6 +159,31 @@ def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, 
     return json.loads(proc.stdout.strip().splitlines()[-1])[str(batch)]
 
 
+_RSS_WORKER = """
+import json, resource, sys, jax
+jax.config.update("jax_enable_x64", True)
+from hydrajax.bench import tuning_loss
+r = tuning_loss(float(sys.argv[1]), 1)
+r["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+print(json.dumps(r))
+"""
+
+
+def tuning_iteration_rss_mb(horizon_s: float) -> float | None:
+    """Peak RSS of a fresh process that compiles and runs the tuning value-and-grad (MB).
+
+    This is what one tuning iteration needs (imports, compile, one forward and gradient),
+    without the other measurements of the benchmark in the same process.
+    """
+    proc = subprocess.run(
+        [sys.executable, "-c", _RSS_WORKER, str(horizon_s)],
+        capture_output=True, text=True, timeout=1200,
+    )
+    if proc.returncode != 0:
+        return None
+    return float(json.loads(proc.stdout.strip().splitlines()[-1])["peak_rss_mb"])
+
+
 def _reference_plant():
     """tests/reference_plant.py of the checkout (independent numpy plant), or None."""
     path = REPO / "tests" / "reference_plant.py"
@@ -261,6 +288,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
     say(f"tuning loss value-and-grad, {loss_h:g} s")
     loss = tuning_loss(loss_h, repeats)
     peak_rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    say("peak RSS of one tuning iteration (fresh interpreter)")
+    iteration_rss = tuning_iteration_rss_mb(loss_h)
     say("float32 forward at batch 64 (fresh interpreter)")
     f32 = float32_throughput(64, fwd_h, repeats)
     say("numpy / scipy baselines")
@@ -283,6 +312,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
             "tuning_value_and_grad": loss["compile_value_and_grad_s"],
         },
         "peak_rss_mb": peak_rss_mb,
+        "tuning_iteration_peak_rss_mb": iteration_rss,
         "float32_batch64": f32,
         "float32_speedup_batch64": (
             f32["traj_steps_per_s"] / fwd["64"]["traj_steps_per_s"]

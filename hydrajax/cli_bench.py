@@ -41,7 +41,8 @@ def summary(r: dict[str, Any]) -> str:
         f"forward {t['forward_s']:.3f} s, value-and-grad {t['value_and_grad_s']:.3f} s, "
         f"grad_over_forward {t['grad_over_forward']:.2f}",
         f"compile value-and-grad {t['compile_value_and_grad_s']:.1f} s; XLA temp "
-        f"{fmt(t['xla_temp_mb'], '.0f')} MB; peak RSS {r['peak_rss_mb']:.0f} MB",
+        f"{fmt(t['xla_temp_mb'], '.0f')} MB; peak RSS {r['peak_rss_mb']:.0f} MB "
+        f"(one tuning iteration alone: {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} MB)",
         f"float32 / float64 at batch 64: {fmt(r['float32_speedup_batch64'], '.2f')}x",
         f"speedup vs numpy RK4 loop: {fmt(r['speedup_vs_numpy'], '.0f')}x, "
         f"vs scipy solve_ivp: {fmt(r['speedup_vs_scipy'], '.0f')}x (per trajectory, batch 64)",
