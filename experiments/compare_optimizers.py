@@ -48,7 +48,7 @@ import numpy as np  # noqa: E402
 from hydrajax.tune import loss as loss_mod  # noqa: E402
 from hydrajax.tune import optimizer as opt_mod  # noqa: E402
 from hydrajax.tune.config import Stage, TuneConfig, replace  # noqa: E402
-from hydrajax.tune.params import from_unconstrained, to_unconstrained  # noqa: E402
+from hydrajax.tune.params import to_unconstrained  # noqa: E402
 
 HERE = pathlib.Path(__file__).parent
 OUT = HERE / "results"
@@ -121,9 +121,7 @@ def cmaes_run(config: TuneConfig, budget: int, sigma0: float, seed: int) -> dict
 
         return jax.vmap(one)(zs)
 
-    opt = cmaes.CMA(
-        mean=np.asarray(z0, dtype=np.float64), sigma=sigma0, seed=seed, bounds=None
-    )
+    opt = cmaes.CMA(mean=np.asarray(z0, dtype=np.float64), sigma=sigma0, seed=seed, bounds=None)
     pop = opt.population_size
     per_candidate = len(config.depths_m) * len(config.references)
     generations = max(1, budget // (pop * per_candidate))
@@ -213,8 +211,11 @@ def main(argv: list[str] | None = None) -> None:
                 "grad_wall_s": grad["wall_s"][-1],
                 "grad_to_cma": need,
                 "grad_wall_to_cma": next(
-                    (w for w, v in zip(grad["wall_s"], grad["best_loss"], strict=True)
-                     if v <= cma_final),
+                    (
+                        w
+                        for w, v in zip(grad["wall_s"], grad["best_loss"], strict=True)
+                        if v <= cma_final
+                    ),
                     math.inf,
                 ),
             }
@@ -248,7 +249,8 @@ def _markdown(summary: list[dict], args: argparse.Namespace) -> str:
         " trajectory also pays for its reverse pass (see the wall-time columns).  Curves:"
         " `compare_optimizers.png`, data: `compare_optimizers.csv`.",
         "",
-        "| controller | parameters | CMA-ES final loss | CMA-ES trajectories (pop) | CMA-ES wall (s) "
+        "| controller | parameters | CMA-ES final loss | CMA-ES trajectories (pop) "
+        "| CMA-ES wall (s) "
         "| gradient final loss | gradient trajectories | gradient wall (s) "
         "| gradient trajectories to reach CMA-ES final | ratio to CMA-ES budget "
         "| gradient wall to reach it (s) |",

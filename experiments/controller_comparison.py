@@ -121,8 +121,11 @@ def plot(files: dict, path: pathlib.Path) -> None:
     import matplotlib.pyplot as plt
 
     depths = files["efabc"]["loaded"].provenance["depths_m"]
-    panels = (("sine", "M_e_n", "sine M_e (N)"), ("square", "t_s_s", "square t_s (s)"),
-              ("square", "delta_pct", "square overshoot δ (%)"))
+    panels = (
+        ("sine", "M_e_n", "sine M_e (N)"),
+        ("square", "t_s_s", "square t_s (s)"),
+        ("square", "delta_pct", "square overshoot δ (%)"),
+    )
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.3))
     x = np.arange(len(depths))
     width = 0.13
@@ -130,11 +133,19 @@ def plot(files: dict, path: pathlib.Path) -> None:
         i = 0
         for kind in KINDS:
             for when, hatch in (("before", "//"), ("after", "")):
-                vals = [float(files[kind]["loaded"].metrics[report.depth_key(z)][when][ref][key])
-                        for z in depths]
-                ax.bar(x + (i - 2.5) * width, vals, width, hatch=hatch, color=f"C{KINDS.index(kind)}",
-                       alpha=0.45 if when == "before" else 1.0,
-                       label=f"{kind.upper()} {'baseline' if when == 'before' else 'tuned'}")
+                vals = [
+                    float(files[kind]["loaded"].metrics[report.depth_key(z)][when][ref][key])
+                    for z in depths
+                ]
+                ax.bar(
+                    x + (i - 2.5) * width,
+                    vals,
+                    width,
+                    hatch=hatch,
+                    color=f"C{KINDS.index(kind)}",
+                    alpha=0.45 if when == "before" else 1.0,
+                    label=f"{kind.upper()} {'baseline' if when == 'before' else 'tuned'}",
+                )
                 i += 1
         ax.set_xticks(x, [f"{z:g} m" for z in depths])
         ax.set_title(label, fontsize=10)
@@ -156,14 +167,14 @@ def main() -> None:
     common = common_losses(files)
     depths = files["efabc"]["loaded"].provenance["depths_m"]
     common_rows = [
-        "| gain set | loss (1 = baseline EFABC) | "
-        + " | ".join(f"{z:g} m" for z in depths) + " |",
+        "| gain set | loss (1 = baseline EFABC) | " + " | ".join(f"{z:g} m" for z in depths) + " |",
         "|---|---|" + "---|" * len(depths),
     ]
     for (kind, when), (value, per_depth) in common.items():
         common_rows.append(
             f"| {kind.upper()} {when} | {value:.4f} | "
-            + " | ".join(f"{v:.4f}" for v in per_depth) + " |"
+            + " | ".join(f"{v:.4f}" for v in per_depth)
+            + " |"
         )
     lines = [
         "# Tuned PI vs tuned EABC vs tuned EFABC (Tables 3 and 4 analogue)",
@@ -192,7 +203,10 @@ def main() -> None:
     ]
     if args.recompute:
         worst = recompute(files)
-        lines += ["", f"Re-simulated: largest relative difference to the recorded indices {worst:.1e}."]
+        lines += [
+            "",
+            f"Re-simulated: largest relative difference to the recorded indices {worst:.1e}.",
+        ]
     text = "\n".join(lines) + "\n"
     (OUT / "controller_comparison.md").write_text(text)
     plot(files, OUT / "controller_comparison.png")

@@ -47,7 +47,7 @@ from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
 
-TS_S = 0.01
+TS_S = SimConfig().ts_s  # the rig's sampling period; every run here uses the defaults
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -111,9 +111,7 @@ def tuning_loss(horizon_s: float, repeats: int) -> dict[str, Any]:
     key = jax.random.PRNGKey(0)
     scales = jnp.ones((len(config.references), len(config.depths_m)))
 
-    forward = jax.jit(
-        lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
-    )
+    forward = jax.jit(lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0])
     value_and_grad = jax.jit(
         jax.value_and_grad(
             lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
@@ -146,19 +144,6 @@ from hydrajax.bench import forward_throughput
 print(json.dumps(forward_throughput([int(sys.argv[1])], float(sys.argv[2]), int(sys.argv[3]))))
 """
 
-
-def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, Any] | None:
-    """Forward throughput in float32, measured in a fresh interpreter."""
-    env = {k: v for k, v in os.environ.items() if k != "JAX_ENABLE_X64"}
-    proc = subprocess.run(
-        [sys.executable, "-c", _FLOAT32_WORKER, str(batch), str(horizon_s), str(repeats)],
-        capture_output=True, text=True, env=env, timeout=1200,
-    )
-    if proc.returncode != 0:
-        return {"error": proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"}
-    return json.loads(proc.stdout.strip().splitlines()[-1])[str(batch)]
-
-
 _RSS_WORKER = """
 import json, resource, sys, jax
 jax.config.update("jax_enable_x64", True)
@@ -169,19 +154,35 @@ print(json.dumps(r))
 """
 
 
+def _in_fresh_interpreter(code: str, *args: Any) -> tuple[dict[str, Any] | None, str]:
+    """Run ``code`` in a new Python (x64 off unless it turns it on); (its JSON, stderr tail)."""
+    env = {k: v for k, v in os.environ.items() if k != "JAX_ENABLE_X64"}
+    proc = subprocess.run(
+        [sys.executable, "-c", code, *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=1200,
+    )
+    if proc.returncode != 0:
+        return None, (proc.stderr.strip().splitlines() or ["failed"])[-1]
+    return json.loads(proc.stdout.strip().splitlines()[-1]), ""
+
+
+def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, Any]:
+    """Forward throughput in float32, measured in a fresh interpreter (x64 is global)."""
+    out, err = _in_fresh_interpreter(_FLOAT32_WORKER, batch, horizon_s, repeats)
+    return {"error": err} if out is None else out[str(batch)]
+
+
 def tuning_iteration_rss_mb(horizon_s: float) -> float | None:
     """Peak RSS of a fresh process that compiles and runs the tuning value-and-grad (MB).
 
     This is what one tuning iteration needs (imports, compile, one forward and gradient),
     without the other measurements of the benchmark in the same process.
     """
-    proc = subprocess.run(
-        [sys.executable, "-c", _RSS_WORKER, str(horizon_s)],
-        capture_output=True, text=True, timeout=1200,
-    )
-    if proc.returncode != 0:
-        return None
-    return float(json.loads(proc.stdout.strip().splitlines()[-1])["peak_rss_mb"])
+    out, _ = _in_fresh_interpreter(_RSS_WORKER, horizon_s)
+    return None if out is None else float(out["peak_rss_mb"])
 
 
 def _reference_plant():
@@ -218,7 +219,8 @@ def baselines(horizon_s: float) -> dict[str, Any] | None:
 
     def sensors(y):
         return Measurement(
-            jnp.asarray(y[0]), jnp.asarray(y[n_mech : n_mech + nz : 2].sum()),
+            jnp.asarray(y[0]),
+            jnp.asarray(y[n_mech : n_mech + nz : 2].sum()),
             jnp.asarray(y[n_mech + nz :: 2].sum()),
         )
 
@@ -316,7 +318,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
         "float32_batch64": f32,
         "float32_speedup_batch64": (
             f32["traj_steps_per_s"] / fwd["64"]["traj_steps_per_s"]
-            if f32 and "traj_steps_per_s" in f32 else None
+            if f32 and "traj_steps_per_s" in f32
+            else None
         ),
         "baselines": base,
         "speedup_vs_numpy": base["numpy_rk4_s_per_traj_s"] / per64 if base else None,

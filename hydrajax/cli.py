@@ -39,6 +39,7 @@ PROG = "hydrajax"
 EXIT_OK = 0
 EXIT_FAILURE = 1  # the input was valid but something failed (e.g. the plot file not written)
 EXIT_USAGE = 2  # bad command line; same status as argparse's own errors
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, what shells report for Ctrl-C (SIGTERM too, see below)
 
 # Engineering units, used only for human-readable output and plots (STYLE 1).
 PA_PER_MPA = 1e6
@@ -786,7 +787,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return report_error(str(exc))
     except KeyboardInterrupt:  # commands without a partial result (tune, sweep handle theirs)
         print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # `hydrajax ... | head`: the reader left; stop quietly like other Unix tools do, and
         # point stdout at devnull so the interpreter's final flush does not complain.

@@ -14,7 +14,6 @@ from hydrajax import gains_io, sweep
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
 
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, what shells report for Ctrl-C
 MAX_POINTS = 4096  # one vmap call; beyond this a user wants chunks over several calls
 
 
@@ -158,7 +157,7 @@ def run_sweep(args: argparse.Namespace) -> int:
             f"calls; complete gain sets written to {args.out} (sweep_status.yaml: partial)",
             file=sys.stderr,
         )
-        return EXIT_INTERRUPTED
+        return _cli.EXIT_INTERRUPTED
     for path in sweep.write_sweep(results, args.out):
         print(f"wrote {path}")
     print(f"wrote {_write_status(args.out, partial=False, done=done, requested=len(done))}")

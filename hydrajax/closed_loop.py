@@ -131,12 +131,12 @@ def simulate_closed_loop(
         r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)
         meas = measure(y, k, sensors)
+        if faults is not None:
+            meas, frozen = sensed(meas, frozen, t_k, faults)
+        c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
         if faults is None:
-            c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
             x_next = plant_period_step(x, u, plant, config)
         else:
-            meas, frozen = sensed(meas, frozen, t_k, faults)
-            c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
             x_next = faulty_period_step(x, u, plant, t_k, config.ts_s, config.n_substeps, faults)
         finite = jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa)
         # |F| <= limit is False for NaN too; the flag latches.

@@ -37,12 +37,11 @@ from __future__ import annotations
 
 import math
 
-import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, replace, static_field
 from hydrajax.control.sensors import Measurement
-from hydrajax.integrate import rk4_step
+from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
 
 CHANNELS = ("x_p", "p1s", "p2s")
@@ -82,7 +81,8 @@ class FaultScenario:
 
 
 def _vec(x) -> jnp.ndarray:
-    return jnp.stack([jnp.asarray(v, dtype=float) for v in x]) if isinstance(x, tuple) else x
+    """A per-channel field (3-tuple or (3,) array) as one (3,) array."""
+    return jnp.asarray(x)
 
 
 def sensed(meas: Measurement, frozen: jnp.ndarray, t_s, faults: FaultScenario):
@@ -98,22 +98,23 @@ def sensed(meas: Measurement, frozen: jnp.ndarray, t_s, faults: FaultScenario):
         (faulty Measurement, new ``frozen`` carry: the clean reading while not yet frozen).
     """
     clean = jnp.stack([meas.x_p_m, meas.p1s_pa, meas.p2s_pa])
-    is_frozen = t_s >= _vec(faults.sensor_freeze_from_s)
-    reading = jnp.where(is_frozen, frozen, clean)
+    # Before the onset the carry follows the clean reading; from it on it stays put.
+    held = jnp.where(t_s >= _vec(faults.sensor_freeze_from_s), frozen, clean)
     # Drift: a bias growing linearly from its onset (max keeps it 0 before; with the onset
     # at +inf, t - inf = -inf and max gives 0: no inf * 0).
     age = jnp.maximum(t_s - _vec(faults.sensor_drift_from_s), 0.0)
-    reading = reading + _vec(faults.sensor_drift_per_s) * age
+    reading = held + _vec(faults.sensor_drift_per_s) * age
     reading = jnp.clip(reading, _vec(faults.sensor_low), _vec(faults.sensor_high))
     reading = jnp.where(t_s >= _vec(faults.sensor_nan_from_s), jnp.nan, reading)
-    new_frozen = jnp.where(is_frozen, frozen, clean)
-    return Measurement(reading[0], reading[1], reading[2]), new_frozen
+    return Measurement(reading[0], reading[1], reading[2]), held
 
 
 def supply_pressure_pa(p_supply_pa, t_s, faults: FaultScenario):
     """Supply pressure at t: P_s (1 - f (1 - exp(-(t - t0)/tau))) after the sag onset t0."""
     age = jnp.maximum(t_s - faults.supply_sag_from_s, 0.0)
-    return p_supply_pa * (1.0 - faults.supply_sag_fraction * (1.0 - jnp.exp(-age / faults.supply_sag_tau_s)))
+    return p_supply_pa * (
+        1.0 - faults.supply_sag_fraction * (1.0 - jnp.exp(-age / faults.supply_sag_tau_s))
+    )
 
 
 def spool_stuck(t_s, faults: FaultScenario):
@@ -130,7 +131,7 @@ def faulty_period_step(state, u_ma, plant: plant_mod.Plant, t_s, ts_s, n_substep
     """One sampling period of the plant with the plant faults acting (RK4 substeps).
 
     Sag and stuck spool are set from t_k for the whole period; the cavitation projection
-    follows every substep.
+    follows every substep (``hold_period``'s ``project``).
     """
     valve = replace(
         plant.params.valve,
@@ -143,16 +144,16 @@ def faulty_period_step(state, u_ma, plant: plant_mod.Plant, t_s, ts_s, n_substep
         d = plant_mod.rhs(x, u, p)
         return d._replace(x_v_m=moving * d.x_v_m)
 
-    p_min = min_chamber_pressure_pa(plant, faults)
-    dt = ts_s / n_substeps
+    project = None
+    if faults.cavitation:
+        p_min = min_chamber_pressure_pa(plant, faults)
 
-    def body(_, x):
-        x = rk4_step(rhs, x, u_ma, faulty_plant, dt)
-        if faults.cavitation:
-            x = x._replace(p1c_pa=jnp.maximum(x.p1c_pa, p_min), p2c_pa=jnp.maximum(x.p2c_pa, p_min))
-        return x
+        def project(x):
+            return x._replace(
+                p1c_pa=jnp.maximum(x.p1c_pa, p_min), p2c_pa=jnp.maximum(x.p2c_pa, p_min)
+            )
 
-    return jax.lax.fori_loop(0, n_substeps, body, state)
+    return hold_period(rhs, state, u_ma, faulty_plant, ts_s, n_substeps, project)
 
 
 # ----------------------------------------------------------------------------------------
@@ -174,8 +175,15 @@ class FaultSpecError(ValueError):
     """A --fault string that does not follow :data:`FAULT_SYNTAX`."""
 
 
-def _number(text: str, what: str, spec: str, *, low: float = -math.inf, high: float = math.inf,
-            allow_inf: bool = False) -> float:
+def _number(
+    text: str,
+    what: str,
+    spec: str,
+    *,
+    low: float = -math.inf,
+    high: float = math.inf,
+    allow_inf: bool = False,
+) -> float:
     try:
         value = float(text)
     except ValueError:
@@ -209,8 +217,15 @@ def parse_fault(spec: str, scenario: FaultScenario | None = None) -> FaultScenar
             f"--fault {spec!r}: unknown fault {name!r}; expected one of {', '.join(FAULT_SYNTAX)}"
         )
     form = FAULT_SYNTAX[name]
-    arity = {"dropout": (2,), "freeze": (2,), "saturate": (3,), "drift": (2, 3),
-             "supply-sag": (2, 3), "spool-stuck": (2,), "cavitation": (0,)}[name]
+    arity = {
+        "dropout": (2,),
+        "freeze": (2,),
+        "saturate": (3,),
+        "drift": (2, 3),
+        "supply-sag": (2, 3),
+        "spool-stuck": (2,),
+        "cavitation": (0,),
+    }[name]
     if len(fields) not in arity:
         raise FaultSpecError(f"--fault {spec!r}: expected {form}")
     time = lambda text, what="T_S": _number(text, what, spec, low=0.0)  # noqa: E731
@@ -230,7 +245,9 @@ def parse_fault(spec: str, scenario: FaultScenario | None = None) -> FaultScenar
         low = _number(fields[1], "LOW", spec, allow_inf=True)
         high = _number(fields[2], "HIGH", spec, allow_inf=True)
         if not low < high:
-            raise FaultSpecError(f"--fault {spec!r}: LOW must be below HIGH, got {low:g} >= {high:g}")
+            raise FaultSpecError(
+                f"--fault {spec!r}: LOW must be below HIGH, got {low:g} >= {high:g}"
+            )
         scenario = _set_channel(scenario, "sensor_low", channel, low)
         return _set_channel(scenario, "sensor_high", channel, high)
     if name == "drift":
@@ -242,11 +259,17 @@ def parse_fault(spec: str, scenario: FaultScenario | None = None) -> FaultScenar
     if name == "supply-sag":
         fraction = _number(fields[0], "FRACTION", spec, low=0.0, high=1.0)
         tau = _number(fields[2], "TAU_S", spec, low=1e-6) if len(fields) == 3 else 1.0
-        return replace(scenario, supply_sag_fraction=fraction,
-                       supply_sag_from_s=time(fields[1]), supply_sag_tau_s=tau)
+        return replace(
+            scenario,
+            supply_sag_fraction=fraction,
+            supply_sag_from_s=time(fields[1]),
+            supply_sag_tau_s=tau,
+        )
     if name == "spool-stuck":
         t0, t1 = time(fields[0], "T0_S"), time(fields[1], "T1_S")
         if not t0 < t1:
-            raise FaultSpecError(f"--fault {spec!r}: T0_S must be before T1_S, got {t0:g} >= {t1:g}")
+            raise FaultSpecError(
+                f"--fault {spec!r}: T0_S must be before T1_S, got {t0:g} >= {t1:g}"
+            )
         return replace(scenario, spool_stuck_from_s=t0, spool_stuck_until_s=t1)
     return replace(scenario, cavitation=True)

@@ -34,15 +34,26 @@ def rk4_step(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray
 
 
 def hold_period(
-    rhs: Rhs, state: State, inputs: Any, params: Any, period_s: jnp.ndarray, n_substeps: int
+    rhs: Rhs,
+    state: State,
+    inputs: Any,
+    params: Any,
+    period_s: jnp.ndarray,
+    n_substeps: int,
+    project: Callable[[State], State] | None = None,
 ) -> State:
-    """Integrate over one sampling period with ``inputs`` held, in ``n_substeps`` RK4 steps."""
+    """Integrate over one sampling period with ``inputs`` held, in ``n_substeps`` RK4 steps.
+
+    ``project``, if given, is applied to the state after every substep (a constraint such as
+    the cavitation clamp of ``hydrajax.faults``).
+    """
     if n_substeps < 1:
         raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
     dt = period_s / n_substeps
 
     def body(_, x):
-        return rk4_step(rhs, x, inputs, params, dt)
+        x = rk4_step(rhs, x, inputs, params, dt)
+        return x if project is None else project(x)
 
     return jax.lax.fori_loop(0, n_substeps, body, state)
 

@@ -13,26 +13,25 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 import numpy as np
-import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-hypothesis = pytest.importorskip("hypothesis")
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-from hydrajax import gains_io  # noqa: E402
-from hydrajax._pytree import replace  # noqa: E402
-from hydrajax.closed_loop import simulate_closed_loop  # noqa: E402
-from hydrajax.physics import fluid  # noqa: E402
-from hydrajax.physics.plant import PlantParams  # noqa: E402
-from hydrajax.references import AMPLITUDE_N, make_reference  # noqa: E402
-from hydrajax.tune.params import from_unconstrained, to_unconstrained  # noqa: E402
+from hydrajax import gains_io
+from hydrajax._pytree import replace
+from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax.physics import fluid
+from hydrajax.physics.plant import PlantParams
+from hydrajax.references import AMPLITUDE_N, make_reference
+from hydrajax.tune.params import from_unconstrained, to_unconstrained
 
 HORIZON_S = 1.0
 REF = make_reference("sine", HORIZON_S)
 EFABC = gains_io.load_preset("baseline", "efabc")
 Z0, SPEC = to_unconstrained(EFABC, "efabc")
 SETTINGS = settings(
-    max_examples=8, deadline=None, derandomize=True,
+    max_examples=8,
+    deadline=None,
+    derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
 
@@ -41,7 +40,10 @@ def _plant(depth_m, temperature_c, beta_scale, stiffness_scale, supply_pa):
     p = PlantParams(fluid=fluid.fluid_at_depth(depth_m, temperature_c))
     p = replace(p, fluid=replace(p.fluid, beta_e_pa=p.fluid.beta_e_pa * beta_scale))
     p = replace(
-        p, cylinder=replace(p.cylinder, stiffness_n_per_m=p.cylinder.stiffness_n_per_m * stiffness_scale)
+        p,
+        cylinder=replace(
+            p.cylinder, stiffness_n_per_m=p.cylinder.stiffness_n_per_m * stiffness_scale
+        ),
     )
     return replace(p, valve=replace(p.valve, p_supply_pa=supply_pa))
 
@@ -85,8 +87,32 @@ def test_random_valid_parameters_give_finite_runs_and_gradients(
 
 VALID_TEXT = gains_io.dumps(gains_io.gains_to_dict(EFABC, {"source": "property test"}, {}))
 YAML_NOISE = st.sampled_from(
-    [":", "- ", "{", "}", "[", "]", "!!python/object:os.system", "&a ", "*a", "\t", "\n",
-     "nan", ".inf", "-1e999", "'", '"', "#", "? ", "|", ">", "\x00", "é", "0x1F", "~"]
+    [
+        ":",
+        "- ",
+        "{",
+        "}",
+        "[",
+        "]",
+        "!!python/object:os.system",
+        "&a ",
+        "*a",
+        "\t",
+        "\n",
+        "nan",
+        ".inf",
+        "-1e999",
+        "'",
+        '"',
+        "#",
+        "? ",
+        "|",
+        ">",
+        "\x00",
+        "é",
+        "0x1F",
+        "~",
+    ]
 )
 
 

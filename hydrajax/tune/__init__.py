@@ -110,13 +110,7 @@ def tune(
     except KeyboardInterrupt:
         # Interrupted while simulating the before/after metrics: the loop is finished and
         # checkpointed, so keep its best gains as a partial file; --resume writes the report.
-        report.write_partial(res, out)
-        if progress is not None:
-            print(
-                f"interrupted while writing the report: best gains in {out} (partial), "
-                "resume with --resume to finish it",
-                file=progress,
-            )
+        on_interrupt(res)
         raise
     paths.update(yaml=files["yaml"], markdown=files["markdown"], plots=files["plots"])
     if progress is not None:
