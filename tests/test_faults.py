@@ -176,17 +176,53 @@ def test_bad_fault_specs_are_rejected_with_the_spec_and_the_rule(spec, words):
     assert repr(spec) in str(info.value) and words in str(info.value)
 
 
-def test_every_fault_kind_has_a_documented_syntax():
-    assert set(FAULT_SYNTAX) == {
-        "dropout", "freeze", "saturate", "drift", "supply-sag", "spool-stuck", "cavitation"
+# One valid spec per documented fault kind, and the field it must change.
+EXAMPLES = {
+    "dropout": ("dropout:p1s:5", "sensor_nan_from_s"),
+    "freeze": ("freeze:x_p:5", "sensor_freeze_from_s"),
+    "saturate": ("saturate:p1s:0:12e6", "sensor_high"),
+    "drift": ("drift:p2s:2e5:3", "sensor_drift_per_s"),
+    "supply-sag": ("supply-sag:0.8:1:0.1", "supply_sag_fraction"),
+    "spool-stuck": ("spool-stuck:0:0.3", "spool_stuck_from_s"),
+    "cavitation": ("cavitation", "cavitation"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(FAULT_SYNTAX))
+def test_every_documented_fault_parses_and_changes_its_field(kind):
+    spec, field = EXAMPLES[kind]  # a KeyError here: a documented kind without an example
+    default = FaultScenario()
+    parsed = parse_fault(spec)
+    assert getattr(parsed, field) != getattr(default, field), spec
+    # Only that fault is switched on: every other field keeps its off value.
+    others = {
+        f for f in FaultScenario.__dataclass_fields__ if getattr(parsed, f) != getattr(default, f)
     }
+    assert others <= {
+        field,
+        "sensor_low",
+        "sensor_drift_from_s",
+        "supply_sag_from_s",
+        "supply_sag_tau_s",
+        "spool_stuck_until_s",
+    }, (spec, others)
 
 
 def test_simulate_cli_reports_faults_and_rejects_bad_ones(capsys):
     code = cli.main(
         [
-            "simulate", "--controller", "efabc", "--depth-m", "0", "--reference", "sine",
-            "--duration-s", "1", "--fault", "dropout:p2s:0.5", "--json",
+            "simulate",
+            "--controller",
+            "efabc",
+            "--depth-m",
+            "0",
+            "--reference",
+            "sine",
+            "--duration-s",
+            "1",
+            "--fault",
+            "dropout:p2s:0.5",
+            "--json",
         ]
     )
     out, _ = capsys.readouterr()
@@ -194,8 +230,17 @@ def test_simulate_cli_reports_faults_and_rejects_bad_ones(capsys):
     assert code == 0 and report["faults"] == ["dropout:p2s:0.5"]
     assert report["measurement_held_samples"] == 50 and report["diverged"] is False
     code = cli.main(
-        ["simulate", "--controller", "pi", "--depth-m", "0", "--reference", "sine",
-         "--fault", "dropout:q1:1"]
+        [
+            "simulate",
+            "--controller",
+            "pi",
+            "--depth-m",
+            "0",
+            "--reference",
+            "sine",
+            "--fault",
+            "dropout:q1:1",
+        ]
     )
     _, err = capsys.readouterr()
     assert code == 2 and "argument --fault 'dropout:q1:1'" in err and err.count("\n") == 1

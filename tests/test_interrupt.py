@@ -33,8 +33,9 @@ CONFIG = {
     "depths_m": [0.0, 11000.0],
     "references": ["sine"],
     "reference_weights": [1.0],
-    "stages": [{"horizon_s": 0.5, "iterations": 30}],
-    "validation_horizon_s": 0.5,
+    # Long enough that the three kills (<= 8 s each, ~4 s of it start-up) cannot finish it.
+    "stages": [{"horizon_s": 1.0, "iterations": 60}],
+    "validation_horizon_s": 1.0,
     "checkpoint_every": 1,
     "validate_every": 5,
     "warmup_iterations": 0,
@@ -95,8 +96,13 @@ def job(tmp_path_factory):
     p = _start(config, ref, cache)
     _, err = p.communicate(timeout=300)
     assert p.returncode == 0, err
-    return {"dir": d, "config": config, "cache": cache, "ref": ref,
-            "ref_s": time.perf_counter() - t0}
+    return {
+        "dir": d,
+        "config": config,
+        "cache": cache,
+        "ref": ref,
+        "ref_s": time.perf_counter() - t0,
+    }
 
 
 def test_sigkill_sigterm_and_resume_give_the_uninterrupted_result(job):
@@ -107,7 +113,9 @@ def test_sigkill_sigterm_and_resume_give_the_uninterrupted_result(job):
     # the iterations; after each, whatever is on disk must be valid.
     for _ in range(3):
         p = _start(job["config"], out, job["cache"])
-        time.sleep(float(rng.uniform(2.0, 12.0)))
+        time.sleep(float(rng.uniform(2.0, 8.0)))
+        # A run that ended on its own was not killed: the test would prove nothing.
+        assert p.poll() is None, "the job finished before SIGKILL: lengthen CONFIG's stage"
         p.send_signal(signal.SIGKILL)
         p.communicate(timeout=60)
         _assert_outputs_valid(out)
