@@ -209,38 +209,12 @@ def test_every_documented_fault_parses_and_changes_its_field(kind):
 
 
 def test_simulate_cli_reports_faults_and_rejects_bad_ones(capsys):
-    code = cli.main(
-        [
-            "simulate",
-            "--controller",
-            "efabc",
-            "--depth-m",
-            "0",
-            "--reference",
-            "sine",
-            "--duration-s",
-            "1",
-            "--fault",
-            "dropout:p2s:0.5",
-            "--json",
-        ]
-    )
+    run = ["simulate", "--depth-m", "0", "--reference", "sine", "--duration-s", "1"]
+    code = cli.main([*run, "--controller", "efabc", "--fault", "dropout:p2s:0.5", "--json"])
     out, _ = capsys.readouterr()
     report = json.loads(out)
     assert code == 0 and report["faults"] == ["dropout:p2s:0.5"]
     assert report["measurement_held_samples"] == 50 and report["diverged"] is False
-    code = cli.main(
-        [
-            "simulate",
-            "--controller",
-            "pi",
-            "--depth-m",
-            "0",
-            "--reference",
-            "sine",
-            "--fault",
-            "dropout:q1:1",
-        ]
-    )
+    code = cli.main([*run, "--controller", "pi", "--fault", "dropout:q1:1"])
     _, err = capsys.readouterr()
     assert code == 2 and "argument --fault 'dropout:q1:1'" in err and err.count("\n") == 1
