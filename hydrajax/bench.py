@@ -42,7 +42,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import gains_io
-from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax._pytree import broadcast_batch
+from hydrajax.closed_loop import simulate_closed_loop_batch
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
@@ -70,11 +71,10 @@ def _forward_fn(horizon_s: float):
 
     @jax.jit
     def run(depths):
-        def one(z):
-            tr = simulate_closed_loop(plant_params_at_depth(z), ctrl, ref)
-            return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n))
-
-        return jax.vmap(one)(depths)
+        b = depths.shape[0]
+        plants = jax.vmap(plant_params_at_depth)(depths)
+        tr = simulate_closed_loop_batch(plants, broadcast_batch(ctrl, b), broadcast_batch(ref, b))
+        return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)
 
     return run
 

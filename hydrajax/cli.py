@@ -69,7 +69,6 @@ TRANSFER_ENTRIES: dict[str, tuple[int, int]] = {
 }
 
 
-
 class UsageError(Exception):
     """Bad command-line input found after argparse has run (reported like argparse's own)."""
 

@@ -8,12 +8,18 @@ before the loop.
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
 
-from hydrajax.control.controller import ControllerParams, controller_init, controller_step
+from hydrajax.control.controller import (
+    ControllerParams,
+    ControllerState,
+    controller_init,
+    controller_step,
+)
 from hydrajax.control.model import ControllerModel, controller_model
 from hydrajax.control.sensors import SensorParams, measure
 from hydrajax.faults import FaultScenario, faulty_period_step, sensed
@@ -21,6 +27,7 @@ from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
 from hydrajax.references import Reference
+from hydrajax.sharding import map_over_devices, pad_batch
 from hydrajax.simulate import SimConfig, plant_period_step
 
 
@@ -85,64 +92,110 @@ def divergence_time_s(traj: Trajectory) -> jnp.ndarray:
     return jnp.min(jnp.where(traj.diverged, traj.t_s, jnp.inf), axis=-1)
 
 
-@jax.jit
-def simulate_closed_loop(
+DEFAULT_CHUNK = 128
+"""Trajectories per batch-last block (PERF_NOTES: blocks of <= 128 keep the working set of
+one RK4 substep in cache; ``experiments/benchmark.py`` measures the effect)."""
+
+
+def _leading(tree, n: int):
+    """Give every leaf a leading axis of size ``n`` (a shared value for every trajectory)."""
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), tree)
+
+
+def _batch_last(tree):
+    """Move the leading batch axis of every leaf to the end (structure of arrays)."""
+    return jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, -1), tree)
+
+
+class _Start(NamedTuple):
+    """Everything a block of C closed loops needs before the time loop (leading axis C).
+
+    Built by :func:`_prepare` from the parameters alone: the modal line matrices, the
+    controller's model and discretised front end (matrix exponentials), the rest states.
+    Computing it once, outside the time loop and outside any device sharding, is what
+    makes a sharded run use bit-identical matrices (``hydrajax.sharding``).
+    """
+
+    plants: plant_mod.Plant
+    models: ControllerModel
+    x0: plant_mod.PlantState
+    c0: ControllerState
+    frozen0: jnp.ndarray
+    keys: jax.Array
+
+
+def _prepare(
     plant_params: PlantParams,
     ctrl_params: ControllerParams,
     reference: Reference,
-    config: SimConfig = SimConfig(),
-    sensors: SensorParams = SensorParams(),
-    key: jax.Array | None = None,
-    controller_fluid: FluidProps | None = None,
-    faults: FaultScenario | None = None,
-) -> Trajectory:
-    """Run one controller against one plant on one reference.
-
-    Args:
-        plant_params: the true plant (one depth; ``vmap`` over a batch).
-        ctrl_params: controller parameters (``vmap`` over gain sets of one kind).
-        reference: sampled reference (length K sets the horizon).
-        config: sampling period (= controller period) and RK4 substeps.
-        sensors: sensor noise / quantisation (off by default).
-        key: PRNG key for sensor noise (default PRNGKey(0)).
-        controller_fluid: oil the controller assumes; default: the plant's (depth known).
-        faults: sensor and plant faults (``hydrajax.faults``); None: the healthy rig.
-
-    Returns:
-        Trajectory sampled at t_k = k Ts.
-    """
-    plant = plant_mod.build_plant(plant_params)
-    model: ControllerModel = controller_model(plant_params, config.ts_s, fluid=controller_fluid)
-    key = jax.random.PRNGKey(0) if key is None else key
-    n = reference.force_n.shape[0]
-    keys = jax.random.split(key, n)
-
-    x0 = plant_mod.equilibrium_state(plant)
-    y0 = plant_mod.outputs(x0, plant)
-    m0 = measure(y0, keys[0], sensors)
-    frozen0 = jnp.stack(list(m0))
+    keys: jax.Array,
+    controller_fluid: FluidProps | None,
+    config: SimConfig,
+    sensors: SensorParams,
+    faults: FaultScenario | None,
+) -> _Start:
+    n = reference.force_n.shape[-1]
+    plants = jax.vmap(plant_mod.build_plant)(plant_params)
+    fluid = plant_params.fluid if controller_fluid is None else controller_fluid
+    models: ControllerModel = jax.vmap(lambda p, f: controller_model(p, config.ts_s, fluid=f))(
+        plant_params, fluid
+    )
+    sample_keys = jax.vmap(lambda k: jax.random.split(k, n))(keys)  # (C, K, 2)
+    x0 = jax.vmap(plant_mod.equilibrium_state)(plants)
+    m0 = jax.vmap(measure, in_axes=(0, 0, None))(
+        jax.vmap(plant_mod.outputs)(x0, plants), sample_keys[:, 0], sensors
+    )
+    frozen0 = jnp.stack(list(m0), axis=-1)
     if faults is not None:
-        m0, _ = sensed(m0, frozen0, 0.0, faults)
-    c0 = controller_init(ctrl_params, model, m0)
+        m0, _ = jax.vmap(sensed, in_axes=(0, 0, None, None))(m0, frozen0, 0.0, faults)
+    c0 = jax.vmap(controller_init)(ctrl_params, models, m0)
+    return _Start(plants, models, x0, c0, frozen0, sample_keys)
+
+
+def _time_loop(
+    start: _Start,
+    ctrl_params: ControllerParams,
+    reference: Reference,
+    config: SimConfig,
+    sensors: SensorParams,
+    faults: FaultScenario | None,
+) -> Trajectory:
+    """The closed loop of a block of C trajectories; inputs and outputs lead with C.
+
+    Layout (issue 5, PERF_NOTES "layout decides forward speed"): the controller, which runs
+    once per sample, is ``vmap``-ed over the block; the plant, which runs 4 x n_substeps
+    right-hand sides per sample, is integrated batch-last -- every state and matrix entry a
+    contiguous (C,) row -- so the RK4 substeps are elementwise loops over C with no
+    ``vmap`` (and no per-trajectory small-matrix products) inside the hot loop.
+    """
+    n = reference.force_n.shape[-1]
     t = jnp.arange(n) * config.ts_s
+    models = start.models
+    plant = _batch_last(start.plants)
+    measure_all = jax.vmap(measure, in_axes=(0, 0, None))
+    sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
+    step_controllers = jax.vmap(controller_step)
+    if faults is None:
+        period = lambda x, u, t_k: plant_period_step(x, u, plant, config)  # noqa: E731
+    else:
+        period = lambda x, u, t_k: faulty_period_step(  # noqa: E731
+            x, u, plant, t_k, config.ts_s, config.n_substeps, faults
+        )
 
     def step(carry, inputs):
         x, c, frozen, diverged = carry
         r, r_dot, k, t_k = inputs
-        y = plant_mod.outputs(x, plant)
-        meas = measure(y, k, sensors)
+        y = plant_mod.outputs(x, plant)  # (C,) leaves
+        meas = measure_all(y, k, sensors)
         if faults is not None:
-            meas, frozen = sensed(meas, frozen, t_k, faults)
-        c, u, diag = controller_step(c, meas, r, r_dot, ctrl_params, model)
-        if faults is None:
-            x_next = plant_period_step(x, u, plant, config)
-        else:
-            x_next = faulty_period_step(x, u, plant, t_k, config.ts_s, config.n_substeps, faults)
+            meas, frozen = sensed_all(meas, frozen, t_k, faults)
+        c, u, diag = step_controllers(c, meas, r, r_dot, ctrl_params, models)
+        x_next = period(x, u, t_k)
         finite = jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa)
         # |F| <= limit is False for NaN too; the flag latches.
         diverged = diverged | ~(finite & (jnp.abs(y.force_n) <= DIVERGENCE_FORCE_N))
         out = Trajectory(
-            t_s=t_k,
+            t_s=jnp.broadcast_to(t_k, r.shape),
             force_ref_n=r,
             force_n=y.force_n,
             force_pipeline_n=diag.force_pipeline_n,
@@ -169,7 +222,130 @@ def simulate_closed_loop(
         )
         return (x_next, c, frozen, diverged), out
 
-    carry0 = (x0, c0, frozen0, jnp.asarray(False))
-    xs = (reference.force_n, reference.rate_n_per_s, keys, t)
+    if config.checkpoint_period:
+        # Reverse mode then stores one carry per sample and recomputes that period's
+        # substeps in the backward pass (PERF_NOTES "memory"; measured in BENCHMARKS.md).
+        step = jax.checkpoint(step)
+    carry0 = (
+        _batch_last(start.x0),
+        start.c0,
+        start.frozen0,
+        jnp.zeros(reference.force_n.shape[:-1], bool),
+    )
+    xs = (
+        jnp.swapaxes(reference.force_n, 0, 1),
+        jnp.swapaxes(reference.rate_n_per_s, 0, 1),
+        jnp.swapaxes(start.keys, 0, 1),
+        t,
+    )
     _, traj = jax.lax.scan(step, carry0, xs)
-    return traj
+    return jax.tree_util.tree_map(lambda x: jnp.swapaxes(x, 0, 1), traj)
+
+
+def _blocked(fn, chunk_size: int, *args):
+    """``fn(*args)`` over the leading axis in blocks of ``chunk_size`` (``lax.map``)."""
+    b = jax.tree_util.tree_leaves(args)[0].shape[0]
+    if b <= chunk_size:
+        return fn(*args)
+    n_blocks = -(-b // chunk_size)
+    padded, _ = pad_batch(args, chunk_size)
+    split = lambda x: x.reshape((n_blocks, chunk_size) + x.shape[1:])  # noqa: E731
+    out = jax.lax.map(lambda a: fn(*a), jax.tree_util.tree_map(split, padded))
+    return jax.tree_util.tree_map(lambda x: x.reshape((-1,) + x.shape[2:])[:b], out)
+
+
+@functools.partial(jax.jit, static_argnames=("chunk_size", "devices"))
+def simulate_closed_loop_batch(
+    plant_params: PlantParams,
+    ctrl_params: ControllerParams,
+    reference: Reference,
+    config: SimConfig = SimConfig(),
+    sensors: SensorParams = SensorParams(),
+    keys: jax.Array | None = None,
+    controller_fluid: FluidProps | None = None,
+    faults: FaultScenario | None = None,
+    chunk_size: int = DEFAULT_CHUNK,
+    devices: int = 1,
+) -> Trajectory:
+    """Run B closed loops at once, in the fast batch-last layout.
+
+    Equal to ``jax.vmap(simulate_closed_loop)`` over the same inputs to rounding (tested),
+    and several times faster: use it for every batch of trajectories.
+
+    Args:
+        plant_params: B plants (leaves with a leading axis B, e.g.
+            ``jax.vmap(plant_params_at_depth)(depths)``).
+        ctrl_params: B controllers (leading axis B) of one kind; ``broadcast_batch`` makes
+            B copies of one gain set.
+        reference: B references, leaves (B, K).
+        config: sampling period and substeps (shared).
+        sensors: sensor noise / quantisation (shared).
+        keys: (B, 2) PRNG keys for sensor noise (default: PRNGKey(0) for every trajectory,
+            what ``simulate_closed_loop`` uses).
+        controller_fluid: B oils the controllers assume; default: each plant's.
+        faults: one fault scenario applied to every trajectory; None: the healthy rig.
+        chunk_size: trajectories per batch-last block; larger batches run block after
+            block (the last one padded with copies of the last trajectory).
+        devices: shard the time loop over this many local devices (static; the start
+            matrices are computed once for the whole batch, then each device runs its
+            trajectories, see ``hydrajax.sharding``).
+
+    Returns:
+        Trajectory with (B, K) leaves.
+    """
+    if chunk_size < 1:
+        raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
+    b = reference.force_n.shape[0]
+    if keys is None:
+        keys = _leading(jax.random.PRNGKey(0), b)
+    start = _prepare(
+        plant_params, ctrl_params, reference, keys, controller_fluid, config, sensors, faults
+    )
+    loop = functools.partial(_time_loop, config=config, sensors=sensors, faults=faults)
+    blocked = lambda *a: _blocked(loop, chunk_size, *a)  # noqa: E731
+    return map_over_devices(blocked, devices, start, ctrl_params, reference)
+
+
+@jax.jit
+def simulate_closed_loop(
+    plant_params: PlantParams,
+    ctrl_params: ControllerParams,
+    reference: Reference,
+    config: SimConfig = SimConfig(),
+    sensors: SensorParams = SensorParams(),
+    key: jax.Array | None = None,
+    controller_fluid: FluidProps | None = None,
+    faults: FaultScenario | None = None,
+) -> Trajectory:
+    """Run one controller against one plant on one reference.
+
+    For many trajectories use :func:`simulate_closed_loop_batch` (same results, faster);
+    ``vmap`` over this function works too.
+
+    Args:
+        plant_params: the true plant (one depth).
+        ctrl_params: controller parameters.
+        reference: sampled reference (length K sets the horizon).
+        config: sampling period (= controller period) and RK4 substeps.
+        sensors: sensor noise / quantisation (off by default).
+        key: PRNG key for sensor noise (default PRNGKey(0)).
+        controller_fluid: oil the controller assumes; default: the plant's (depth known).
+        faults: sensor and plant faults (``hydrajax.faults``); None: the healthy rig.
+
+    Returns:
+        Trajectory sampled at t_k = k Ts.
+    """
+    key = jax.random.PRNGKey(0) if key is None else key
+    one = lambda tree: None if tree is None else _leading(tree, 1)  # noqa: E731
+    start = _prepare(
+        one(plant_params),
+        one(ctrl_params),
+        one(reference),
+        one(key),
+        one(controller_fluid),
+        config,
+        sensors,
+        faults,
+    )
+    traj = _time_loop(start, one(ctrl_params), one(reference), config, sensors, faults)
+    return jax.tree_util.tree_map(lambda x: x[0], traj)

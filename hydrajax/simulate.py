@@ -33,10 +33,14 @@ class SimConfig:
     Attributes:
         ts_s: sampling (control) period Ts, s.  The rig's xPC runs at 0.01 s.
         n_substeps: RK4 substeps per period (static: it sets the loop length).
+        checkpoint_period: in reverse mode, store the closed-loop carry once per sample
+            and recompute that period's substeps in the backward pass (``jax.checkpoint``)
+            instead of storing every substep (static; results are identical either way).
     """
 
     ts_s: float = 0.01
     n_substeps: int = static_field(default=DEFAULT_SUBSTEPS)
+    checkpoint_period: bool = static_field(default=True)
 
 
 class OpenLoopResult(NamedTuple):

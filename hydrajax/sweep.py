@@ -1,8 +1,8 @@
 """Vectorised sweeps: one gain set over many depths (and optionally a second parameter).
 
 Every (depth, value) point is one closed-loop run; all points of a reference run in ONE
-jitted ``vmap`` call and only the SPEC 6 indices come back (no trajectories), so a 45-depth
-sweep costs one compile and little memory.
+jitted batched call (``simulate_closed_loop_batch``) and only the SPEC 6 indices come back
+(no trajectories), so a 45-depth sweep costs one compile and little memory.
 """
 
 from __future__ import annotations
@@ -15,11 +15,12 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import metrics
-from hydrajax._pytree import replace
-from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop
+from hydrajax._pytree import broadcast_batch, replace
+from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import make_reference
+from hydrajax.sharding import check_devices
 
 # Second swept parameter: name -> (description with unit, how it modifies the plant).
 SECOND_PARAMETERS: dict[str, str] = {
@@ -43,13 +44,21 @@ def _plant_at(depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray) -> Pla
     raise ValueError(f"unknown sweep parameter {name!r}; choose one of {tuple(SECOND_PARAMETERS)}")
 
 
-def _indices(ctrl: ControllerParams, depth, name, value, reference, controller_fluid_nominal):
-    plant = _plant_at(depth, name, value)
+def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fluid, devices):
+    """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop."""
+    n = depths.shape[0]
+    plants = jax.vmap(lambda z, v: _plant_at(z, name, v))(depths, values)
     # beta_scale models a mismatch: the controller keeps the oil model of the depth.
-    ctrl_fluid = plant_params_at_depth(depth).fluid if controller_fluid_nominal else None
-    tr = simulate_closed_loop(plant, ctrl, reference, controller_fluid=ctrl_fluid)
-    sq = metrics.square_metrics(tr.t_s, tr.force_n, tr.force_ref_n)
-    si = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
+    ctrl_fluid = jax.vmap(plant_params_at_depth)(depths).fluid if nominal_fluid else None
+    tr = simulate_closed_loop_batch(
+        plants,
+        broadcast_batch(ctrl, n),
+        broadcast_batch(reference, n),
+        controller_fluid=ctrl_fluid,
+        devices=devices,
+    )
+    sq = jax.vmap(metrics.square_metrics)(tr.t_s, tr.force_n, tr.force_ref_n)
+    si = jax.vmap(metrics.sine_metrics)(tr.force_n, tr.force_ref_n)
     t_div = divergence_time_s(tr)
     diverged = jnp.isfinite(t_div)
     # A diverged run has no indices: inf, never the small number a clipped blow-up could give.
@@ -65,30 +74,6 @@ def _indices(ctrl: ControllerParams, depth, name, value, reference, controller_f
         "diverged": diverged,
         "diverged_at_s": t_div,
     }
-
-
-def _place(values: np.ndarray, devices: int) -> jax.Array:
-    """The grid as one array, sharded over ``devices`` local devices along its only axis.
-
-    jit then partitions the vmapped closed loop (GSPMD): each device runs its block of
-    points, and the indices come back in grid order.
-    """
-    if devices < 1:
-        raise ValueError(f"devices must be >= 1, got {devices}")
-    if devices == 1:
-        return jnp.asarray(values)
-    available = len(jax.devices())
-    if devices > available:
-        raise ValueError(
-            f"devices = {devices} but only {available} are available "
-            "(on a CPU, XLA_FLAGS=--xla_force_host_platform_device_count=N makes N)"
-        )
-    pad = (-values.size) % devices
-    padded = np.concatenate([values, np.repeat(values[-1:], pad)])
-    from jax.sharding import AxisType, NamedSharding, PartitionSpec
-
-    mesh = jax.make_mesh((devices,), ("points",), axis_types=(AxisType.Auto,))
-    return jax.device_put(jnp.asarray(padded), NamedSharding(mesh, PartitionSpec("points")))
 
 
 def sweep(
@@ -109,8 +94,9 @@ def sweep(
         second: optional second parameter, a key of ``SECOND_PARAMETERS``.
         second_values: its values (required with ``second``).
         duration_s: horizon of each run, s.
-        devices: shard the grid points over this many local devices (``jax.sharding``;
-            the grid is padded with copies of its last point to a multiple of ``devices``).
+        devices: shard the grid points over this many local devices
+            (``hydrajax.sharding``; the grid is padded with copies of its last point to a
+            multiple of ``devices``).
 
     Returns:
         {"depths_m", "second", "second_values", reference: {index: array (n_depth, n_second)}}.
@@ -123,19 +109,14 @@ def sweep(
     values = np.asarray([0.0] if second is None else second_values, dtype=float)
     grid_d, grid_v = (a.ravel() for a in np.meshgrid(depths, values, indexing="ij"))
     out: dict[str, Any] = {"depths_m": depths, "second": second, "second_values": values}
+    check_devices(devices)
     for ref_name in references:
         ref = make_reference(ref_name, duration_s)
         run = jax.jit(
-            jax.vmap(
-                lambda z, v, ref=ref: _indices(ctrl, z, second, v, ref, second == "beta_scale")
-            )
+            lambda z, v, ref=ref: _indices(ctrl, z, second, v, ref, second == "beta_scale", devices)
         )
-        zs, vs = _place(grid_d, devices), _place(grid_v, devices)
-        res = jax.device_get(run(zs, vs))
-        n = grid_d.size
-        out[ref_name] = {
-            k: np.asarray(v)[:n].reshape(len(depths), len(values)) for k, v in res.items()
-        }
+        res = jax.device_get(run(jnp.asarray(grid_d), jnp.asarray(grid_v)))
+        out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
     return out
 
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hydrajax import metrics
-from hydrajax._pytree import replace
-from hydrajax.closed_loop import simulate_closed_loop
+from hydrajax._pytree import broadcast_batch, replace
+from hydrajax.closed_loop import simulate_closed_loop, simulate_closed_loop_batch
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
 from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
@@ -105,18 +105,27 @@ def test_adaptation_helps_against_a_stiffer_oil():
     assert np.ptp(th5) > 0.0  # it really adapted
 
 
-def test_vmap_over_depths_equals_separate_calls():
+@pytest.mark.parametrize("how", ["vmap", "batch_last"])
+def test_batched_over_depths_equals_separate_calls(how):
     ref = make_reference("sine", 1.0)
     c = ControllerParams(kind="efabc")
+    n = len(DEPTHS_M)
     plants = jax.vmap(plant_params_at_depth)(jnp.asarray(DEPTHS_M))
-    batched = jax.vmap(lambda p: simulate_closed_loop(p, c, ref))(plants)
+    if how == "vmap":
+        batched = jax.vmap(lambda p: simulate_closed_loop(p, c, ref))(plants)
+    else:  # the fast path every batched job uses; a chunk of 2 exercises the blocking
+        batched = simulate_closed_loop_batch(
+            plants, broadcast_batch(c, n), broadcast_batch(ref, n), chunk_size=2
+        )
     for i, z in enumerate(DEPTHS_M):
         one = simulate_closed_loop(plant_params_at_depth(z), c, ref)
-        # Batched XLA linear algebra reorders sums: chamber pressures differ by ~1e-14
-        # relative, the rest-state solve (condition ~1e4, slow observer mode) and the
-        # cancellation in A1 P1 - A2 P2 (7e6 Pa each) lift that to ~1e-11 of A in force.
-        np.testing.assert_allclose(batched.force_n[i], one.force_n, rtol=0, atol=1e-10 * A_N)
-        np.testing.assert_allclose(batched.u_ma[i], one.u_ma, rtol=0, atol=1e-10)
+        # XLA fuses the two programs differently, so other a*b + c become FMAs and batched
+        # linear algebra reorders sums: chamber pressures differ by ~1e-14 relative, the
+        # rest-state solve (condition ~1e4, slow observer mode) and the cancellation in
+        # A1 P1 - A2 P2 (7e6 Pa each) lift that to ~1e-10 of A in force (measured
+        # 1.05e-10 A for vmap).  1e-9 A = 4 uN still catches any real coupling of runs.
+        np.testing.assert_allclose(batched.force_n[i], one.force_n, rtol=0, atol=1e-9 * A_N)
+        np.testing.assert_allclose(batched.u_ma[i], one.u_ma, rtol=0, atol=1e-9)
 
 
 def test_changing_gain_values_does_not_recompile():

@@ -306,17 +306,29 @@ def modal_line_eq2(
 def modal_rhs(modes: jnp.ndarray, line_input: jnp.ndarray, line: ModalLine) -> jnp.ndarray:
     """Modal state derivative x_i' = A_i x_i + B_i G u (eq. 9).
 
+    Written component by component so that one code serves one line and a batch-last
+    batch of lines (structure of arrays, no ``vmap`` in the hot loop): every array may
+    carry trailing batch axes ``...``.
+
     Args:
-        modes: (n, 2) modal states.
-        line_input: (2,) inputs [pressure, flow] of the line's causality.
-        line: modal matrices.
+        modes: (n, 2, ...) modal states [P_i, Q_i].
+        line_input: (2, ...) inputs [pressure, flow] of the line's causality.
+        line: modal matrices, a and bg of shape (n, 2, 2, ...).
     """
-    return jnp.einsum("nij,nj->ni", line.a, modes) + line.bg @ line_input
+    p, q = modes[:, 0], modes[:, 1]
+    u0, u1 = line_input[0:1], line_input[1:2]  # (1, ...): broadcast over the modes
+    a, bg = line.a, line.bg
+    dp = a[:, 0, 0] * p + a[:, 0, 1] * q + bg[:, 0, 0] * u0 + bg[:, 0, 1] * u1
+    dq = a[:, 1, 0] * p + a[:, 1, 1] * q + bg[:, 1, 0] * u0 + bg[:, 1, 1] * u1
+    return jnp.stack([dp, dq], axis=1)
 
 
 def modal_output(modes: jnp.ndarray) -> jnp.ndarray:
-    """Line outputs = sum of the modal contributions (eq. 3, without its stray row)."""
-    return jnp.sum(modes, axis=-2)
+    """Line outputs = sum of the modal contributions (eq. 3, without its stray row).
+
+    ``modes`` is (n, 2, ...) (trailing batch axes allowed); the result is (2, ...).
+    """
+    return jnp.sum(modes, axis=0)
 
 
 def modal_steady_state(line: ModalLine, line_input: jnp.ndarray) -> jnp.ndarray:

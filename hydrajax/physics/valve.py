@@ -5,6 +5,7 @@ The command ``u_ma`` is a current in mA, the only non-SI quantity in hydrajax (S
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass
@@ -44,8 +45,13 @@ def signed_root(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarra
     Smooth (C-infinity) through dp = 0 with slope 1/sqrt(dp_t) there, equal to
     sign(dp) sqrt|dp| within 0.25 (dp_t/dp)^2 relative (5e-5 at the 0.7 MPa minimum
     edge drop of normal runs).  The radicand is >= dp_t^2 > 0: no sqrt of zero.
+
+    Evaluated as dp * rsqrt(sqrt(.)): two vectorised square-root instructions instead of a
+    general ``pow`` (which XLA's CPU backend does not vectorise; measured 2x on the whole
+    plant step in ``experiments/benchmark.py``).
     """
-    return dp_pa / (dp_pa**2 + dp_transition_pa**2) ** 0.25
+    radicand = dp_pa * dp_pa + dp_transition_pa * dp_transition_pa
+    return dp_pa * jax.lax.rsqrt(jnp.sqrt(radicand))
 
 
 def valve_flows(
@@ -69,6 +75,8 @@ def valve_flows(
     # pressure, so a plain where cannot leak NaN; the flow itself is continuous (zero) at
     # x_v = 0, only its slope changes between the edges, as for a real critically lapped spool.
     opening_to_supply = x_v_m >= 0.0
-    q1s = valve.k_q * x_v_m * jnp.where(opening_to_supply, root(p_s - p1s_pa), root(p1s_pa - p_0))
-    q2s = valve.k_q * x_v_m * jnp.where(opening_to_supply, root(p2s_pa - p_0), root(p_s - p2s_pa))
-    return q1s, q2s
+    # Select the edge's pressure drop first, then take one root per flow (half the square
+    # roots of rooting both candidates; identical values and derivatives).
+    dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
+    dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
+    return valve.k_q * x_v_m * root(dp1), valve.k_q * x_v_m * root(dp2)

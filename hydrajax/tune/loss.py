@@ -48,7 +48,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax._pytree import broadcast_batch
-from hydrajax.closed_loop import Trajectory, simulate_closed_loop
+from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import AMPLITUDE_N, Reference, make_reference
@@ -74,6 +74,8 @@ class LossSettings:
         overshoot_weight: w_o of the overshoot term.
         divergence_force_n: |F| above which a run counts as diverged, N.
         amplitude_n: reference amplitude A, N.
+        devices: local devices the R x D runs are sharded over (execution only: the
+            loss and gradient are the same to rounding; ``tune --devices``).
     """
 
     reduction: str = "worst"
@@ -85,6 +87,7 @@ class LossSettings:
     overshoot_weight: float = 0.0
     divergence_force_n: float = 1e6
     amplitude_n: float = AMPLITUDE_N
+    devices: int = 1
 
     def __post_init__(self):
         if self.reduction not in REDUCTIONS:
@@ -166,18 +169,24 @@ _guard.defvjp(_guard_fwd, _guard_bwd)
 # --- simulation and terms -------------------------------------------------------------
 
 
-def simulate_batch(params: ControllerParams, batch: Batch, key: jax.Array) -> Trajectory:
-    """All references x depths in one nested ``vmap``; leaves (R, D, K)."""
+def simulate_batch(params: ControllerParams, batch: Batch, key: jax.Array, devices: int = 1):
+    """All references x depths as one flat batch of R*D closed loops; leaves (R, D, K).
+
+    The R*D runs go through ``simulate_closed_loop_batch`` (batch-last plant, one
+    ``vmap``-ed controller), optionally sharded over ``devices`` local devices.  Each run
+    gets its own copy of the parameters so that the gradient guard acts per trajectory.
+    """
     n_ref, n_dep = batch.refs.force_n.shape[0], batch.depths_m.shape[0]
-    # One parameter copy per trajectory, so that the guard acts per trajectory.
-    per_run = broadcast_batch(broadcast_batch(params, n_dep), n_ref)
-    keys = jax.random.split(key, n_ref * n_dep).reshape(n_ref, n_dep, -1)
-
-    def one(ctrl, plant, ref, k):
-        return simulate_closed_loop(plant, _guard(ctrl), ref, key=k)
-
-    over_depths = jax.vmap(one, in_axes=(0, 0, None, 0))
-    return jax.vmap(over_depths, in_axes=(0, None, 0, 0))(per_run, batch.plants, batch.refs, keys)
+    b = n_ref * n_dep
+    # Flat order r * D + d, the order of the (R, D) result.
+    plants = jax.tree_util.tree_map(
+        lambda x: jnp.tile(x, (n_ref,) + (1,) * (x.ndim - 1)), batch.plants
+    )
+    refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_dep, axis=0), batch.refs)
+    ctrl = jax.vmap(_guard)(broadcast_batch(params, b))
+    keys = jax.random.split(key, b)
+    traj = simulate_closed_loop_batch(plants, ctrl, refs, keys=keys, devices=devices)
+    return jax.tree_util.tree_map(lambda x: x.reshape((n_ref, n_dep) + x.shape[1:]), traj)
 
 
 def trajectory_ok(traj: Trajectory, settings: LossSettings) -> jnp.ndarray:
@@ -267,7 +276,7 @@ def objective(
 ) -> tuple[jnp.ndarray, LossAux]:
     """J(vector) = log L and its diagnostics (unjitted; see :func:`loss_and_grad`)."""
     params = from_unconstrained(vector, spec, base)
-    traj = simulate_batch(params, batch, key)
+    traj = simulate_batch(params, batch, key, settings.devices)
     terms, diverged = raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
     j, per_depth = reduce_terms(terms, scales, settings)
     aux = LossAux(jnp.exp(j), terms, per_depth, diverged, jnp.sum(diverged))
@@ -346,6 +355,6 @@ def evaluate(
 def _evaluate(
     params: ControllerParams, batch: Batch, key: jax.Array, *, settings: LossSettings
 ) -> tuple[jnp.ndarray, jnp.ndarray, Trajectory]:
-    traj = simulate_batch(params, batch, key)
+    traj = simulate_batch(params, batch, key, settings.devices)
     terms, diverged = raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
     return terms, diverged, traj
