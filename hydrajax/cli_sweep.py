@@ -11,6 +11,7 @@ import numpy as np
 
 from hydrajax import cli as _cli
 from hydrajax import gains_io, sweep
+from hydrajax.cli_tune import local_devices
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
 
@@ -83,29 +84,13 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--devices",
-        type=_devices,
+        type=local_devices,
         default=1,
         metavar="N",
         help="shard the batch over N local devices (default 1; see README, Performance)",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.set_defaults(handler=run_sweep)
-
-
-def _devices(text: str) -> int:
-    import jax
-
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    available = len(jax.devices())
-    if not 1 <= n <= available:
-        raise argparse.ArgumentTypeError(
-            f"expected 1 to {available} (the local devices), got {text!r}; on a CPU, "
-            "XLA_FLAGS=--xla_force_host_platform_device_count=N makes N devices"
-        )
-    return n
 
 
 def _load(path: str, flag: str):

@@ -1,7 +1,7 @@
 """``hydrajax tune``: the main job (issue 4) from the command line.
 
     hydrajax tune [--config FILE] [--controller pi|eabc|efabc] [--out FILE.yaml]
-                  [--iterations N] [--resume] [--quick]
+                  [--iterations N] [--resume] [--quick] [--devices N]
 
 Without options it tunes EFABC from the ``baseline`` preset at 0, 4500 and 11,000 m on
 square + sine (the built-in config, = ``tuning/three_depths.yaml``) and writes
@@ -31,6 +31,23 @@ def _positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
     if n < 1:
         raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return n
+
+
+def local_devices(text: str) -> int:
+    """argparse type of ``--devices``: an integer from 1 to the local device count."""
+    import jax
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    available = len(jax.devices())
+    if not 1 <= n <= available:
+        raise argparse.ArgumentTypeError(
+            f"expected 1 to {available} (the local devices), got {text!r}; on a CPU, "
+            "XLA_FLAGS=--xla_force_host_platform_device_count=N makes N devices"
+        )
     return n
 
 
@@ -65,6 +82,14 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
         help="tiny budget (one 0.5 s stage, 3 iterations) for smoke tests",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--devices",
+        type=local_devices,
+        default=1,
+        metavar="N",
+        help="shard each loss evaluation's runs over N local devices (default 1; README, "
+        "Scaling out)",
+    )
     p.set_defaults(handler=run_tune)
     return p
 
@@ -137,7 +162,7 @@ def run_tune(args: argparse.Namespace) -> int:
             return _error(f"argument --out: cannot create {str(out.parent)!r} ({e.strerror})")
     progress = None if args.quiet else sys.stderr
     try:
-        result = tune(config, out, resume=args.resume, progress=progress)
+        result = tune(config, out, resume=args.resume, progress=progress, devices=args.devices)
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted; resume with --resume", file=sys.stderr)
         return EXIT_INTERRUPTED

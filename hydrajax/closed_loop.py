@@ -21,7 +21,7 @@ from hydrajax.control.controller import (
     controller_step,
 )
 from hydrajax.control.model import ControllerModel, controller_model
-from hydrajax.control.sensors import SensorParams, measure
+from hydrajax.control.sensors import Measurement, SensorParams, measure
 from hydrajax.faults import FaultScenario, faulty_period_step, sensed
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
@@ -97,9 +97,21 @@ DEFAULT_CHUNK = 128
 one RK4 substep in cache; ``experiments/benchmark.py`` measures the effect)."""
 
 
+FLAT_STATE_MAX_BLOCK = 16
+"""Blocks of at most this many trajectories integrate the plant state as one flat vector
+(``integrate.hold_period(flatten=True)``), larger ones leaf by leaf.  Measured on 2 cores
+(plant alone, M trajectory-steps/s, leaves vs flat): B = 8: 0.98 vs 1.70; 32: ~3.0 vs 2.7;
+64: 4.0 vs 3.4; the tuning loss (B = 6) value-and-grad 3.6 s vs 2.6 s (BENCHMARKS.md)."""
+
+
 def _leading(tree, n: int):
     """Give every leaf a leading axis of size ``n`` (a shared value for every trajectory)."""
     return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), tree)
+
+
+def _ideal_measurement(y: plant_mod.PlantOutputs) -> Measurement:
+    """What noise-free sensors read: x_p and the two valve-port pressures (SPEC 4)."""
+    return Measurement(y.x_p_m, y.p1s_pa, y.p2s_pa)
 
 
 def _batch_last(tree):
@@ -131,7 +143,7 @@ def _prepare(
     keys: jax.Array,
     controller_fluid: FluidProps | None,
     config: SimConfig,
-    sensors: SensorParams,
+    sensors: SensorParams | None,
     faults: FaultScenario | None,
 ) -> _Start:
     n = reference.force_n.shape[-1]
@@ -140,11 +152,14 @@ def _prepare(
     models: ControllerModel = jax.vmap(lambda p, f: controller_model(p, config.ts_s, fluid=f))(
         plant_params, fluid
     )
-    sample_keys = jax.vmap(lambda k: jax.random.split(k, n))(keys)  # (C, K, 2)
     x0 = jax.vmap(plant_mod.equilibrium_state)(plants)
-    m0 = jax.vmap(measure, in_axes=(0, 0, None))(
-        jax.vmap(plant_mod.outputs)(x0, plants), sample_keys[:, 0], sensors
-    )
+    y0 = jax.vmap(plant_mod.outputs)(x0, plants)
+    if sensors is None:
+        sample_keys = None
+        m0 = _ideal_measurement(y0)
+    else:
+        sample_keys = jax.vmap(lambda k: jax.random.split(k, n))(keys)  # (C, K, 2)
+        m0 = jax.vmap(measure, in_axes=(0, 0, None))(y0, sample_keys[:, 0], sensors)
     frozen0 = jnp.stack(list(m0), axis=-1)
     if faults is not None:
         m0, _ = jax.vmap(sensed, in_axes=(0, 0, None, None))(m0, frozen0, 0.0, faults)
@@ -157,7 +172,7 @@ def _time_loop(
     ctrl_params: ControllerParams,
     reference: Reference,
     config: SimConfig,
-    sensors: SensorParams,
+    sensors: SensorParams | None,
     faults: FaultScenario | None,
 ) -> Trajectory:
     """The closed loop of a block of C trajectories; inputs and outputs lead with C.
@@ -172,21 +187,30 @@ def _time_loop(
     t = jnp.arange(n) * config.ts_s
     models = start.models
     plant = _batch_last(start.plants)
-    measure_all = jax.vmap(measure, in_axes=(0, 0, None))
+    if sensors is None:
+        measure_all = lambda y, k: _ideal_measurement(y)  # noqa: E731
+    else:
+        measure_all = lambda y, k: jax.vmap(measure, in_axes=(0, 0, None))(y, k, sensors)  # noqa: E731
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
+    flat = reference.force_n.shape[0] <= FLAT_STATE_MAX_BLOCK
     if faults is None:
-        period = lambda x, u, t_k: plant_period_step(x, u, plant, config)  # noqa: E731
+        period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat)  # noqa: E731
     else:
         period = lambda x, u, t_k: faulty_period_step(  # noqa: E731
-            x, u, plant, t_k, config.ts_s, config.n_substeps, faults
+            x, u, plant, t_k, config.ts_s, config.n_substeps, faults, flat
         )
+    if config.checkpoint_period:
+        # Reverse mode then keeps the plant state once per sample and recomputes that
+        # period's RK4 substeps in the backward pass instead of storing every substep's
+        # stages (PERF_NOTES "memory"; the controller's few residuals are kept as usual).
+        period = jax.checkpoint(period)
 
     def step(carry, inputs):
         x, c, frozen, diverged = carry
         r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)  # (C,) leaves
-        meas = measure_all(y, k, sensors)
+        meas = measure_all(y, k)
         if faults is not None:
             meas, frozen = sensed_all(meas, frozen, t_k, faults)
         c, u, diag = step_controllers(c, meas, r, r_dot, ctrl_params, models)
@@ -222,10 +246,6 @@ def _time_loop(
         )
         return (x_next, c, frozen, diverged), out
 
-    if config.checkpoint_period:
-        # Reverse mode then stores one carry per sample and recomputes that period's
-        # substeps in the backward pass (PERF_NOTES "memory"; measured in BENCHMARKS.md).
-        step = jax.checkpoint(step)
     carry0 = (
         _batch_last(start.x0),
         start.c0,
@@ -235,7 +255,7 @@ def _time_loop(
     xs = (
         jnp.swapaxes(reference.force_n, 0, 1),
         jnp.swapaxes(reference.rate_n_per_s, 0, 1),
-        jnp.swapaxes(start.keys, 0, 1),
+        None if start.keys is None else jnp.swapaxes(start.keys, 0, 1),
         t,
     )
     _, traj = jax.lax.scan(step, carry0, xs)
@@ -260,7 +280,7 @@ def simulate_closed_loop_batch(
     ctrl_params: ControllerParams,
     reference: Reference,
     config: SimConfig = SimConfig(),
-    sensors: SensorParams = SensorParams(),
+    sensors: SensorParams | None = None,
     keys: jax.Array | None = None,
     controller_fluid: FluidProps | None = None,
     faults: FaultScenario | None = None,
@@ -279,7 +299,9 @@ def simulate_closed_loop_batch(
             B copies of one gain set.
         reference: B references, leaves (B, K).
         config: sampling period and substeps (shared).
-        sensors: sensor noise / quantisation (shared).
+        sensors: sensor noise / quantisation (shared); None: ideal sensors (the default,
+            and the same result as an all-zero ``SensorParams()`` without drawing the
+            per-sample random numbers).
         keys: (B, 2) PRNG keys for sensor noise (default: PRNGKey(0) for every trajectory,
             what ``simulate_closed_loop`` uses).
         controller_fluid: B oils the controllers assume; default: each plant's.
@@ -312,7 +334,7 @@ def simulate_closed_loop(
     ctrl_params: ControllerParams,
     reference: Reference,
     config: SimConfig = SimConfig(),
-    sensors: SensorParams = SensorParams(),
+    sensors: SensorParams | None = None,
     key: jax.Array | None = None,
     controller_fluid: FluidProps | None = None,
     faults: FaultScenario | None = None,
@@ -327,7 +349,7 @@ def simulate_closed_loop(
         ctrl_params: controller parameters.
         reference: sampled reference (length K sets the horizon).
         config: sampling period (= controller period) and RK4 substeps.
-        sensors: sensor noise / quantisation (off by default).
+        sensors: sensor noise / quantisation; None (default): ideal sensors.
         key: PRNG key for sensor noise (default PRNGKey(0)).
         controller_fluid: oil the controller assumes; default: the plant's (depth known).
         faults: sensor and plant faults (``hydrajax.faults``); None: the healthy rig.

@@ -127,7 +127,16 @@ def min_chamber_pressure_pa(plant: plant_mod.Plant, faults: FaultScenario):
     return faults.p_vapour_pa - P_ATM_PA - plant.params.fluid.p_amb_pa
 
 
-def faulty_period_step(state, u_ma, plant: plant_mod.Plant, t_s, ts_s, n_substeps: int, faults):
+def faulty_period_step(
+    state,
+    u_ma,
+    plant: plant_mod.Plant,
+    t_s,
+    ts_s,
+    n_substeps: int,
+    faults,
+    flatten: bool = False,
+):
     """One sampling period of the plant with the plant faults acting (RK4 substeps).
 
     Sag and stuck spool are set from t_k for the whole period; the cavitation projection
@@ -153,7 +162,7 @@ def faulty_period_step(state, u_ma, plant: plant_mod.Plant, t_s, ts_s, n_substep
                 p1c_pa=jnp.maximum(x.p1c_pa, p_min), p2c_pa=jnp.maximum(x.p2c_pa, p_min)
             )
 
-    return hold_period(rhs, state, u_ma, faulty_plant, ts_s, n_substeps, project)
+    return hold_period(rhs, state, u_ma, faulty_plant, ts_s, n_substeps, project, flatten)
 
 
 # ----------------------------------------------------------------------------------------

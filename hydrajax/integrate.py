@@ -12,6 +12,7 @@ from typing import Any, TypeVar
 
 import jax
 import jax.numpy as jnp
+from jax.flatten_util import ravel_pytree
 
 State = TypeVar("State")
 Rhs = Callable[[State, Any, Any], State]
@@ -41,21 +42,39 @@ def hold_period(
     period_s: jnp.ndarray,
     n_substeps: int,
     project: Callable[[State], State] | None = None,
+    flatten: bool = False,
 ) -> State:
     """Integrate over one sampling period with ``inputs`` held, in ``n_substeps`` RK4 steps.
 
     ``project``, if given, is applied to the state after every substep (a constraint such as
-    the cavitation clamp of ``hydrajax.faults``).
+    the cavitation clamp of ``hydrajax.faults``).  ``flatten`` runs the substeps on one
+    flat vector of the whole state (``ravel_pytree``): every RK4 stage update is then one
+    fused loop instead of one per leaf, which pays when the arrays are short (few
+    trajectories: per-kernel overhead dominates) and costs when they are long (the
+    concatenations); same arithmetic either way.  ``hydrajax.closed_loop`` picks it by
+    batch size (measured in BENCHMARKS.md).
     """
     if n_substeps < 1:
         raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
     dt = period_s / n_substeps
+    if not flatten:
 
-    def body(_, x):
-        x = rk4_step(rhs, x, inputs, params, dt)
-        return x if project is None else project(x)
+        def body(_, x):
+            x = rk4_step(rhs, x, inputs, params, dt)
+            return x if project is None else project(x)
 
-    return jax.lax.fori_loop(0, n_substeps, body, state)
+        return jax.lax.fori_loop(0, n_substeps, body, state)
+
+    flat0, unravel = ravel_pytree(state)
+
+    def flat_rhs(x, u, p):
+        return ravel_pytree(rhs(unravel(x), u, p))[0]
+
+    def flat_body(_, x):
+        x = rk4_step(flat_rhs, x, inputs, params, dt)
+        return x if project is None else ravel_pytree(project(unravel(x)))[0]
+
+    return unravel(jax.lax.fori_loop(0, n_substeps, flat_body, flat0))
 
 
 def zoh_discretise(

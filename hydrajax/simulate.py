@@ -65,10 +65,19 @@ def saturate_ma(u_ma: jnp.ndarray, u_max_ma: jnp.ndarray) -> jnp.ndarray:
 
 
 def plant_period_step(
-    state: PlantState, u_ma: jnp.ndarray, plant: plant_mod.Plant, config: SimConfig
+    state: PlantState,
+    u_ma: jnp.ndarray,
+    plant: plant_mod.Plant,
+    config: SimConfig,
+    flatten: bool = False,
 ) -> PlantState:
-    """Advance the plant by one sampling period with ``u_ma`` held (ZOH)."""
-    return hold_period(plant_mod.rhs, state, u_ma, plant, config.ts_s, config.n_substeps)
+    """Advance the plant by one sampling period with ``u_ma`` held (ZOH).
+
+    ``flatten``: integrate the state as one flat vector (``integrate.hold_period``).
+    """
+    return hold_period(
+        plant_mod.rhs, state, u_ma, plant, config.ts_s, config.n_substeps, flatten=flatten
+    )
 
 
 @jax.jit

@@ -66,6 +66,7 @@ def tune(
     *,
     stop_after: int | None = None,
     progress: TextIO | None = sys.stderr,
+    devices: int = 1,
 ) -> TuneResult:
     """Run a tuning job and write its gain file, report and plots.
 
@@ -76,6 +77,7 @@ def tune(
         stop_after: stop after this many iterations (checkpointed; writes the best-so-far
             as a ``partial`` file) -- what an interruption does, for tests.
         progress: progress-bar stream (None: silent).
+        devices: local devices the loss's runs are sharded over (``hydrajax.sharding``).
 
     Returns:
         :class:`TuneResult`.
@@ -95,7 +97,7 @@ def tune(
                 file=progress,
             )
 
-    res = optimise(config, out, resume, stop_after, progress, on_interrupt)
+    res = optimise(config, out, resume, stop_after, progress, on_interrupt, devices)
     paths: dict[str, Any] = {
         "log": opt_mod.log_path(out),
         "checkpoint": opt_mod.checkpoint_path(out),

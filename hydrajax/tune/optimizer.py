@@ -98,9 +98,10 @@ def start_params(config: TuneConfig) -> ControllerParams:
     return params
 
 
-def loss_settings(config: TuneConfig) -> loss_mod.LossSettings:
-    """The static loss settings of a job."""
+def loss_settings(config: TuneConfig, devices: int = 1) -> loss_mod.LossSettings:
+    """The static loss settings of a job (``devices``: shard its runs, execution only)."""
     return loss_mod.LossSettings(
+        devices=devices,
         reduction=config.reduction,
         temperature=float(config.temperature),
         reference_weights=tuple(float(w) for w in config.reference_weights),
@@ -400,6 +401,7 @@ def optimise(
     stop_after: int | None = None,
     progress: TextIO | None = sys.stderr,
     on_interrupt: Callable[[OptimiseResult], None] | None = None,
+    devices: int = 1,
 ) -> OptimiseResult:
     """Run (or continue) the tuning loop of ``config``.
 
@@ -413,6 +415,9 @@ def optimise(
         progress: stream for the progress bar (None: silent).
         on_interrupt: called with the best-so-far result on KeyboardInterrupt (after the
             checkpoint is written), before the interrupt propagates.
+        devices: shard the depths x references runs of every loss evaluation over this
+            many local devices (the same loss and gradient to rounding; a checkpoint made
+            with one device count resumes with another).
 
     Returns:
         The result; ``best_vector`` holds the best validated parameters.
@@ -425,7 +430,7 @@ def optimise(
     base = start_params(config)
     x0_j, spec = to_unconstrained(base, config.controller, config.freeze)
     x0 = np.asarray(x0_j, dtype=np.float64)
-    settings = loss_settings(config)
+    settings = loss_settings(config, devices)
     opt = make_optimizer(config)
     total = config.total_iterations
     update = jax.jit(opt.update)
