@@ -63,6 +63,39 @@ def markdown(r: dict) -> str:
         f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} "
         f"| {r['peak_rss_mb']:.0f} |",
         "",
+        "## Layout and checkpoint policy (the two defaults, by measurement)",
+        "",
+    ]
+    pol = r.get("policy")
+    if pol:
+        lay = pol["forward_traj_steps_per_s_by_layout"]
+        lines += [
+            "Forward closed loop, M trajectory-steps/s, by how a block of plant states is held"
+            " in the RK4 substeps (`SimConfig.state_layout`; default `auto` = flat up to"
+            " 16 trajectories per block, leaves above):",
+            "",
+            "| batch | leaves | flat |",
+            "|---|---|---|",
+        ]
+        for b in lay["leaves"]:
+            lines.append(f"| {b} | {lay['leaves'][b] / 1e6:.2f} | {lay['flat'][b] / 1e6:.2f} |")
+        off = pol["without_checkpoint"]
+        lines += [
+            "",
+            "Tuning value-and-grad with and without the per-period checkpoint"
+            " (`SimConfig.checkpoint_period`, default on):",
+            "",
+            "| checkpoint | value-and-grad (s) | grad_over_forward | XLA temp (MB)"
+            " | peak RSS, one iteration alone (MB) |",
+            "|---|---|---|---|---|",
+            f"| on (default) | {t['value_and_grad_s']:.3f} | {t['grad_over_forward']:.2f} "
+            f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} |",
+            f"| off | {off['value_and_grad_s']:.3f} | {off['grad_over_forward']:.2f} "
+            f"| {fmt(off['xla_temp_mb'], '.0f')} "
+            f"| {fmt(off['tuning_iteration_peak_rss_mb'], '.0f')} |",
+            "",
+        ]
+    lines += [
         "## float32 and baselines",
         "",
         f"- float32 / float64 forward throughput at batch 64: "
@@ -75,8 +108,13 @@ def markdown(r: dict) -> str:
             f" 0.25 ms step, same jitted controller): {b['numpy_rk4_s_per_traj_s']:.2f} s per"
             f" simulated trajectory-second; hydrajax at batch 64 is "
             f"**{r['speedup_vs_numpy']:.0f}x** faster per trajectory.",
-            f"- scipy ({b['scipy_setting']}): {b['scipy_rk45_s_per_traj_s']:.2f} s per"
-            f" trajectory-second; hydrajax at batch 64 is **{r['speedup_vs_scipy']:.0f}x** faster.",
+            f"- scipy ({b['scipy_setting']}): "
+            + ", ".join(
+                f"rtol {k}: {v:.2f} s"
+                for k, v in b.get("scipy_rk45_s_per_traj_s_by_rtol", {}).items()
+            )
+            + f" per trajectory-second; hydrajax at batch 64 is "
+            f"**{r['speedup_vs_scipy']:.0f}x** faster than the faster of them.",
         ]
     else:
         lines.append("- baselines: not run (needs the repository's tests/ and scipy).")

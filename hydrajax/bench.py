@@ -4,18 +4,22 @@ Every timing is the median of ``repeats`` runs after one warm-up call, each ende
 ``block_until_ready``; compile time is the first call minus that median.  Measured:
 
 * forward throughput of EFABC (``baseline`` preset, default modes and substeps) on a sine,
-  batched over depths with ``vmap``: trajectory-steps/s (one trajectory-step = one RK4
-  substep of one trajectory, 0.25 ms of simulated time) and simulated seconds per wall
-  second, at batch 1, 3, 64 and 1024;
+  batched over depths with ``simulate_closed_loop_batch``: trajectory-steps/s (one
+  trajectory-step = one RK4 substep of one trajectory, 0.25 ms of simulated time) and
+  simulated seconds per wall second, at batch 1, 3, 64 and 1024;
 * the tuning loss (the main job's: 3 depths x 2 references) forward and value-and-grad, and
   their ratio ``grad_over_forward``, with the XLA temp memory of the compiled gradient;
 * peak RSS: of the whole benchmark process, and of a fresh process that runs one tuning
-  value-and-grad (what a tuning iteration needs);
+  iteration (compile + one ``loss_and_grad``, what ``hydrajax tune`` does per step);
+* the two performance defaults against their alternatives: the state layout of the RK4
+  substeps ("leaves" / "flat") at batch 6 and 64, and the loss's value-and-grad without the
+  per-period checkpoint (time, XLA temp, peak RSS);
 * float32 against float64 at batch 64 (float32 runs in a fresh interpreter: x64 is global);
 * baselines a user would otherwise write, driven by the same (jitted) controller: the
   independent numpy plant of ``tests/reference_plant.py`` with a plain fixed-step RK4 loop
-  (same 0.25 ms step), and ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6 with per-state
-  atol, restarted every 10 ms period), as per-trajectory speed ratios against batch 64.
+  (same 0.25 ms step), and ``scipy.integrate.solve_ivp`` (RK45 at rtol 1e-6 and 1e-4 with
+  per-state atol, restarted every 10 ms period; the faster counts), as per-trajectory speed
+  ratios against batch 64.
   They need the repository checkout (``tests/``) and scipy; otherwise they are null.
 
 Only ``run_benchmark`` does work; ``hydrajax.cli_bench`` is the command-line edge and
@@ -65,7 +69,7 @@ def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
     return first, statistics.median(times)
 
 
-def _forward_fn(horizon_s: float):
+def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig()):
     ctrl = gains_io.load_preset("baseline", "efabc")
     ref = make_reference("sine", horizon_s)
 
@@ -73,15 +77,19 @@ def _forward_fn(horizon_s: float):
     def run(depths):
         b = depths.shape[0]
         plants = jax.vmap(plant_params_at_depth)(depths)
-        tr = simulate_closed_loop_batch(plants, broadcast_batch(ctrl, b), broadcast_batch(ref, b))
+        tr = simulate_closed_loop_batch(
+            plants, broadcast_batch(ctrl, b), broadcast_batch(ref, b), config=sim
+        )
         return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)
 
     return run
 
 
-def forward_throughput(batches, horizon_s: float, repeats: int) -> dict[str, Any]:
-    """Closed-loop forward runs per batch size."""
-    run = _forward_fn(horizon_s)
+def forward_throughput(
+    batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig()
+) -> dict[str, Any]:
+    """Closed-loop forward runs per batch size (``simulate_closed_loop_batch``)."""
+    run = _forward_fn(horizon_s, sim)
     steps = round(horizon_s / TS_S) * DEFAULT_SUBSTEPS
     out = {}
     for b in batches:
@@ -96,7 +104,7 @@ def forward_throughput(batches, horizon_s: float, repeats: int) -> dict[str, Any
     return out
 
 
-def tuning_loss(horizon_s: float, repeats: int) -> dict[str, Any]:
+def tuning_loss(horizon_s: float, repeats: int, sim: SimConfig = SimConfig()) -> dict[str, Any]:
     """Forward and value-and-grad of the main job's loss (3 depths x 2 references)."""
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
@@ -107,7 +115,7 @@ def tuning_loss(horizon_s: float, repeats: int) -> dict[str, Any]:
     settings = opt_mod.loss_settings(config)
     base = loss_mod.canonical(opt_mod.start_params(config))
     z0, spec = to_unconstrained(base, config.controller, config.freeze)
-    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s)
+    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
     key = jax.random.PRNGKey(0)
     scales = jnp.ones((len(config.references), len(config.depths_m)))
 
@@ -147,11 +155,35 @@ print(json.dumps(forward_throughput([int(sys.argv[1])], float(sys.argv[2]), int(
 _RSS_WORKER = """
 import json, resource, sys, jax
 jax.config.update("jax_enable_x64", True)
-from hydrajax.bench import tuning_loss
-r = tuning_loss(float(sys.argv[1]), 1)
-r["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-print(json.dumps(r))
+from hydrajax.bench import one_tuning_iteration
+one_tuning_iteration(float(sys.argv[1]), sys.argv[2] == "1")
+print(json.dumps({"peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
 """
+
+
+def one_tuning_iteration(horizon_s: float, checkpoint_period: bool = True) -> None:
+    """What one iteration of ``hydrajax tune`` runs: compile + one ``loss_and_grad``."""
+    from hydrajax.tune import loss as loss_mod
+    from hydrajax.tune import optimizer as opt_mod
+    from hydrajax.tune.config import TuneConfig
+    from hydrajax.tune.params import to_unconstrained
+
+    config = TuneConfig()
+    base = loss_mod.canonical(opt_mod.start_params(config))
+    z0, spec = to_unconstrained(base, config.controller, config.freeze)
+    sim = SimConfig(checkpoint_period=checkpoint_period)
+    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
+    scales = jnp.ones((len(config.references), len(config.depths_m)))
+    _, grad = loss_mod.loss_and_grad(
+        z0,
+        base,
+        batch,
+        scales,
+        jax.random.PRNGKey(0),
+        spec=spec,
+        settings=opt_mod.loss_settings(config),
+    )
+    jax.block_until_ready(grad)
 
 
 def _in_fresh_interpreter(code: str, *args: Any) -> tuple[dict[str, Any] | None, str]:
@@ -175,13 +207,13 @@ def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, 
     return {"error": err} if out is None else out[str(batch)]
 
 
-def tuning_iteration_rss_mb(horizon_s: float) -> float | None:
-    """Peak RSS of a fresh process that compiles and runs the tuning value-and-grad (MB).
+def tuning_iteration_rss_mb(horizon_s: float, checkpoint_period: bool = True) -> float | None:
+    """Peak RSS of a fresh process that runs :func:`one_tuning_iteration` (MB).
 
-    This is what one tuning iteration needs (imports, compile, one forward and gradient),
+    This is what one tuning iteration needs (imports, compile, one value-and-grad),
     without the other measurements of the benchmark in the same process.
     """
-    out, _ = _in_fresh_interpreter(_RSS_WORKER, horizon_s)
+    out, _ = _in_fresh_interpreter(_RSS_WORKER, horizon_s, int(checkpoint_period))
     return None if out is None else float(out["peak_rss_mb"])
 
 
@@ -245,21 +277,57 @@ def baselines(horizon_s: float) -> dict[str, Any] | None:
             y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         return y
 
-    atol = 1e-6 * ref_mod.state_scale(6)
+    def scipy_period(tol):
+        atol = tol * ref_mod.state_scale(6)
 
-    def scipy_period(y, u, t):
-        sol = solve_ivp(rhs, (t, t + TS_S), y, method="RK45", rtol=1e-6, atol=atol, args=(u,))
-        return sol.y[:, -1]
+        def integrate(y, u, t):
+            sol = solve_ivp(rhs, (t, t + TS_S), y, method="RK45", rtol=tol, atol=atol, args=(u,))
+            return sol.y[:, -1]
+
+        return integrate
 
     run(rk4)  # warm the jitted controller
     numpy_s = run(rk4)
-    scipy_s = run(scipy_period)
+    # Two tolerances: 1e-6 is tighter than hydrajax's default (force within 1e-4 A of a
+    # 4x finer run), 1e-4 about as loose; RK45's step is bounded by the stiff line modes'
+    # stability, not accuracy, so the cost barely moves.  The ratio uses the faster one.
+    scipy = {tol: run(scipy_period(tol)) / horizon_s for tol in (1e-6, 1e-4)}
     return {
         "horizon_s": horizon_s,
         "numpy_rk4_s_per_traj_s": numpy_s / horizon_s,
-        "scipy_rk45_s_per_traj_s": scipy_s / horizon_s,
-        "scipy_setting": "solve_ivp RK45, rtol 1e-6, atol 1e-6 x state scale, per 10 ms period",
+        "scipy_rk45_s_per_traj_s_by_rtol": {f"{k:g}": v for k, v in scipy.items()},
+        "scipy_rk45_s_per_traj_s": min(scipy.values()),
+        "scipy_setting": "solve_ivp RK45, rtol = atol/state scale = 1e-6 and 1e-4, restarted "
+        "every 10 ms period; the faster of the two",
     }
+
+
+def layout_and_checkpoint(
+    fwd_h: float, loss_h: float, repeats: int, batches=(6, 64)
+) -> dict[str, Any]:
+    """The measurements behind two defaults: state layout by block size, and checkpointing.
+
+    * forward throughput with ``state_layout`` "leaves" and "flat" at each batch;
+    * the tuning loss's value-and-grad WITHOUT ``checkpoint_period`` (the default has it;
+      its numbers are the main ``tuning_loss`` entry): time, XLA temp memory, and peak
+      RSS of one tuning iteration in a fresh interpreter.
+    """
+    layout = {}
+    for name in ("leaves", "flat"):
+        sim = SimConfig(state_layout=name)
+        layout[name] = {
+            b: v["traj_steps_per_s"]
+            for b, v in forward_throughput(batches, fwd_h, repeats, sim).items()
+        }
+    off = tuning_loss(loss_h, repeats, SimConfig(checkpoint_period=False))
+    no_checkpoint = {
+        "value_and_grad_s": off["value_and_grad_s"],
+        "forward_s": off["forward_s"],
+        "grad_over_forward": off["grad_over_forward"],
+        "xla_temp_mb": off["xla_temp_mb"],
+        "tuning_iteration_peak_rss_mb": tuning_iteration_rss_mb(loss_h, False),
+    }
+    return {"forward_traj_steps_per_s_by_layout": layout, "without_checkpoint": no_checkpoint}
 
 
 def machine_info() -> dict[str, Any]:
@@ -294,6 +362,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
     iteration_rss = tuning_iteration_rss_mb(loss_h)
     say("float32 forward at batch 64 (fresh interpreter)")
     f32 = float32_throughput(64, fwd_h, repeats)
+    say("state layouts and checkpoint policy")
+    policy = layout_and_checkpoint(fwd_h, loss_h, repeats)
     say("numpy / scipy baselines")
     base = baselines(0.2 if quick else 0.5)
     per64 = fwd["64"]["median_s"] / (64 * fwd_h)  # wall s per simulated trajectory-second
@@ -321,6 +391,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
             if f32 and "traj_steps_per_s" in f32
             else None
         ),
+        "policy": policy,
         "baselines": base,
         "speedup_vs_numpy": base["numpy_rk4_s_per_traj_s"] / per64 if base else None,
         "speedup_vs_scipy": base["scipy_rk45_s_per_traj_s"] / per64 if base else None,

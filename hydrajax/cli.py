@@ -761,6 +761,29 @@ def report_error(message: str) -> int:
     return EXIT_USAGE
 
 
+def cpu_cores_as_devices() -> None:
+    """Let JAX's CPU backend start with one host device per usable core (the CLI's default).
+
+    ``tune`` and ``sweep`` shard their independent runs over the local devices
+    (``--devices``, default: as many as useful), so on a CPU each core runs its share of
+    the trajectories: measured 2.5x on the main job's value-and-grad on 2 cores
+    (``experiments/main_job_speedup.py``).  Nothing changes if XLA_FLAGS already sets
+    ``--xla_force_host_platform_device_count`` (``=1`` turns this off) or if a backend
+    has already started (the flag is read once, when JAX creates its CPU client).  Other
+    platforms (GPU) ignore the flag.
+    """
+    flags = os.environ.get("XLA_FLAGS", "")
+    if "xla_force_host_platform_device_count" in flags:
+        return
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    if cores > 1:
+        flag = f"--xla_force_host_platform_device_count={cores}"
+        os.environ["XLA_FLAGS"] = f"{flags} {flag}".strip()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point ``hydrajax``.
 
@@ -771,6 +794,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         Exit status: 0 success, 1 runtime failure (e.g. plot not writable), 2 bad input;
         ``tune`` also returns 130 when interrupted (a partial result is written).
     """
+    cpu_cores_as_devices()
     # The edge chooses the precision (STYLE 5): float64 before any array is made.
     jax.config.update("jax_enable_x64", True)
     terminate_like_interrupt()

@@ -85,9 +85,8 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--devices",
         type=local_devices,
-        default=1,
         metavar="N",
-        help="shard the batch over N local devices (default 1; see README, Performance)",
+        help="shard the batch over N local devices (default: all; see README, Performance)",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.set_defaults(handler=run_sweep)
@@ -113,16 +112,17 @@ def run_sweep(args: argparse.Namespace) -> int:
     if n_points > MAX_POINTS:
         raise _cli.UsageError(f"argument --depths-m/--vary: {n_points} points exceed {MAX_POINTS}")
     refs = ("sine", "square") if args.reference == "both" else (args.reference,)
+    import jax
+
+    devices = args.devices or min(jax.local_device_count(), n_points)
     results: dict[str, dict[str, Any]] = {}
     done: list[str] = []
     try:
-        # One vmap call per (gain set, reference): an interruption keeps the finished calls.
+        # One batched call per (gain set, reference): an interruption keeps finished calls.
         for label, params in sets.items():
             for ref in refs:
                 t0 = time.perf_counter()
-                res = sweep.sweep(
-                    params, args.depths_m, (ref,), second, values, devices=args.devices
-                )
+                res = sweep.sweep(params, args.depths_m, (ref,), second, values, devices=devices)
                 results.setdefault(label, {k: v for k, v in res.items() if k not in refs})
                 results[label][ref] = res[ref]
                 done.append(f"{label}: {ref}")

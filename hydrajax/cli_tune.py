@@ -85,10 +85,9 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
     p.add_argument(
         "--devices",
         type=local_devices,
-        default=1,
         metavar="N",
-        help="shard each loss evaluation's runs over N local devices (default 1; README, "
-        "Scaling out)",
+        help="shard each loss evaluation's runs over N local devices (default: all of them, "
+        "at most one per run; README, Performance)",
     )
     p.set_defaults(handler=run_tune)
     return p

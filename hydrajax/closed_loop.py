@@ -2,8 +2,15 @@
 
 At each sample t_k: the sensors read the plant, the controller computes u_k, and the plant
 is integrated over [t_k, t_k+1) with u_k held (RK4 substeps).  Everything that depends only
-on depth and parameters (line matrices, estimator and ESO discretisations) is computed once,
-before the loop.
+on depth and parameters (line matrices, estimator and ESO discretisations, rest states) is
+computed once, before the loop (``_prepare``).
+
+Two entry points share one implementation (``_time_loop`` on a block of C trajectories):
+``simulate_closed_loop`` for one run (C = 1; ``vmap`` over it works) and
+``simulate_closed_loop_batch`` for B runs in the fast layout (issue 5): the plant state is
+held batch-last, so each RK4 substep is a handful of elementwise loops over C, blocks of
+at most ``DEFAULT_CHUNK`` trajectories run one after another, and ``devices=N`` shards the
+blocks over N devices (``hydrajax.sharding``).
 """
 
 from __future__ import annotations
@@ -193,7 +200,9 @@ def _time_loop(
         measure_all = lambda y, k: jax.vmap(measure, in_axes=(0, 0, None))(y, k, sensors)  # noqa: E731
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
-    flat = reference.force_n.shape[0] <= FLAT_STATE_MAX_BLOCK
+    flat = config.state_layout == "flat" or (
+        config.state_layout == "auto" and reference.force_n.shape[0] <= FLAT_STATE_MAX_BLOCK
+    )
     if faults is None:
         period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat)  # noqa: E731
     else:

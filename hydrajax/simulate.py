@@ -26,6 +26,9 @@ REFERENCE_SUBSTEPS = 160
 """Substeps of the "reference" accuracy setting (force within 1e-6 * 4000 N of 4x finer)."""
 
 
+STATE_LAYOUTS: tuple[str, ...] = ("auto", "leaves", "flat")
+
+
 @pytree_dataclass
 class SimConfig:
     """Sampling and integration settings.
@@ -33,14 +36,26 @@ class SimConfig:
     Attributes:
         ts_s: sampling (control) period Ts, s.  The rig's xPC runs at 0.01 s.
         n_substeps: RK4 substeps per period (static: it sets the loop length).
-        checkpoint_period: in reverse mode, store the closed-loop carry once per sample
-            and recompute that period's substeps in the backward pass (``jax.checkpoint``)
-            instead of storing every substep (static; results are identical either way).
+        checkpoint_period: in reverse mode, keep the plant state once per sample and
+            recompute that period's substeps in the backward pass (``jax.checkpoint``)
+            instead of storing every substep's stages (static; same results either way).
+        state_layout: how the closed loop's RK4 substeps hold a block of plant states
+            (static): "leaves" (one batch-last array per state variable), "flat" (one
+            vector of all of them, ``integrate.hold_period(flatten=True)``) or "auto"
+            (flat for blocks of at most ``closed_loop.FLAT_STATE_MAX_BLOCK`` trajectories).
+            Same arithmetic; the speed differs (BENCHMARKS.md).
     """
 
     ts_s: float = 0.01
     n_substeps: int = static_field(default=DEFAULT_SUBSTEPS)
     checkpoint_period: bool = static_field(default=True)
+    state_layout: str = static_field(default="auto")
+
+    def __post_init__(self):
+        if self.state_layout not in STATE_LAYOUTS:
+            raise ValueError(
+                f"unknown state_layout {self.state_layout!r}; choose one of {STATE_LAYOUTS}"
+            )
 
 
 class OpenLoopResult(NamedTuple):

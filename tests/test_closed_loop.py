@@ -138,6 +138,15 @@ def test_changing_gain_values_does_not_recompile():
     c2 = replace(c, backstepping=replace(c.backstepping, k1_per_s=12.0, kappa=0.5))
     simulate_closed_loop(p, c2, ref)
     assert simulate_closed_loop._cache_size() == before
+    # The batched fast path too, with new gains and new depths of the same batch size.
+    n = 2
+    plants = jax.vmap(plant_params_at_depth)(jnp.asarray([0.0, 4500.0]))
+    refs = broadcast_batch(ref, n)
+    simulate_closed_loop_batch(plants, broadcast_batch(c, n), refs)
+    before = simulate_closed_loop_batch._cache_size()
+    other = jax.vmap(plant_params_at_depth)(jnp.asarray([1000.0, 11000.0]))
+    simulate_closed_loop_batch(other, broadcast_batch(c2, n), refs)
+    assert simulate_closed_loop_batch._cache_size() == before
 
 
 def test_nan_measurement_is_held_not_propagated():

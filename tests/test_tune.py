@@ -439,3 +439,21 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "learnig_rate" in lines[0] and "error" in lines[0]
+
+
+def test_new_parameter_values_and_depths_reuse_the_compiled_gradient():
+    # Issue 5: no retracing in the hot path.  The tuning loop calls loss_and_grad with a
+    # new vector every iteration (and the CLI may pass other depths of the same count):
+    # both are array values, so the jitted value-and-grad is traced and compiled once.
+    base = loss_mod.canonical(gains_io.load_preset("baseline", "efabc"))
+    z0, spec = to_unconstrained(base, "efabc")
+    ones = jnp.ones((len(REFS), len(DEPTHS)))
+    key = jax.random.PRNGKey(0)
+    batch = loss_mod.make_batch(DEPTHS, REFS, 0.1)
+    loss_mod.loss_and_grad(z0, base, batch, ones, key, spec=spec, settings=SETTINGS)
+    before = loss_mod._loss_and_grad._cache_size()
+    other = loss_mod.make_batch((1000.0, 2000.0, 3000.0), REFS, 0.1)
+    for z, b in ((z0 + 0.01, batch), (z0 - 0.02, other)):
+        (_, aux), g = loss_mod.loss_and_grad(z, base, b, ones, key, spec=spec, settings=SETTINGS)
+        assert np.all(np.isfinite(np.asarray(g)))
+    assert loss_mod._loss_and_grad._cache_size() == before

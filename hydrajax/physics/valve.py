@@ -47,8 +47,8 @@ def signed_root(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarra
     edge drop of normal runs).  The radicand is >= dp_t^2 > 0: no sqrt of zero.
 
     Evaluated as dp * rsqrt(sqrt(.)): two vectorised square-root instructions instead of a
-    general ``pow`` (which XLA's CPU backend does not vectorise; measured 2x on the whole
-    plant step in ``experiments/benchmark.py``).
+    general ``pow``, which XLA's CPU backend evaluates far more slowly (measured while
+    profiling issue 5: the batch-64 plant step went from 1.6 to 2.7 M trajectory-steps/s).
     """
     radicand = dp_pa * dp_pa + dp_transition_pa * dp_transition_pa
     return dp_pa * jax.lax.rsqrt(jnp.sqrt(radicand))
@@ -75,8 +75,9 @@ def valve_flows(
     # pressure, so a plain where cannot leak NaN; the flow itself is continuous (zero) at
     # x_v = 0, only its slope changes between the edges, as for a real critically lapped spool.
     opening_to_supply = x_v_m >= 0.0
-    # Select the edge's pressure drop first, then take one root per flow (half the square
-    # roots of rooting both candidates; identical values and derivatives).
+    # Select the edge's pressure drop first, then take one root per flow: half the roots
+    # of rooting both candidates, identical values and derivatives (profiled: the batch-64
+    # plant step 2.7 -> 4.0 M trajectory-steps/s).
     dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
     dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
     return valve.k_q * x_v_m * root(dp1), valve.k_q * x_v_m * root(dp2)

@@ -66,7 +66,7 @@ def tune(
     *,
     stop_after: int | None = None,
     progress: TextIO | None = sys.stderr,
-    devices: int = 1,
+    devices: int | None = None,
 ) -> TuneResult:
     """Run a tuning job and write its gain file, report and plots.
 
@@ -77,7 +77,9 @@ def tune(
         stop_after: stop after this many iterations (checkpointed; writes the best-so-far
             as a ``partial`` file) -- what an interruption does, for tests.
         progress: progress-bar stream (None: silent).
-        devices: local devices the loss's runs are sharded over (``hydrajax.sharding``).
+        devices: local devices the loss's runs are sharded over (``hydrajax.sharding``);
+            None: every local device, at most one per run (depths x references).  Only
+            the speed depends on it (results agree to rounding, ~1e-8).
 
     Returns:
         :class:`TuneResult`.
@@ -97,6 +99,10 @@ def tune(
                 file=progress,
             )
 
+    if devices is None:
+        import jax
+
+        devices = min(jax.local_device_count(), len(config.depths_m) * len(config.references))
     res = optimise(config, out, resume, stop_after, progress, on_interrupt, devices)
     paths: dict[str, Any] = {
         "log": opt_mod.log_path(out),

@@ -52,6 +52,7 @@ from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import AMPLITUDE_N, Reference, make_reference
+from hydrajax.simulate import SimConfig
 from hydrajax.tune.params import ParamSpec, from_unconstrained
 
 REDUCTIONS: tuple[str, ...] = ("mean", "worst")
@@ -108,11 +109,13 @@ class Batch(NamedTuple):
         depths_m: (D,) working depths.
         plants: PlantParams with (D,) leaves (``jax.vmap(plant_params_at_depth)``).
         refs: Reference with (R, K) leaves, the references stacked.
+        sim: sampling and integration settings of every run.
     """
 
     depths_m: jnp.ndarray
     plants: PlantParams
     refs: Reference
+    sim: SimConfig = SimConfig()
 
 
 class LossAux(NamedTuple):
@@ -134,14 +137,22 @@ class LossAux(NamedTuple):
 
 
 def make_batch(
-    depths_m: Sequence[float], references: Sequence[str], horizon_s: float, ts_s: float = 0.01
+    depths_m: Sequence[float],
+    references: Sequence[str],
+    horizon_s: float,
+    ts_s: float = 0.01,
+    sim: SimConfig | None = None,
 ) -> Batch:
-    """Plants at ``depths_m`` and the named references sampled over ``horizon_s``."""
+    """Plants at ``depths_m`` and the named references sampled over ``horizon_s``.
+
+    ``sim``: integration settings (default: ``SimConfig(ts_s=ts_s)``).
+    """
     depths = jnp.asarray([float(d) for d in depths_m])
     plants = jax.vmap(plant_params_at_depth)(depths)
     refs = [make_reference(name, horizon_s, ts_s) for name in references]
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
-    return Batch(depths_m=depths, plants=plants, refs=stacked)
+    sim = SimConfig(ts_s=ts_s) if sim is None else sim
+    return Batch(depths_m=depths, plants=plants, refs=stacked, sim=sim)
 
 
 # --- gradient guard -------------------------------------------------------------------
@@ -185,7 +196,9 @@ def simulate_batch(params: ControllerParams, batch: Batch, key: jax.Array, devic
     refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_dep, axis=0), batch.refs)
     ctrl = jax.vmap(_guard)(broadcast_batch(params, b))
     keys = jax.random.split(key, b)
-    traj = simulate_closed_loop_batch(plants, ctrl, refs, keys=keys, devices=devices)
+    traj = simulate_closed_loop_batch(
+        plants, ctrl, refs, config=batch.sim, keys=keys, devices=devices
+    )
     return jax.tree_util.tree_map(lambda x: x.reshape((n_ref, n_dep) + x.shape[1:]), traj)
 
 
