@@ -14,6 +14,10 @@ import pathlib
 
 import jax
 
+from hydrajax.cli import cpu_cores_as_devices
+
+# As `hydrajax bench` sees it: one host device per core (before the backend starts), x64.
+cpu_cores_as_devices()
 jax.config.update("jax_enable_x64", True)
 
 from hydrajax.bench import run_benchmark  # noqa: E402
@@ -93,6 +97,29 @@ def markdown(r: dict) -> str:
             f"| off | {off['value_and_grad_s']:.3f} | {off['grad_over_forward']:.2f} "
             f"| {fmt(off['xla_temp_mb'], '.0f')} "
             f"| {fmt(off['tuning_iteration_peak_rss_mb'], '.0f')} |",
+            "",
+        ]
+    sh = r.get("sharded")
+    if sh:
+        st = sh["tuning_loss"]
+        lines += [
+            f"## Sharded over the {sh['devices']} local devices (one per CPU core, the CLI's"
+            " default)",
+            "",
+            "| what | median (s) | M trajectory-steps/s |",
+            "|---|---|---|",
+        ]
+        for b, v in sh["forward"].items():
+            lines.append(
+                f"| forward, batch {b} | {v['median_s']:.3f} | {v['traj_steps_per_s'] / 1e6:.2f} |"
+            )
+        lines += [
+            f"| tuning loss forward ({st['batch']} runs, {st['horizon_s']:g} s) "
+            f"| {st['forward_s']:.3f} | |",
+            f"| tuning loss value-and-grad | {st['value_and_grad_s']:.3f} | |",
+            "",
+            f"Sharded grad_over_forward: {st['grad_over_forward']:.2f}; value-and-grad "
+            f"{t['value_and_grad_s'] / st['value_and_grad_s']:.2f}x faster than on one device.",
             "",
         ]
     lines += [

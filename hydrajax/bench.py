@@ -69,7 +69,7 @@ def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
     return first, statistics.median(times)
 
 
-def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig()):
+def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1):
     ctrl = gains_io.load_preset("baseline", "efabc")
     ref = make_reference("sine", horizon_s)
 
@@ -78,7 +78,11 @@ def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig()):
         b = depths.shape[0]
         plants = jax.vmap(plant_params_at_depth)(depths)
         tr = simulate_closed_loop_batch(
-            plants, broadcast_batch(ctrl, b), broadcast_batch(ref, b), config=sim
+            plants,
+            broadcast_batch(ctrl, b),
+            broadcast_batch(ref, b),
+            config=sim,
+            devices=devices,
         )
         return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)
 
@@ -86,10 +90,10 @@ def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig()):
 
 
 def forward_throughput(
-    batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig()
+    batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig(), devices: int = 1
 ) -> dict[str, Any]:
     """Closed-loop forward runs per batch size (``simulate_closed_loop_batch``)."""
-    run = _forward_fn(horizon_s, sim)
+    run = _forward_fn(horizon_s, sim, devices)
     steps = round(horizon_s / TS_S) * DEFAULT_SUBSTEPS
     out = {}
     for b in batches:
@@ -104,7 +108,9 @@ def forward_throughput(
     return out
 
 
-def tuning_loss(horizon_s: float, repeats: int, sim: SimConfig = SimConfig()) -> dict[str, Any]:
+def tuning_loss(
+    horizon_s: float, repeats: int, sim: SimConfig = SimConfig(), devices: int = 1
+) -> dict[str, Any]:
     """Forward and value-and-grad of the main job's loss (3 depths x 2 references)."""
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
@@ -112,7 +118,7 @@ def tuning_loss(horizon_s: float, repeats: int, sim: SimConfig = SimConfig()) ->
     from hydrajax.tune.params import to_unconstrained
 
     config = TuneConfig()
-    settings = opt_mod.loss_settings(config)
+    settings = opt_mod.loss_settings(config, devices)
     base = loss_mod.canonical(opt_mod.start_params(config))
     z0, spec = to_unconstrained(base, config.controller, config.freeze)
     batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
@@ -364,6 +370,17 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
     f32 = float32_throughput(64, fwd_h, repeats)
     say("state layouts and checkpoint policy")
     policy = layout_and_checkpoint(fwd_h, loss_h, repeats)
+    n_dev = jax.local_device_count()
+    sharded = None
+    if n_dev > 1:
+        say(f"forward and tuning loss sharded over the {n_dev} local devices")
+        sharded = {
+            "devices": n_dev,
+            "forward": forward_throughput(
+                [b for b in batches if b >= 64], fwd_h, repeats, devices=n_dev
+            ),
+            "tuning_loss": tuning_loss(loss_h, repeats, devices=min(n_dev, loss["batch"])),
+        }
     say("numpy / scipy baselines")
     base = baselines(0.2 if quick else 0.5)
     per64 = fwd["64"]["median_s"] / (64 * fwd_h)  # wall s per simulated trajectory-second
@@ -392,6 +409,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
             else None
         ),
         "policy": policy,
+        "sharded": sharded,
         "baselines": base,
         "speedup_vs_numpy": base["numpy_rk4_s_per_traj_s"] / per64 if base else None,
         "speedup_vs_scipy": base["scipy_rk45_s_per_traj_s"] / per64 if base else None,
