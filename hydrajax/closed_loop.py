@@ -111,6 +111,10 @@ FLAT_STATE_MAX_BLOCK = 16
 64: 4.0 vs 3.4; the tuning loss (B = 6) value-and-grad 3.6 s vs 2.6 s (BENCHMARKS.md)."""
 
 
+PREPARE_BLOCK = 8
+"""Trajectories whose start matrices are built in one piece (see ``_prepare_and_loop``)."""
+
+
 def _leading(tree, n: int):
     """Give every leaf a leading axis of size ``n`` (a shared value for every trajectory)."""
     return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), tree)
@@ -329,12 +333,39 @@ def simulate_closed_loop_batch(
     b = reference.force_n.shape[0]
     if keys is None:
         keys = _leading(jax.random.PRNGKey(0), b)
-    start = _prepare(
-        plant_params, ctrl_params, reference, keys, controller_fluid, config, sensors, faults
+    run = functools.partial(
+        _prepare_and_loop, config=config, sensors=sensors, faults=faults, chunk_size=chunk_size
+    )
+    # Each device builds the start matrices of its own trajectories: a sharded program with
+    # the start computed once for all and partitioned by XLA deadlocked on 2 CPU host
+    # devices (linear-algebra custom calls next to the devices' collectives, measured).
+    return map_over_devices(
+        run, devices, plant_params, ctrl_params, reference, keys, controller_fluid
+    )
+
+
+def _prepare_and_loop(
+    plant_params,
+    ctrl_params,
+    reference,
+    keys,
+    controller_fluid,
+    *,
+    config,
+    sensors,
+    faults,
+    chunk_size,
+):
+    """Start matrices and time loop of C trajectories (what one device runs)."""
+    prepare = functools.partial(_prepare, config=config, sensors=sensors, faults=faults)
+    # In blocks of PREPARE_BLOCK: on 2 CPU host devices, the front-end discretisation of
+    # more than ~12 trajectories per device in one piece deadlocked XLA (measured: 12 ran,
+    # 14 hung; both host devices share one thread pool).  Same values either way.
+    start = _blocked(
+        prepare, PREPARE_BLOCK, plant_params, ctrl_params, reference, keys, controller_fluid
     )
     loop = functools.partial(_time_loop, config=config, sensors=sensors, faults=faults)
-    blocked = lambda *a: _blocked(loop, chunk_size, *a)  # noqa: E731
-    return map_over_devices(blocked, devices, start, ctrl_params, reference)
+    return _blocked(loop, chunk_size, start, ctrl_params, reference)
 
 
 @jax.jit
