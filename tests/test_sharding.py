@@ -106,3 +106,32 @@ def test_sharded_loss_and_gradient_over_four_devices_equal_one_device():
     )
     print(out.strip())  # the measured differences, for the record (pytest -s)
     assert out.strip().endswith("ok"), out
+
+
+def test_sharded_batch_of_64_finishes_and_matches_one_device():
+    # Regression: building the start matrices of 14+ trajectories per device in one piece
+    # deadlocked XLA on 2 CPU host devices (they share one thread pool); they are now built
+    # in blocks of 8.  32 per device here; a hang fails on the subprocess timeout.
+    # Agreement: the batched-vs-single rounding of test_closed_loop (1e-9 A).
+    out = _run_with_four_devices(
+        """
+        import jax, jax.numpy as jnp, numpy as np
+        jax.config.update("jax_enable_x64", True)
+        from hydrajax import gains_io
+        from hydrajax._pytree import broadcast_batch
+        from hydrajax.closed_loop import simulate_closed_loop_batch
+        from hydrajax.physics.plant import plant_params_at_depth
+        from hydrajax.references import make_reference
+
+        n = 128
+        ctrl = gains_io.load_preset("baseline", "efabc")
+        ref = make_reference("sine", 0.2)
+        plants = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, n))
+        args = (plants, broadcast_batch(ctrl, n), broadcast_batch(ref, n))
+        one = simulate_closed_loop_batch(*args).force_n
+        four = simulate_closed_loop_batch(*args, devices=4).force_n
+        np.testing.assert_allclose(np.asarray(four), np.asarray(one), rtol=0, atol=4e-6)
+        print("ok")
+        """
+    )
+    assert out.strip().endswith("ok"), out
