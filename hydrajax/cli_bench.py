@@ -44,6 +44,14 @@ def summary(r: dict[str, Any]) -> str:
         f"{fmt(t['xla_temp_mb'], '.0f')} MB; peak RSS {r['peak_rss_mb']:.0f} MB "
         f"(one tuning iteration alone: {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} MB)",
         f"float32 / float64 at batch 64: {fmt(r['float32_speedup_batch64'], '.2f')}x",
+    ]
+    sh = r.get("sharded")
+    if sh:
+        lines.append(
+            f"sharded over {sh['devices']} devices: tuning value-and-grad "
+            f"{sh['tuning_loss']['value_and_grad_s']:.3f} s"
+        )
+    lines += [
         f"speedup vs numpy RK4 loop: {fmt(r['speedup_vs_numpy'], '.0f')}x, "
         f"vs scipy solve_ivp: {fmt(r['speedup_vs_scipy'], '.0f')}x (per trajectory, batch 64)",
     ]
