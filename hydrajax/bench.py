@@ -159,12 +159,29 @@ print(json.dumps(forward_throughput([int(sys.argv[1])], float(sys.argv[2]), int(
 """
 
 _RSS_WORKER = """
-import json, resource, sys, jax
+import json, sys, jax
 jax.config.update("jax_enable_x64", True)
-from hydrajax.bench import one_tuning_iteration
+from hydrajax.bench import one_tuning_iteration, peak_rss_mb
 one_tuning_iteration(float(sys.argv[1]), sys.argv[2] == "1")
-print(json.dumps({"peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+print(json.dumps({"peak_rss_mb": peak_rss_mb()}))
 """
+
+
+def peak_rss_mb() -> float:
+    """Peak resident set size of this process, MB.
+
+    Linux: VmHWM of /proc/self/status, which starts afresh at exec; ``ru_maxrss`` does not
+    (a subprocess started from a 1.4 GB parent reports at least 1.4 GB).  Elsewhere:
+    ``ru_maxrss``.
+    """
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def one_tuning_iteration(horizon_s: float, checkpoint_period: bool = True) -> None:
@@ -363,7 +380,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
     fwd = forward_throughput(batches, fwd_h, repeats)
     say(f"tuning loss value-and-grad, {loss_h:g} s")
     loss = tuning_loss(loss_h, repeats)
-    peak_rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    process_peak_rss_mb = peak_rss_mb()
     say("peak RSS of one tuning iteration (fresh interpreter)")
     iteration_rss = tuning_iteration_rss_mb(loss_h)
     say("float32 forward at batch 64 (fresh interpreter)")
@@ -400,7 +417,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
             "forward_batch64": fwd["64"]["compile_s"],
             "tuning_value_and_grad": loss["compile_value_and_grad_s"],
         },
-        "peak_rss_mb": peak_rss_mb,
+        "peak_rss_mb": process_peak_rss_mb,
         "tuning_iteration_peak_rss_mb": iteration_rss,
         "float32_batch64": f32,
         "float32_speedup_batch64": (
