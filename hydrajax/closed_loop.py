@@ -21,6 +21,7 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
+from hydrajax._pytree import broadcast_batch
 from hydrajax.control.controller import (
     ControllerParams,
     ControllerState,
@@ -115,11 +116,6 @@ PREPARE_BLOCK = 8
 """Trajectories whose start matrices are built in one piece (see ``_prepare_and_loop``)."""
 
 
-def _leading(tree, n: int):
-    """Give every leaf a leading axis of size ``n`` (a shared value for every trajectory)."""
-    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), tree)
-
-
 def _ideal_measurement(y: plant_mod.PlantOutputs) -> Measurement:
     """What noise-free sensors read: x_p and the two valve-port pressures (SPEC 4)."""
     return Measurement(y.x_p_m, y.p1s_pa, y.p2s_pa)
@@ -135,8 +131,8 @@ class _Start(NamedTuple):
 
     Built by :func:`_prepare` from the parameters alone: the modal line matrices, the
     controller's model and discretised front end (matrix exponentials), the rest states.
-    Computing it once, outside the time loop and outside any device sharding, is what
-    makes a sharded run use bit-identical matrices (``hydrajax.sharding``).
+    Computed once per trajectory, outside the time loop (on each device for its own
+    trajectories when the batch is sharded).
     """
 
     plants: plant_mod.Plant
@@ -321,9 +317,9 @@ def simulate_closed_loop_batch(
         faults: one fault scenario applied to every trajectory; None: the healthy rig.
         chunk_size: trajectories per batch-last block; larger batches run block after
             block (the last one padded with copies of the last trajectory).
-        devices: shard the time loop over this many local devices (static; the start
-            matrices are computed once for the whole batch, then each device runs its
-            trajectories, see ``hydrajax.sharding``).
+        devices: shard the batch over this many local devices (static; each device
+            builds the start matrices of its trajectories and runs them, see
+            ``hydrajax.sharding``).
 
     Returns:
         Trajectory with (B, K) leaves.
@@ -332,13 +328,10 @@ def simulate_closed_loop_batch(
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
     b = reference.force_n.shape[0]
     if keys is None:
-        keys = _leading(jax.random.PRNGKey(0), b)
+        keys = broadcast_batch(jax.random.PRNGKey(0), b)
     run = functools.partial(
         _prepare_and_loop, config=config, sensors=sensors, faults=faults, chunk_size=chunk_size
     )
-    # Each device builds the start matrices of its own trajectories: a sharded program with
-    # the start computed once for all and partitioned by XLA deadlocked on 2 CPU host
-    # devices (linear-algebra custom calls next to the devices' collectives, measured).
     return map_over_devices(
         run, devices, plant_params, ctrl_params, reference, keys, controller_fluid
     )
@@ -398,7 +391,7 @@ def simulate_closed_loop(
         Trajectory sampled at t_k = k Ts.
     """
     key = jax.random.PRNGKey(0) if key is None else key
-    one = lambda tree: None if tree is None else _leading(tree, 1)  # noqa: E731
+    one = lambda tree: None if tree is None else broadcast_batch(tree, 1)  # noqa: E731
     start = _prepare(
         one(plant_params),
         one(ctrl_params),

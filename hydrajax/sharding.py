@@ -83,8 +83,6 @@ def map_over_devices(fn: Callable[..., Any], devices: int, *args: Any) -> Any:
     )
     padded, b = pad_batch(args, devices)
     spec = PartitionSpec(BATCH_AXIS)
-    sharded = jax.shard_map(
-        lambda *a: fn(*a), mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False
-    )
+    sharded = jax.shard_map(fn, mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False)
     out = sharded(*padded)
     return jax.tree_util.tree_map(lambda x: x[:b], out)
