@@ -36,7 +36,7 @@ from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
 from hydrajax.references import Reference
 from hydrajax.sharding import map_over_devices, pad_batch
-from hydrajax.simulate import SimConfig, plant_period_step
+from hydrajax.simulate import SimConfig, plant_period_step, stores_substeps
 
 
 class Trajectory(NamedTuple):
@@ -203,17 +203,22 @@ def _time_loop(
     flat = config.state_layout == "flat" or (
         config.state_layout == "auto" and reference.force_n.shape[0] <= FLAT_STATE_MAX_BLOCK
     )
+    x0 = _batch_last(start.x0)
     if faults is None:
-        period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat)  # noqa: E731
+        # Reverse mode: the hand-written RK4 adjoint unless config.adjoint says otherwise
+        # (``simulate.plant_period_step``, ``hydrajax.adjoint``).
+        store = stores_substeps(config, n, x0)
+        period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat, store)  # noqa: E731
     else:
         period = lambda x, u, t_k: faulty_period_step(  # noqa: E731
             x, u, plant, t_k, config.ts_s, config.n_substeps, faults, flat
         )
-    if config.checkpoint_period:
-        # Reverse mode then keeps the plant state once per sample and recomputes that
-        # period's RK4 substeps in the backward pass instead of storing every substep's
-        # stages (PERF_NOTES "memory"; the controller's few residuals are kept as usual).
-        period = jax.checkpoint(period)
+        if config.checkpoint_period:
+            # Faults (the cavitation projection, timed events) keep JAX's autodiff; this
+            # keeps the plant state once per sample and recomputes that period's RK4
+            # substeps in the backward pass instead of storing every substep's stages
+            # (PERF_NOTES "memory"; the controller's few residuals are kept as usual).
+            period = jax.checkpoint(period)
 
     def step(carry, inputs):
         x, c, frozen, diverged = carry
@@ -256,7 +261,7 @@ def _time_loop(
         return (x_next, c, frozen, diverged), out
 
     carry0 = (
-        _batch_last(start.x0),
+        x0,
         start.c0,
         start.frozen0,
         jnp.zeros(reference.force_n.shape[:-1], bool),

@@ -13,6 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, static_field
+from hydrajax.adjoint import hold_period_adjoint
 from hydrajax.faults import FaultScenario, faulty_period_step
 from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
@@ -28,6 +29,13 @@ REFERENCE_SUBSTEPS = 160
 
 STATE_LAYOUTS: tuple[str, ...] = ("auto", "leaves", "flat")
 
+ADJOINTS: tuple[str, ...] = ("auto", "stored", "recompute", "autodiff")
+
+ADJOINT_STORE_BUDGET_BYTES = 256 * 2**20
+"""``adjoint="auto"`` keeps the substep states for the backward pass while they take at most
+this much per block of trajectories (the default tuning loss, 6 runs x 20 s: 111 MB), and
+recomputes them beyond (e.g. 128 runs x 20 s would need 2.4 GB)."""
+
 
 @pytree_dataclass
 class SimConfig:
@@ -36,9 +44,17 @@ class SimConfig:
     Attributes:
         ts_s: sampling (control) period Ts, s.  The rig's xPC runs at 0.01 s.
         n_substeps: RK4 substeps per period (static: it sets the loop length).
-        checkpoint_period: in reverse mode, keep the plant state once per sample and
-            recompute that period's substeps in the backward pass (``jax.checkpoint``)
-            instead of storing every substep's stages (static; same results either way).
+        adjoint: how reverse mode differentiates the plant's RK4 substeps (static; the
+            same derivative to rounding, tests/test_adjoint.py): "stored" and "recompute"
+            run the hand-written discrete adjoint of the RK4 steps
+            (``hydrajax.adjoint``) with the substep states kept by the forward pass or
+            recomputed per period in the backward pass; "autodiff" lets JAX transpose the
+            substeps (needed for forward mode, ``jax.jvp``); "auto" is "stored" within
+            ``ADJOINT_STORE_BUDGET_BYTES``, else "recompute".  Measured: BENCHMARKS.md.
+        checkpoint_period: with ``adjoint="autodiff"`` (and for fault scenarios, which
+            always use it), keep the plant state once per sample and recompute that
+            period's substeps in the backward pass (``jax.checkpoint``) instead of
+            storing every substep's stages (static; same results either way).
         state_layout: how the closed loop's RK4 substeps hold a block of plant states
             (static): "leaves" (one batch-last array per state variable), "flat" (one
             vector of all of them, ``integrate.hold_period(flatten=True)``) or "auto"
@@ -50,8 +66,11 @@ class SimConfig:
     n_substeps: int = static_field(default=DEFAULT_SUBSTEPS)
     checkpoint_period: bool = static_field(default=True)
     state_layout: str = static_field(default="auto")
+    adjoint: str = static_field(default="auto")
 
     def __post_init__(self):
+        if self.adjoint not in ADJOINTS:
+            raise ValueError(f"unknown adjoint {self.adjoint!r}; choose one of {ADJOINTS}")
         if self.state_layout not in STATE_LAYOUTS:
             raise ValueError(
                 f"unknown state_layout {self.state_layout!r}; choose one of {STATE_LAYOUTS}"
@@ -79,19 +98,50 @@ def saturate_ma(u_ma: jnp.ndarray, u_max_ma: jnp.ndarray) -> jnp.ndarray:
     return jnp.clip(u_ma, -u_max_ma, u_max_ma)
 
 
+def stores_substeps(config: SimConfig, n_samples: int, state: PlantState) -> bool:
+    """Whether the adjoint keeps the substep states of ``n_samples`` periods of ``state``.
+
+    ``state`` is one trajectory's or a batch-last block's; the decision is per block.
+    """
+    if config.adjoint != "auto":
+        return config.adjoint == "stored"
+    state_bytes = sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(state))
+    return n_samples * config.n_substeps * state_bytes <= ADJOINT_STORE_BUDGET_BYTES
+
+
 def plant_period_step(
     state: PlantState,
     u_ma: jnp.ndarray,
     plant: plant_mod.Plant,
     config: SimConfig,
     flatten: bool = False,
+    store_substeps: bool = False,
 ) -> PlantState:
     """Advance the plant by one sampling period with ``u_ma`` held (ZOH).
 
     ``flatten``: integrate the state as one flat vector (``integrate.hold_period``).
+    Reverse mode follows ``config.adjoint``; ``store_substeps`` is the caller's
+    ``stores_substeps`` decision (it knows the horizon) and counts only for the
+    hand-written adjoint.
     """
-    return hold_period(
-        plant_mod.rhs, state, u_ma, plant, config.ts_s, config.n_substeps, flatten=flatten
+    if config.adjoint == "autodiff":
+
+        def period(x, u):
+            return hold_period(
+                plant_mod.rhs, x, u, plant, config.ts_s, config.n_substeps, flatten=flatten
+            )
+
+        return (jax.checkpoint(period) if config.checkpoint_period else period)(state, u_ma)
+    return hold_period_adjoint(
+        plant_mod.rhs,
+        plant_mod.rhs_vjp,
+        state,
+        u_ma,
+        plant,
+        config.ts_s,
+        config.n_substeps,
+        flatten=flatten,
+        store_substeps=store_substeps,
     )
 
 
@@ -121,12 +171,13 @@ def simulate_open_loop(
     u_sat = saturate_ma(jnp.asarray(u_ma), params.valve.u_max_ma)
 
     t = jnp.arange(u_sat.shape[0]) * config.ts_s
+    store = stores_substeps(config, u_sat.shape[0], x0)
 
     def step(state, inputs):
         u_k, t_k = inputs
         y = plant_mod.outputs(state, plant)
         if faults is None:
-            return plant_period_step(state, u_k, plant, config), y
+            return plant_period_step(state, u_k, plant, config, store_substeps=store), y
         return faulty_period_step(state, u_k, plant, t_k, config.ts_s, config.n_substeps, faults), y
 
     final, ys = jax.lax.scan(step, x0, (u_sat, t))

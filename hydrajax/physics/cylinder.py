@@ -85,6 +85,40 @@ def chamber_pressure_rates(
     return dp1, dp2
 
 
+def chamber_pressure_rates_vjp(
+    p1c_pa: jnp.ndarray,
+    p2c_pa: jnp.ndarray,
+    q1c_m3_per_s: jnp.ndarray,
+    q2c_m3_per_s: jnp.ndarray,
+    x_p_m: jnp.ndarray,
+    v_p_m_per_s: jnp.ndarray,
+    beta_e_pa: jnp.ndarray,
+    cyl: CylinderParams,
+    dp1_bar: jnp.ndarray,
+    dp2_bar: jnp.ndarray,
+) -> tuple[jnp.ndarray, ...]:
+    """Transpose of the Jacobian of ``chamber_pressure_rates`` in its state arguments.
+
+    dP1/dt = beta/V1 (.), linear in the pressures, flows and velocity; V1 = V10 + A1 x_p
+    gives d(dP1/dt)/dx_p = -(dP1/dt) A1 / V1 (and +(dP2/dt) A2 / V2 for chamber 2).
+
+    Returns:
+        (p1c_bar, p2c_bar, q1c_bar, q2c_bar, x_p_bar, v_p_bar).
+    """
+    v1, v2 = chamber_volumes(x_p_m, cyl)
+    dp1, dp2 = chamber_pressure_rates(
+        p1c_pa, p2c_pa, q1c_m3_per_s, q2c_m3_per_s, x_p_m, v_p_m_per_s, beta_e_pa, cyl
+    )
+    g1 = dp1_bar * beta_e_pa / v1
+    g2 = dp2_bar * beta_e_pa / v2
+    c_i, c_e = cyl.c_internal_m3_per_s_pa, cyl.c_external_m3_per_s_pa
+    p1c_bar = -(c_i + c_e) * g1 + c_i * g2
+    p2c_bar = c_i * g1 - (c_i + c_e) * g2
+    v_p_bar = -cyl.a1_m2 * g1 + cyl.a2_m2 * g2
+    x_p_bar = -dp1_bar * dp1 * cyl.a1_m2 / v1 + dp2_bar * dp2 * cyl.a2_m2 / v2
+    return p1c_bar, p2c_bar, g1, -g2, x_p_bar, v_p_bar
+
+
 def piston_force_n(p1c_pa: jnp.ndarray, p2c_pa: jnp.ndarray, cyl: CylinderParams) -> jnp.ndarray:
     """Hydraulic output force F = A1 P1c - A2 P2c (what the load cell measures), N."""
     return cyl.a1_m2 * p1c_pa - cyl.a2_m2 * p2c_pa
@@ -103,3 +137,14 @@ def piston_acceleration(
     f_load = load_force_n(x_p_m, v_p_m_per_s, cyl)
     spring_damper = cyl.damping_n_s_per_m * v_p_m_per_s + cyl.stiffness_n_per_m * x_p_m
     return (force_n - spring_damper - f_load) / cyl.mass_kg
+
+
+def piston_acceleration_vjp(
+    x_p_m: jnp.ndarray, v_p_m_per_s: jnp.ndarray, cyl: CylinderParams, acc_bar: jnp.ndarray
+) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
+    """Transpose of the Jacobian of ``piston_acceleration``: (force_bar, x_p_bar, v_p_bar)."""
+    h = acc_bar / cyl.mass_kg
+    tanh_v = jnp.tanh(v_p_m_per_s / cyl.v_coulomb_m_per_s)
+    d_load_dv = cyl.f_coulomb_n * (1.0 - tanh_v * tanh_v) / cyl.v_coulomb_m_per_s
+    v_p_bar = -h * (cyl.damping_n_s_per_m + cyl.b_load_n_s_per_m + d_load_dv)
+    return h, -h * cyl.stiffness_n_per_m, v_p_bar

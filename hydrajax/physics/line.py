@@ -323,6 +323,28 @@ def modal_rhs(modes: jnp.ndarray, line_input: jnp.ndarray, line: ModalLine) -> j
     return jnp.stack([dp, dq], axis=1)
 
 
+def modal_rhs_vjp(
+    modes_dot_bar: jnp.ndarray, line: ModalLine
+) -> tuple[jnp.ndarray, tuple[jnp.ndarray, jnp.ndarray]]:
+    """Transpose of ``modal_rhs`` (it is linear in the modes and the input).
+
+    Args:
+        modes_dot_bar: (n, 2, ...) cotangent of the modal derivatives.
+        line: the matrices ``modal_rhs`` used.
+
+    Returns:
+        (modes_bar (n, 2, ...), (u0_bar, u1_bar) each (...)): A_i^T g_i per mode and
+        sum_i (B_i G)^T g_i for the two line inputs.
+    """
+    gp, gq = modes_dot_bar[:, 0], modes_dot_bar[:, 1]
+    a, bg = line.a, line.bg
+    p_bar = a[:, 0, 0] * gp + a[:, 1, 0] * gq
+    q_bar = a[:, 0, 1] * gp + a[:, 1, 1] * gq
+    u0_bar = jnp.sum(bg[:, 0, 0] * gp + bg[:, 1, 0] * gq, axis=0)
+    u1_bar = jnp.sum(bg[:, 0, 1] * gp + bg[:, 1, 1] * gq, axis=0)
+    return jnp.stack([p_bar, q_bar], axis=1), (u0_bar, u1_bar)
+
+
 def modal_output(modes: jnp.ndarray) -> jnp.ndarray:
     """Line outputs = sum of the modal contributions (eq. 3, without its stray row).
 

@@ -203,3 +203,54 @@ def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
         line_a=line_a,
         line_b=line_b,
     )
+
+
+def rhs_vjp(
+    state: PlantState, u_ma: jnp.ndarray, plant: Plant, state_dot_bar: PlantState
+) -> tuple[PlantState, jnp.ndarray]:
+    """Transpose of the Jacobian of ``rhs`` in (state, u): the adjoint's right-hand side.
+
+    Written out by hand through the same data flow as ``rhs`` (``adjoint.py`` explains why):
+    given the cotangent of state_dot, returns (state_bar, u_bar).  The plant parameters
+    are not differentiated here.  tests/test_adjoint.py checks it against ``jax.vjp(rhs)``.
+    """
+    p = plant.params
+    lam = state_dot_bar
+    p1s, q1c, p2s, q2c = _line_outputs(state)
+    q1s, q2s = valve_mod.valve_flows(state.x_v_m, p1s, p2s, p.valve)
+    del q1s, q2s  # the line equations are linear in the flows: only their cotangents count
+    line_a_bar, (p1c_from_a, q1s_bar) = line_mod.modal_rhs_vjp(lam.line_a, plant.line_eq2)
+    line_b_bar, (p2c_from_b, minus_q2s_bar) = line_mod.modal_rhs_vjp(lam.line_b, plant.line_eq2)
+    x_v_bar, p1s_bar, p2s_bar = valve_mod.valve_flows_vjp(
+        state.x_v_m, p1s, p2s, p.valve, q1s_bar, -minus_q2s_bar
+    )
+    p1c_bar, p2c_bar, q1c_bar, q2c_bar, x_p_bar, v_bar = cyl_mod.chamber_pressure_rates_vjp(
+        state.p1c_pa,
+        state.p2c_pa,
+        q1c,
+        q2c,
+        state.x_p_m,
+        state.v_p_m_per_s,
+        p.fluid.beta_e_pa,
+        p.cylinder,
+        lam.p1c_pa,
+        lam.p2c_pa,
+    )
+    force_bar, x_p_from_acc, v_from_acc = cyl_mod.piston_acceleration_vjp(
+        state.x_p_m, state.v_p_m_per_s, p.cylinder, lam.v_p_m_per_s
+    )
+    valve = p.valve
+    # Line outputs are sums over the modes: their cotangents reach every mode (SPEC 2:
+    # line B's flow output is -Q_2c).
+    line_a_bar = line_a_bar + jnp.stack([p1s_bar, q1c_bar])[None]
+    line_b_bar = line_b_bar + jnp.stack([p2s_bar, -q2c_bar])[None]
+    state_bar = PlantState(
+        x_v_m=x_v_bar - lam.x_v_m / valve.tau_v_s,
+        x_p_m=x_p_bar + x_p_from_acc,
+        v_p_m_per_s=lam.x_p_m + v_bar + v_from_acc,
+        p1c_pa=p1c_bar + p1c_from_a + p.cylinder.a1_m2 * force_bar,
+        p2c_pa=p2c_bar + p2c_from_b - p.cylinder.a2_m2 * force_bar,
+        line_a=line_a_bar,
+        line_b=line_b_bar,
+    )
+    return state_bar, lam.x_v_m * valve.k_i_m_per_ma / valve.tau_v_s

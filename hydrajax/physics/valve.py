@@ -81,3 +81,37 @@ def valve_flows(
     dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
     dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
     return valve.k_q * x_v_m * root(dp1), valve.k_q * x_v_m * root(dp2)
+
+
+def signed_root_slope(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarray:
+    """d/d(dp) of ``signed_root``: R^(-1/4) (1 - dp^2 / (2 R)) with R = dp^2 + dp_t^2 > 0."""
+    radicand = dp_pa * dp_pa + dp_transition_pa * dp_transition_pa
+    return jax.lax.rsqrt(jnp.sqrt(radicand)) * (1.0 - 0.5 * dp_pa * dp_pa / radicand)
+
+
+def valve_flows_vjp(
+    x_v_m: jnp.ndarray,
+    p1s_pa: jnp.ndarray,
+    p2s_pa: jnp.ndarray,
+    valve: ValveParams,
+    q1s_bar: jnp.ndarray,
+    q2s_bar: jnp.ndarray,
+) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
+    """Transpose of the Jacobian of ``valve_flows`` in (x_v, P_1s, P_2s).
+
+    The edge switch is a step in x_v with zero derivative (as autodiff of ``where`` has);
+    the flow is continuous there because both branches vanish with x_v.
+
+    Returns:
+        (x_v_bar, p1s_bar, p2s_bar).
+    """
+    p_s, p_0, dp_t = valve.p_supply_pa, valve.p_return_pa, valve.dp_transition_pa
+    opening_to_supply = x_v_m >= 0.0
+    dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
+    dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
+    x_v_bar = valve.k_q * (q1s_bar * signed_root(dp1, dp_t) + q2s_bar * signed_root(dp2, dp_t))
+    dp1_bar = q1s_bar * valve.k_q * x_v_m * signed_root_slope(dp1, dp_t)
+    dp2_bar = q2s_bar * valve.k_q * x_v_m * signed_root_slope(dp2, dp_t)
+    p1s_bar = jnp.where(opening_to_supply, -dp1_bar, dp1_bar)
+    p2s_bar = jnp.where(opening_to_supply, dp2_bar, -dp2_bar)
+    return x_v_bar, p1s_bar, p2s_bar
