@@ -67,7 +67,7 @@ def markdown(r: dict) -> str:
         f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} "
         f"| {r['peak_rss_mb']:.0f} |",
         "",
-        "## Layout and checkpoint policy (the two defaults, by measurement)",
+        "## Layout and reverse-mode policy (the two defaults, by measurement)",
         "",
     ]
     pol = r.get("policy")
@@ -83,22 +83,27 @@ def markdown(r: dict) -> str:
         ]
         for b in lay["leaves"]:
             lines.append(f"| {b} | {lay['leaves'][b] / 1e6:.2f} | {lay['flat'][b] / 1e6:.2f} |")
-        off = pol["without_checkpoint"]
         lines += [
             "",
-            "Tuning value-and-grad with and without the per-period checkpoint"
-            " (`SimConfig.checkpoint_period`, default on):",
+            "Tuning value-and-grad by how reverse mode goes through the RK4 substeps"
+            " (`SimConfig.adjoint`, default `auto` = the discrete adjoint keeping the substep"
+            " states while they fit 256 MiB per block; `SimConfig.checkpoint_period` applies"
+            " to autodiff):",
             "",
-            "| checkpoint | value-and-grad (s) | grad_over_forward | XLA temp (MB)"
-            " | peak RSS, one iteration alone (MB) |",
-            "|---|---|---|---|---|",
-            f"| on (default) | {t['value_and_grad_s']:.3f} | {t['grad_over_forward']:.2f} "
+            "| reverse mode | value-and-grad (s) | forward (s) | grad_over_forward"
+            " | XLA temp (MB) | peak RSS, one iteration alone (MB) |",
+            "|---|---|---|---|---|---|",
+            f"| discrete adjoint, substep states kept (default) | {t['value_and_grad_s']:.3f} "
+            f"| {t['forward_s']:.3f} | {t['grad_over_forward']:.2f} "
             f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} |",
-            f"| off | {off['value_and_grad_s']:.3f} | {off['grad_over_forward']:.2f} "
-            f"| {fmt(off['xla_temp_mb'], '.0f')} "
-            f"| {fmt(off['tuning_iteration_peak_rss_mb'], '.0f')} |",
-            "",
         ]
+        for alt in pol["adjoint_alternatives"]:
+            lines.append(
+                f"| {alt['label']} | {alt['value_and_grad_s']:.3f} | {alt['forward_s']:.3f} "
+                f"| {alt['grad_over_forward']:.2f} | {fmt(alt['xla_temp_mb'], '.0f')} "
+                f"| {fmt(alt['tuning_iteration_peak_rss_mb'], '.0f')} |"
+            )
+        lines.append("")
     sh = r.get("sharded")
     if sh:
         st = sh["tuning_loss"]

@@ -162,7 +162,7 @@ _RSS_WORKER = """
 import json, sys, jax
 jax.config.update("jax_enable_x64", True)
 from hydrajax.bench import one_tuning_iteration, peak_rss_mb
-one_tuning_iteration(float(sys.argv[1]), sys.argv[2] == "1")
+one_tuning_iteration(float(sys.argv[1]), sys.argv[2], sys.argv[3] == "1")
 print(json.dumps({"peak_rss_mb": peak_rss_mb()}))
 """
 
@@ -184,7 +184,9 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def one_tuning_iteration(horizon_s: float, checkpoint_period: bool = True) -> None:
+def one_tuning_iteration(
+    horizon_s: float, adjoint: str = "auto", checkpoint_period: bool = True
+) -> None:
     """What one iteration of ``hydrajax tune`` runs: compile + one ``loss_and_grad``."""
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
@@ -194,7 +196,7 @@ def one_tuning_iteration(horizon_s: float, checkpoint_period: bool = True) -> No
     config = TuneConfig()
     base = loss_mod.canonical(opt_mod.start_params(config))
     z0, spec = to_unconstrained(base, config.controller, config.freeze)
-    sim = SimConfig(checkpoint_period=checkpoint_period)
+    sim = SimConfig(adjoint=adjoint, checkpoint_period=checkpoint_period)
     batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
     scales = jnp.ones((len(config.references), len(config.depths_m)))
     _, grad = loss_mod.loss_and_grad(
@@ -230,13 +232,15 @@ def float32_throughput(batch: int, horizon_s: float, repeats: int) -> dict[str, 
     return {"error": err} if out is None else out[str(batch)]
 
 
-def tuning_iteration_rss_mb(horizon_s: float, checkpoint_period: bool = True) -> float | None:
+def tuning_iteration_rss_mb(
+    horizon_s: float, adjoint: str = "auto", checkpoint_period: bool = True
+) -> float | None:
     """Peak RSS of a fresh process that runs :func:`one_tuning_iteration` (MB).
 
     This is what one tuning iteration needs (imports, compile, one value-and-grad),
     without the other measurements of the benchmark in the same process.
     """
-    out, _ = _in_fresh_interpreter(_RSS_WORKER, horizon_s, int(checkpoint_period))
+    out, _ = _in_fresh_interpreter(_RSS_WORKER, horizon_s, adjoint, int(checkpoint_period))
     return None if out is None else float(out["peak_rss_mb"])
 
 
@@ -325,15 +329,24 @@ def baselines(horizon_s: float) -> dict[str, Any] | None:
     }
 
 
-def layout_and_checkpoint(
+ADJOINT_ALTERNATIVES: tuple[tuple[str, str, bool], ...] = (
+    ("discrete adjoint, substeps recomputed", "recompute", True),
+    ("JAX autodiff, checkpoint per period (before)", "autodiff", True),
+    ("JAX autodiff, no checkpoint", "autodiff", False),
+)
+"""The reverse-mode alternatives to the default (``adjoint="auto"``: the discrete adjoint
+with the substep states kept), measured on the tuning loss by :func:`layout_and_adjoint`."""
+
+
+def layout_and_adjoint(
     fwd_h: float, loss_h: float, repeats: int, batches=(6, 64)
 ) -> dict[str, Any]:
-    """The measurements behind two defaults: state layout by block size, and checkpointing.
+    """The measurements behind two defaults: state layout by block size, and the adjoint.
 
     * forward throughput with ``state_layout`` "leaves" and "flat" at each batch;
-    * the tuning loss's value-and-grad WITHOUT ``checkpoint_period`` (the default has it;
-      its numbers are the main ``tuning_loss`` entry): time, XLA temp memory, and peak
-      RSS of one tuning iteration in a fresh interpreter.
+    * the tuning loss's value-and-grad with each of ``ADJOINT_ALTERNATIVES`` (the default's
+      numbers are the main ``tuning_loss`` entry): time, XLA temp memory, and peak RSS of
+      one tuning iteration in a fresh interpreter.
     """
     layout = {}
     for name in ("leaves", "flat"):
@@ -342,15 +355,24 @@ def layout_and_checkpoint(
             b: v["traj_steps_per_s"]
             for b, v in forward_throughput(batches, fwd_h, repeats, sim).items()
         }
-    off = tuning_loss(loss_h, repeats, SimConfig(checkpoint_period=False))
-    no_checkpoint = {
-        "value_and_grad_s": off["value_and_grad_s"],
-        "forward_s": off["forward_s"],
-        "grad_over_forward": off["grad_over_forward"],
-        "xla_temp_mb": off["xla_temp_mb"],
-        "tuning_iteration_peak_rss_mb": tuning_iteration_rss_mb(loss_h, False),
-    }
-    return {"forward_traj_steps_per_s_by_layout": layout, "without_checkpoint": no_checkpoint}
+    alternatives = []
+    for label, adjoint, checkpoint in ADJOINT_ALTERNATIVES:
+        r = tuning_loss(loss_h, repeats, SimConfig(adjoint=adjoint, checkpoint_period=checkpoint))
+        alternatives.append(
+            {
+                "label": label,
+                "adjoint": adjoint,
+                "checkpoint_period": checkpoint,
+                "value_and_grad_s": r["value_and_grad_s"],
+                "forward_s": r["forward_s"],
+                "grad_over_forward": r["grad_over_forward"],
+                "xla_temp_mb": r["xla_temp_mb"],
+                "tuning_iteration_peak_rss_mb": tuning_iteration_rss_mb(
+                    loss_h, adjoint, checkpoint
+                ),
+            }
+        )
+    return {"forward_traj_steps_per_s_by_layout": layout, "adjoint_alternatives": alternatives}
 
 
 def machine_info() -> dict[str, Any]:
@@ -385,8 +407,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
     iteration_rss = tuning_iteration_rss_mb(loss_h)
     say("float32 forward at batch 64 (fresh interpreter)")
     f32 = float32_throughput(64, fwd_h, repeats)
-    say("state layouts and checkpoint policy")
-    policy = layout_and_checkpoint(fwd_h, loss_h, repeats)
+    say("state layouts and reverse-mode alternatives")
+    policy = layout_and_adjoint(fwd_h, loss_h, repeats)
     n_dev = jax.local_device_count()
     sharded = None
     if n_dev > 1:
