@@ -1,7 +1,9 @@
 """Benchmark of the real closed loop (issue 5): ``hydrajax bench [--json] [--quick]``.
 
 Every timing is the median of ``repeats`` runs after one warm-up call, each ended with
-``block_until_ready``; compile time is the first call minus that median.  Measured:
+``block_until_ready``; compile time is the first call minus that median.  The tuning loss's
+forward and value-and-grad calls alternate, so that their ratio is taken under the same
+machine conditions.  Measured:
 
 * forward throughput of EFABC (``baseline`` preset, default modes and substeps) on a sine,
   batched over depths with ``simulate_closed_loop_batch``: trajectory-steps/s (one
@@ -12,8 +14,8 @@ Every timing is the median of ``repeats`` runs after one warm-up call, each ende
 * peak RSS: of the whole benchmark process, and of a fresh process that runs one tuning
   iteration (compile + one ``loss_and_grad``, what ``hydrajax tune`` does per step);
 * the two performance defaults against their alternatives: the state layout of the RK4
-  substeps ("leaves" / "flat") at batch 6 and 64, and the loss's value-and-grad without the
-  per-period checkpoint (time, XLA temp, peak RSS);
+  substeps ("leaves" / "flat") at batch 6 and 64, and the loss's value-and-grad with the
+  other reverse modes of ``ADJOINT_ALTERNATIVES`` (time, XLA temp, peak RSS);
 * float32 against float64 at batch 64 (float32 runs in a fresh interpreter: x64 is global);
 * baselines a user would otherwise write, driven by the same (jitted) controller: the
   independent numpy plant of ``tests/reference_plant.py`` with a plain fixed-step RK4 loop
@@ -67,6 +69,28 @@ def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
         jax.block_until_ready(fn())
         times.append(time.perf_counter() - t0)
     return first, statistics.median(times)
+
+
+def _timed_pair(
+    fa: Callable[[], Any], fb: Callable[[], Any], repeats: int
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``_timed`` of two functions with their timed calls interleaved (a, b, a, b, ...).
+
+    For a ratio of the two: on a shared machine whose speed drifts by tens of percent
+    within minutes, alternating puts both medians under the same conditions.
+    """
+    firsts = []
+    for fn in (fa, fb):
+        t0 = time.perf_counter()
+        jax.block_until_ready(fn())
+        firsts.append(time.perf_counter() - t0)
+    times: tuple[list[float], list[float]] = ([], [])
+    for _ in range(repeats):
+        for fn, out in zip((fa, fb), times, strict=True):
+            t0 = time.perf_counter()
+            jax.block_until_ready(fn())
+            out.append(time.perf_counter() - t0)
+    return (firsts[0], statistics.median(times[0])), (firsts[1], statistics.median(times[1]))
 
 
 def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1):
@@ -131,8 +155,9 @@ def tuning_loss(
             lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
         )
     )
-    f_first, f_med = _timed(lambda: forward(z0), repeats)
-    g_first, g_med = _timed(lambda: value_and_grad(z0), repeats)
+    (f_first, f_med), (g_first, g_med) = _timed_pair(
+        lambda: forward(z0), lambda: value_and_grad(z0), repeats
+    )
     try:
         mem = value_and_grad.lower(z0).compile().memory_analysis()
         temp_mb = float(mem.temp_size_in_bytes) / 2**20

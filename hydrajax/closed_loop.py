@@ -181,8 +181,12 @@ def _time_loop(
     config: SimConfig,
     sensors: SensorParams | None,
     faults: FaultScenario | None,
+    blocks: int = 1,
 ) -> Trajectory:
     """The closed loop of a block of C trajectories; inputs and outputs lead with C.
+
+    ``blocks``: how many such blocks the program runs (``_blocked``); it sizes the memory
+    that keeping the substep states for reverse mode would take (``stores_substeps``).
 
     Layout (issue 5, PERF_NOTES "layout decides forward speed"): the controller, which runs
     once per sample, is ``vmap``-ed over the block; the plant, which runs 4 x n_substeps
@@ -207,7 +211,7 @@ def _time_loop(
     if faults is None:
         # Reverse mode: the hand-written RK4 adjoint unless config.adjoint says otherwise
         # (``simulate.plant_period_step``, ``hydrajax.adjoint``).
-        store = stores_substeps(config, n, x0)
+        store = stores_substeps(config, n, x0, copies=blocks)
         period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat, store)  # noqa: E731
     else:
         period = lambda x, u, t_k: faulty_period_step(  # noqa: E731
@@ -362,7 +366,11 @@ def _prepare_and_loop(
     start = _blocked(
         prepare, PREPARE_BLOCK, plant_params, ctrl_params, reference, keys, controller_fluid
     )
-    loop = functools.partial(_time_loop, config=config, sensors=sensors, faults=faults)
+    b = reference.force_n.shape[0]
+    blocks = -(-b // chunk_size) if b > chunk_size else 1
+    loop = functools.partial(
+        _time_loop, config=config, sensors=sensors, faults=faults, blocks=blocks
+    )
     return _blocked(loop, chunk_size, start, ctrl_params, reference)
 
 

@@ -33,8 +33,10 @@ ADJOINTS: tuple[str, ...] = ("auto", "stored", "recompute", "autodiff")
 
 ADJOINT_STORE_BUDGET_BYTES = 256 * 2**20
 """``adjoint="auto"`` keeps the substep states for the backward pass while they take at most
-this much per block of trajectories (the default tuning loss, 6 runs x 20 s: 111 MB), and
-recomputes them beyond (e.g. 128 runs x 20 s would need 2.4 GB)."""
+this much (the default tuning loss, 6 runs x 20 s: 111 MB), and recomputes them beyond (e.g.
+128 runs x 20 s would need 2.4 GB).  The budget counts the whole batch of
+``simulate_closed_loop_batch`` (per device when sharded), but only one trajectory under a
+user's ``vmap`` of ``simulate_closed_loop``: choose "recompute" for a large vmapped batch."""
 
 
 @pytree_dataclass
@@ -98,15 +100,16 @@ def saturate_ma(u_ma: jnp.ndarray, u_max_ma: jnp.ndarray) -> jnp.ndarray:
     return jnp.clip(u_ma, -u_max_ma, u_max_ma)
 
 
-def stores_substeps(config: SimConfig, n_samples: int, state: PlantState) -> bool:
+def stores_substeps(config: SimConfig, n_samples: int, state: PlantState, copies: int = 1) -> bool:
     """Whether the adjoint keeps the substep states of ``n_samples`` periods of ``state``.
 
-    ``state`` is one trajectory's or a batch-last block's; the decision is per block.
+    ``state`` is one trajectory's or a batch-last block's, run ``copies`` times in one
+    program (the blocks of a batch, whose residuals reverse mode keeps together).
     """
     if config.adjoint != "auto":
         return config.adjoint == "stored"
     state_bytes = sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(state))
-    return n_samples * config.n_substeps * state_bytes <= ADJOINT_STORE_BUDGET_BYTES
+    return copies * n_samples * config.n_substeps * state_bytes <= ADJOINT_STORE_BUDGET_BYTES
 
 
 def plant_period_step(

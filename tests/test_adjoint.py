@@ -190,6 +190,8 @@ def test_auto_adjoint_stores_within_budget_only():
     auto = SimConfig()
     assert sim_mod.stores_substeps(auto, 2000, one_run)  # the tuning loss: 6 x 20 s
     assert not sim_mod.stores_substeps(auto, 2000, block)  # 128 x 20 s would be 2.4 GB
+    assert sim_mod.stores_substeps(auto, 200, block)  # 128 x 2 s: 237 MB
+    assert not sim_mod.stores_substeps(auto, 200, block, copies=2)  # 256 x 2 s
     assert sim_mod.stores_substeps(SimConfig(adjoint="stored"), 2000, block)
     assert not sim_mod.stores_substeps(SimConfig(adjoint="recompute"), 2000, one_run)
     with pytest.raises(ValueError, match="unknown adjoint"):
