@@ -33,8 +33,10 @@ CONFIG = {
     "depths_m": [0.0, 11000.0],
     "references": ["sine"],
     "reference_weights": [1.0],
-    # Long enough that the three kills (<= 8 s each, ~4 s of it start-up) cannot finish it.
-    "stages": [{"horizon_s": 1.0, "iterations": 60}],
+    # Long enough that the three kills (<= 8 s each, ~4 s of it start-up) cannot finish it,
+    # even together (each resumes the last): 60 iterations were not, once the gradient got
+    # faster, and the SIGTERM then hit the job's final checkpoint write (now also handled).
+    "stages": [{"horizon_s": 1.0, "iterations": 300}],
     "validation_horizon_s": 1.0,
     "checkpoint_every": 1,
     "validate_every": 5,

@@ -363,6 +363,37 @@ def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkey
     )
 
 
+def test_interrupt_during_the_final_checkpoint_keeps_a_partial_file(resumed, monkeypatch):
+    # SIGTERM can land after the last iteration, while the loop writes its final checkpoint
+    # (seen in CI once iterations got fast): the best gains must still reach the disk.
+    d = resumed["dir"]
+    import shutil
+
+    for suffix in (".ckpt.npz", ".csv"):
+        shutil.copy(d / f"resumed{suffix}", d / f"final{suffix}")
+    real_save = optimizer.save_checkpoint
+    calls = []
+
+    def interrupted_once(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:
+            raise KeyboardInterrupt
+        return real_save(*args, **kwargs)
+
+    with monkeypatch.context() as m:
+        m.setattr(optimizer, "save_checkpoint", interrupted_once)
+        with pytest.raises(KeyboardInterrupt):
+            tune(TINY, d / "final.yaml", resume=True, progress=None)
+    assert len(calls) == 2  # the interrupted write, then the handler's
+    partial = gains_io.load_gains(d / "final.yaml")
+    assert partial.partial and partial.metrics == {}
+    done = tune(TINY, d / "final.yaml", resume=True, progress=None)
+    assert done.completed and not gains_io.load_gains(d / "final.yaml").partial
+    np.testing.assert_array_equal(
+        done.optimisation.best_vector, resumed["second"].optimisation.best_vector
+    )
+
+
 def test_resume_refuses_a_checkpoint_of_another_config(resumed):
     other = cfg.replace(TINY, learning_rate=0.01)
     with pytest.raises(ValueError, match="different config"):

@@ -217,8 +217,7 @@ def rhs_vjp(
     p = plant.params
     lam = state_dot_bar
     p1s, q1c, p2s, q2c = _line_outputs(state)
-    q1s, q2s = valve_mod.valve_flows(state.x_v_m, p1s, p2s, p.valve)
-    del q1s, q2s  # the line equations are linear in the flows: only their cotangents count
+    # The line equations are linear in the valve flows: only the flows' cotangents enter.
     line_a_bar, (p1c_from_a, q1s_bar) = line_mod.modal_rhs_vjp(lam.line_a, plant.line_eq2)
     line_b_bar, (p2c_from_b, minus_q2s_bar) = line_mod.modal_rhs_vjp(lam.line_b, plant.line_eq2)
     x_v_bar, p1s_bar, p2s_bar = valve_mod.valve_flows_vjp(

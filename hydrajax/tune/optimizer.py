@@ -634,18 +634,20 @@ def optimise(
                 write_log(log, loop, config)
                 bar.close()
                 return result(completed=False)
+        bar.close()
+        for s, v in step_times.items():
+            if v:
+                timings[s]["step_s"] = float(np.median(v))
+        save_checkpoint(ckpt, loop, config)
+        write_log(log, loop, config)
     except KeyboardInterrupt:
         # The loop variables change only at the end of an iteration: they are consistent.
+        # (Also after the last iteration: an interrupt while the final checkpoint is being
+        # written must still leave the best-so-far file; --resume then only reports.)
         save_checkpoint(ckpt, loop, config)
         write_log(log, loop, config)
         bar.close()
         if on_interrupt is not None:
             on_interrupt(result(completed=False))
         raise
-    bar.close()
-    for s, v in step_times.items():
-        if v:
-            timings[s]["step_s"] = float(np.median(v))
-    save_checkpoint(ckpt, loop, config)
-    write_log(log, loop, config)
     return result(completed=True)
