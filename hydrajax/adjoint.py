@@ -31,16 +31,11 @@ import jax.numpy as jnp
 from jax.custom_derivatives import SymbolicZero
 from jax.flatten_util import ravel_pytree
 
-from hydrajax.integrate import Rhs, rk4_step
+from hydrajax.integrate import Rhs, rk4_step, tree_axpy
 
 RhsVjp = Callable[[Any, Any, Any, Any], tuple[Any, Any]]
 """``rhs_vjp(state, inputs, params, state_dot_bar) -> (state_bar, inputs_bar)``: the
 transpose of the Jacobian of ``rhs`` in (state, inputs) applied to ``state_dot_bar``."""
-
-
-def _axpy(a, x, y):
-    """y + a x over matching pytrees."""
-    return jax.tree_util.tree_map(lambda xi, yi: yi + a * xi, x, y)
 
 
 def _scale(a, x):
@@ -59,15 +54,15 @@ def rk4_step_vjp(rhs: Rhs, rhs_vjp: RhsVjp, x, u, p, h, y_bar):
     h/6 y_bar, k3 receives h/3 y_bar plus h times x4's cotangent, and so on.
     """
     k1 = rhs(x, u, p)
-    x2 = _axpy(0.5 * h, k1, x)
+    x2 = tree_axpy(0.5 * h, k1, x)
     k2 = rhs(x2, u, p)
-    x3 = _axpy(0.5 * h, k2, x)
+    x3 = tree_axpy(0.5 * h, k2, x)
     k3 = rhs(x3, u, p)
-    x4 = _axpy(h, k3, x)
+    x4 = tree_axpy(h, k3, x)
     x4_bar, u4_bar = rhs_vjp(x4, u, p, _scale(h / 6.0, y_bar))
-    x3_bar, u3_bar = rhs_vjp(x3, u, p, _axpy(h, x4_bar, _scale(h / 3.0, y_bar)))
-    x2_bar, u2_bar = rhs_vjp(x2, u, p, _axpy(0.5 * h, x3_bar, _scale(h / 3.0, y_bar)))
-    x1_bar, u1_bar = rhs_vjp(x, u, p, _axpy(0.5 * h, x2_bar, _scale(h / 6.0, y_bar)))
+    x3_bar, u3_bar = rhs_vjp(x3, u, p, tree_axpy(h, x4_bar, _scale(h / 3.0, y_bar)))
+    x2_bar, u2_bar = rhs_vjp(x2, u, p, tree_axpy(0.5 * h, x3_bar, _scale(h / 3.0, y_bar)))
+    x1_bar, u1_bar = rhs_vjp(x, u, p, tree_axpy(0.5 * h, x2_bar, _scale(h / 6.0, y_bar)))
     return _add(y_bar, x4_bar, x3_bar, x2_bar, x1_bar), _add(u4_bar, u3_bar, u2_bar, u1_bar)
 
 

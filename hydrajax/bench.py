@@ -58,39 +58,30 @@ TS_S = SimConfig().ts_s  # the rig's sampling period; every run here uses the de
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
 
-def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
-    """(first-call seconds, median of ``repeats`` later calls)."""
-    t0 = time.perf_counter()
-    jax.block_until_ready(fn())
-    first = time.perf_counter() - t0
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        jax.block_until_ready(fn())
-        times.append(time.perf_counter() - t0)
-    return first, statistics.median(times)
+def _timed_interleaved(fns: list[Callable[[], Any]], repeats: int) -> list[tuple[float, float]]:
+    """(first-call seconds, median of ``repeats`` later calls) of each function.
 
-
-def _timed_pair(
-    fa: Callable[[], Any], fb: Callable[[], Any], repeats: int
-) -> tuple[tuple[float, float], tuple[float, float]]:
-    """``_timed`` of two functions with their timed calls interleaved (a, b, a, b, ...).
-
-    For a ratio of the two: on a shared machine whose speed drifts by tens of percent
-    within minutes, alternating puts both medians under the same conditions.
+    The timed calls alternate (a, b, a, b, ...): for a ratio of two functions, on a shared
+    machine whose speed drifts by tens of percent within minutes, this puts both medians
+    under the same conditions.
     """
     firsts = []
-    for fn in (fa, fb):
+    for fn in fns:
         t0 = time.perf_counter()
         jax.block_until_ready(fn())
         firsts.append(time.perf_counter() - t0)
-    times: tuple[list[float], list[float]] = ([], [])
+    times: list[list[float]] = [[] for _ in fns]
     for _ in range(repeats):
-        for fn, out in zip((fa, fb), times, strict=True):
+        for fn, out in zip(fns, times, strict=True):
             t0 = time.perf_counter()
             jax.block_until_ready(fn())
             out.append(time.perf_counter() - t0)
-    return (firsts[0], statistics.median(times[0])), (firsts[1], statistics.median(times[1]))
+    return [(f, statistics.median(t)) for f, t in zip(firsts, times, strict=True)]
+
+
+def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
+    """(first-call seconds, median of ``repeats`` later calls)."""
+    return _timed_interleaved([fn], repeats)[0]
 
 
 def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1):
@@ -155,8 +146,8 @@ def tuning_loss(
             lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
         )
     )
-    (f_first, f_med), (g_first, g_med) = _timed_pair(
-        lambda: forward(z0), lambda: value_and_grad(z0), repeats
+    (f_first, f_med), (g_first, g_med) = _timed_interleaved(
+        [lambda: forward(z0), lambda: value_and_grad(z0)], repeats
     )
     try:
         mem = value_and_grad.lower(z0).compile().memory_analysis()

@@ -18,7 +18,7 @@ State = TypeVar("State")
 Rhs = Callable[[State, Any, Any], State]
 
 
-def _axpy(a: jnp.ndarray, x: Any, y: Any) -> Any:
+def tree_axpy(a: jnp.ndarray, x: Any, y: Any) -> Any:
     """y + a x over matching pytrees."""
     return jax.tree_util.tree_map(lambda xi, yi: yi + a * xi, x, y)
 
@@ -26,9 +26,9 @@ def _axpy(a: jnp.ndarray, x: Any, y: Any) -> Any:
 def rk4_step(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray) -> State:
     """One classical 4th-order Runge-Kutta step with inputs held over the step."""
     k1 = rhs(state, inputs, params)
-    k2 = rhs(_axpy(0.5 * dt_s, k1, state), inputs, params)
-    k3 = rhs(_axpy(0.5 * dt_s, k2, state), inputs, params)
-    k4 = rhs(_axpy(dt_s, k3, state), inputs, params)
+    k2 = rhs(tree_axpy(0.5 * dt_s, k1, state), inputs, params)
+    k3 = rhs(tree_axpy(0.5 * dt_s, k2, state), inputs, params)
+    k4 = rhs(tree_axpy(dt_s, k3, state), inputs, params)
     return jax.tree_util.tree_map(
         lambda x, a, b, c, d: x + dt_s / 6.0 * (a + 2.0 * b + 2.0 * c + d), state, k1, k2, k3, k4
     )

@@ -337,40 +337,50 @@ def test_same_config_and_seed_give_bit_identical_results(resumed, tmp_path):
     assert [h["grad_norm"] for h in again.history] == [h["grad_norm"] for h in full.history]
 
 
-def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkeypatch):
-    # SIGTERM after the last iteration (the report's 20 s metric runs take seconds): the
-    # checkpoint is final, so the best gains must still land on disk, marked partial, and
-    # --resume must then finish the report with the same gains.
-    d = resumed["dir"]
+def _interrupt_then_resume(resumed, monkeypatch, name, suffixes, target, attr, replacement):
+    """Copy the finished run's files to ``name.*``, resume it with ``target.attr`` patched
+    to ``replacement`` (which interrupts): the best gains must be on disk, marked partial,
+    and a second --resume must finish with the uninterrupted run's gains."""
     import shutil
 
-    for suffix in (".yaml", ".ckpt.npz", ".csv"):
-        shutil.copy(d / f"resumed{suffix}", d / f"late{suffix}")
-
-    def interrupted(*args, **kwargs):
-        raise KeyboardInterrupt
-
+    d = resumed["dir"]
+    for suffix in suffixes:
+        shutil.copy(d / f"resumed{suffix}", d / f"{name}{suffix}")
     with monkeypatch.context() as m:
-        m.setattr(report, "write_report", interrupted)
+        m.setattr(target, attr, replacement)
         with pytest.raises(KeyboardInterrupt):
-            tune(TINY, d / "late.yaml", resume=True, progress=None)
-    partial = gains_io.load_gains(d / "late.yaml")
+            tune(TINY, d / f"{name}.yaml", resume=True, progress=None)
+    partial = gains_io.load_gains(d / f"{name}.yaml")
     assert partial.partial and partial.metrics == {}
-    done = tune(TINY, d / "late.yaml", resume=True, progress=None)
-    assert done.completed and not gains_io.load_gains(d / "late.yaml").partial
+    done = tune(TINY, d / f"{name}.yaml", resume=True, progress=None)
+    assert done.completed and not gains_io.load_gains(d / f"{name}.yaml").partial
     np.testing.assert_array_equal(
         done.optimisation.best_vector, resumed["second"].optimisation.best_vector
     )
 
 
+def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkeypatch):
+    # SIGTERM after the last iteration (the report's 20 s metric runs take seconds): the
+    # checkpoint is final, so the best gains must still land on disk, marked partial, and
+    # --resume must then finish the report with the same gains.
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    _interrupt_then_resume(
+        resumed,
+        monkeypatch,
+        "late",
+        (".yaml", ".ckpt.npz", ".csv"),
+        report,
+        "write_report",
+        interrupted,
+    )
+
+
 def test_interrupt_during_the_final_checkpoint_keeps_a_partial_file(resumed, monkeypatch):
     # SIGTERM can land after the last iteration, while the loop writes its final checkpoint
-    # (seen in CI once iterations got fast): the best gains must still reach the disk.
-    d = resumed["dir"]
-    import shutil
-
-    for suffix in (".ckpt.npz", ".csv"):
-        shutil.copy(d / f"resumed{suffix}", d / f"final{suffix}")
+    # (seen in CI once iterations got fast): the best gains must still reach the disk.  No
+    # gain file is copied: the one on disk must be the handler's.
     real_save = optimizer.save_checkpoint
     calls = []
 
@@ -380,18 +390,17 @@ def test_interrupt_during_the_final_checkpoint_keeps_a_partial_file(resumed, mon
             raise KeyboardInterrupt
         return real_save(*args, **kwargs)
 
-    with monkeypatch.context() as m:
-        m.setattr(optimizer, "save_checkpoint", interrupted_once)
-        with pytest.raises(KeyboardInterrupt):
-            tune(TINY, d / "final.yaml", resume=True, progress=None)
-    assert len(calls) == 2  # the interrupted write, then the handler's
-    partial = gains_io.load_gains(d / "final.yaml")
-    assert partial.partial and partial.metrics == {}
-    done = tune(TINY, d / "final.yaml", resume=True, progress=None)
-    assert done.completed and not gains_io.load_gains(d / "final.yaml").partial
-    np.testing.assert_array_equal(
-        done.optimisation.best_vector, resumed["second"].optimisation.best_vector
+    _interrupt_then_resume(
+        resumed,
+        monkeypatch,
+        "final",
+        (".ckpt.npz", ".csv"),
+        optimizer,
+        "save_checkpoint",
+        interrupted_once,
     )
+    # The interrupted write, then the handler's (the finishing resume runs unpatched).
+    assert len(calls) == 2
 
 
 def test_resume_refuses_a_checkpoint_of_another_config(resumed):

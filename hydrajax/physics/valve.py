@@ -70,17 +70,27 @@ def valve_flows(
         through the open edge; it is not clipped.
     """
     root = lambda dp: signed_root(dp, valve.dp_transition_pa)  # noqa: E731
+    dp1, dp2 = _edge_drops(x_v_m, p1s_pa, p2s_pa, valve)
+    return valve.k_q * x_v_m * root(dp1), valve.k_q * x_v_m * root(dp2)
+
+
+def _edge_drops(
+    x_v_m: jnp.ndarray, p1s_pa: jnp.ndarray, p2s_pa: jnp.ndarray, valve: ValveParams
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Pressure drops across the two open metering edges, (P_s - P_1s, P_2s - P_0) for
+    x_v >= 0, (P_1s - P_0, P_s - P_2s) otherwise.
+
+    The s(x_v) switch of eq. (14).  Both branches are finite with finite derivatives for any
+    pressure, so a plain where cannot leak NaN; the flow is continuous (zero) at x_v = 0, only
+    its slope changes between the edges, as for a real critically lapped spool.  Selecting the
+    drop first and rooting once per flow halves the roots of rooting both candidates (same
+    values and derivatives; profiled: batch-64 plant step 2.7 -> 4.0 M trajectory-steps/s).
+    """
     p_s, p_0 = valve.p_supply_pa, valve.p_return_pa
-    # s(x_v) switch of eq. (14).  Both branches are finite with finite derivatives for any
-    # pressure, so a plain where cannot leak NaN; the flow itself is continuous (zero) at
-    # x_v = 0, only its slope changes between the edges, as for a real critically lapped spool.
     opening_to_supply = x_v_m >= 0.0
-    # Select the edge's pressure drop first, then take one root per flow: half the roots
-    # of rooting both candidates, identical values and derivatives (profiled: the batch-64
-    # plant step 2.7 -> 4.0 M trajectory-steps/s).
     dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
     dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
-    return valve.k_q * x_v_m * root(dp1), valve.k_q * x_v_m * root(dp2)
+    return dp1, dp2
 
 
 def signed_root_slope(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarray:
@@ -105,13 +115,12 @@ def valve_flows_vjp(
     Returns:
         (x_v_bar, p1s_bar, p2s_bar).
     """
-    p_s, p_0, dp_t = valve.p_supply_pa, valve.p_return_pa, valve.dp_transition_pa
-    opening_to_supply = x_v_m >= 0.0
-    dp1 = jnp.where(opening_to_supply, p_s - p1s_pa, p1s_pa - p_0)
-    dp2 = jnp.where(opening_to_supply, p2s_pa - p_0, p_s - p2s_pa)
+    dp_t = valve.dp_transition_pa
+    dp1, dp2 = _edge_drops(x_v_m, p1s_pa, p2s_pa, valve)
     x_v_bar = valve.k_q * (q1s_bar * signed_root(dp1, dp_t) + q2s_bar * signed_root(dp2, dp_t))
     dp1_bar = q1s_bar * valve.k_q * x_v_m * signed_root_slope(dp1, dp_t)
     dp2_bar = q2s_bar * valve.k_q * x_v_m * signed_root_slope(dp2, dp_t)
+    opening_to_supply = x_v_m >= 0.0  # d(drop)/d(port pressure) is -1 or +1 by edge
     p1s_bar = jnp.where(opening_to_supply, -dp1_bar, dp1_bar)
     p2s_bar = jnp.where(opening_to_supply, dp2_bar, -dp2_bar)
     return x_v_bar, p1s_bar, p2s_bar
