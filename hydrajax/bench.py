@@ -87,19 +87,22 @@ def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
 def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1):
     ctrl = gains_io.load_preset("baseline", "efabc")
     ref = make_reference("sine", horizon_s)
+    plants_at = jax.jit(jax.vmap(plant_params_at_depth))
+    copies = jax.jit(broadcast_batch, static_argnums=1)  # one dispatch, not one per leaf
+    worst_error = jax.jit(lambda tr: jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1))
 
-    @jax.jit
     def run(depths):
+        # As a sweep runs it: the batch at the top level, i.e. simulate_closed_loop_batch's
+        # two programs (start on one device, sharded time loops), then a small reduction.
         b = depths.shape[0]
-        plants = jax.vmap(plant_params_at_depth)(depths)
         tr = simulate_closed_loop_batch(
-            plants,
-            broadcast_batch(ctrl, b),
-            broadcast_batch(ref, b),
+            plants_at(depths),
+            copies(ctrl, b),
+            copies(ref, b),
             config=sim,
             devices=devices,
         )
-        return jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)
+        return worst_error(tr)
 
     return run
 
@@ -141,19 +144,19 @@ def tuning_loss(
     scales = jnp.ones((len(config.references), len(config.depths_m)))
 
     forward = jax.jit(lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0])
-    value_and_grad = jax.jit(
-        jax.value_and_grad(
-            lambda z: loss_mod.objective(z, base, batch, scales, key, spec, settings)[0]
+
+    def value_and_grad():
+        # What the tuner calls: three programs (start + its pullback, sharded time loops
+        # with J and cotangents, pullback to the vector; ``loss_mod.loss_and_grad``).
+        (j, _), g = loss_mod.loss_and_grad(
+            z0, base, batch, scales, key, spec=spec, settings=settings
         )
-    )
+        return j, g
+
     (f_first, f_med), (g_first, g_med) = _timed_interleaved(
-        [lambda: forward(z0), lambda: value_and_grad(z0)], repeats
+        [lambda: forward(z0), value_and_grad], repeats
     )
-    try:
-        mem = value_and_grad.lower(z0).compile().memory_analysis()
-        temp_mb = float(mem.temp_size_in_bytes) / 2**20
-    except (AttributeError, NotImplementedError):  # not every backend reports it
-        temp_mb = None
+    temp_mb = _loss_and_grad_temp_mb(z0, base, batch, scales, key, spec, settings)
     return {
         "horizon_s": horizon_s,
         "batch": len(config.depths_m) * len(config.references),
@@ -165,6 +168,28 @@ def tuning_loss(
         "compile_value_and_grad_s": max(g_first - g_med, 0.0),
         "xla_temp_mb": temp_mb,
     }
+
+
+def _loss_and_grad_temp_mb(z0, base, batch, scales, key, spec, settings) -> float | None:
+    """XLA temp memory of ``loss_and_grad``'s three programs, summed (MB; None if unknown)."""
+    from hydrajax.tune import loss as loss_mod
+
+    canon = loss_mod.canonical
+    z0, base, scales = canon(z0), canon(base), canon(scales)
+    start, ctrl, refs, pullback = loss_mod._start_and_pullback(z0, base, batch, key, spec=spec)
+    _, cotangents = loss_mod._loss_and_cotangents(
+        start, ctrl, refs, batch, scales, settings=settings
+    )
+    lowered = (
+        loss_mod._start_and_pullback.lower(z0, base, batch, key, spec=spec),
+        loss_mod._loss_and_cotangents.lower(start, ctrl, refs, batch, scales, settings=settings),
+        loss_mod._pull_back.lower(pullback, cotangents),
+    )
+    try:
+        sizes = [low.compile().memory_analysis().temp_size_in_bytes for low in lowered]
+    except (AttributeError, NotImplementedError):  # not every backend reports it
+        return None
+    return float(sum(sizes)) / 2**20
 
 
 _FLOAT32_WORKER = """

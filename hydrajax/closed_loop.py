@@ -11,6 +11,16 @@ Two entry points share one implementation (``_time_loop`` on a block of C trajec
 held batch-last, so each RK4 substep is a handful of elementwise loops over C, blocks of
 at most ``DEFAULT_CHUNK`` trajectories run one after another, and ``devices=N`` shards the
 blocks over N devices (``hydrajax.sharding``).
+
+The batch runs as two compiled programs: ``prepare_batch`` (the start, on one device) and
+``run_from_start`` (the time loop, sharded).  Why two: the closed loop lifts a 1e-16
+change of its start to ~1e-9 of the tuning loss (measured: every plant parameter
+perturbed by 1e-15 relative moves J by 1e-9 and its gradient by 2e-8), and XLA compiles
+the start's complex line functions and matrix exponentials with different rounding
+inside a sharded program.  Built by one program whatever the device count, the start is
+the same to the bit, and so is the sharded time loop for the tuning loss and the sweeps
+tested (6-8 runs); a batch of 128 agrees to ~1e-11, XLA's code for the vmapped
+controller over 128 rows differing from 32 in the last bit (``tests/test_sharding.py``).
 """
 
 from __future__ import annotations
@@ -35,7 +45,7 @@ from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
 from hydrajax.references import Reference
-from hydrajax.sharding import map_over_devices, pad_batch
+from hydrajax.sharding import check_devices, map_over_devices, pad_batch
 from hydrajax.simulate import SimConfig, plant_period_step, stores_substeps
 
 
@@ -113,7 +123,7 @@ FLAT_STATE_MAX_BLOCK = 16
 
 
 PREPARE_BLOCK = 8
-"""Trajectories whose start matrices are built in one piece (see ``_prepare_and_loop``)."""
+"""Trajectories whose start matrices are built in one piece (``prepare_batch``)."""
 
 
 def _ideal_measurement(y: plant_mod.PlantOutputs) -> Measurement:
@@ -126,13 +136,13 @@ def _batch_last(tree):
     return jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, -1), tree)
 
 
-class _Start(NamedTuple):
-    """Everything a block of C closed loops needs before the time loop (leading axis C).
+class LoopStart(NamedTuple):
+    """Everything a batch of closed loops needs before the time loop (leading axis B).
 
-    Built by :func:`_prepare` from the parameters alone: the modal line matrices, the
+    Built by :func:`prepare_batch` from the parameters alone: the modal line matrices, the
     controller's model and discretised front end (matrix exponentials), the rest states.
-    Computed once per trajectory, outside the time loop (on each device for its own
-    trajectories when the batch is sharded).
+    Only ``c0`` depends on the controller parameters (its front-end matrices on the ESO
+    bandwidth); the rest is a function of the plant and the oil the controller assumes.
     """
 
     plants: plant_mod.Plant
@@ -152,7 +162,7 @@ def _prepare(
     config: SimConfig,
     sensors: SensorParams | None,
     faults: FaultScenario | None,
-) -> _Start:
+) -> LoopStart:
     n = reference.force_n.shape[-1]
     plants = jax.vmap(plant_mod.build_plant)(plant_params)
     fluid = plant_params.fluid if controller_fluid is None else controller_fluid
@@ -171,22 +181,24 @@ def _prepare(
     if faults is not None:
         m0, _ = jax.vmap(sensed, in_axes=(0, 0, None, None))(m0, frozen0, 0.0, faults)
     c0 = jax.vmap(controller_init)(ctrl_params, models, m0)
-    return _Start(plants, models, x0, c0, frozen0, sample_keys)
+    return LoopStart(plants, models, x0, c0, frozen0, sample_keys)
 
 
 def _time_loop(
-    start: _Start,
+    start: LoopStart,
     ctrl_params: ControllerParams,
     reference: Reference,
     config: SimConfig,
     sensors: SensorParams | None,
     faults: FaultScenario | None,
-    blocks: int = 1,
+    flat: bool,
+    store: bool,
 ) -> Trajectory:
     """The closed loop of a block of C trajectories; inputs and outputs lead with C.
 
-    ``blocks``: how many such blocks the program runs (``_blocked``); it sizes the memory
-    that keeping the substep states for reverse mode would take (``stores_substeps``).
+    ``flat``, ``store``: the state layout and whether the adjoint keeps the substep
+    states (``_loop_choices``), decided for the whole batch so that the arithmetic of a
+    trajectory does not depend on how the batch is split into blocks and devices.
 
     Layout (issue 5, PERF_NOTES "layout decides forward speed"): the controller, which runs
     once per sample, is ``vmap``-ed over the block; the plant, which runs 4 x n_substeps
@@ -204,14 +216,10 @@ def _time_loop(
         measure_all = lambda y, k: jax.vmap(measure, in_axes=(0, 0, None))(y, k, sensors)  # noqa: E731
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
-    flat = config.state_layout == "flat" or (
-        config.state_layout == "auto" and reference.force_n.shape[0] <= FLAT_STATE_MAX_BLOCK
-    )
     x0 = _batch_last(start.x0)
     if faults is None:
         # Reverse mode: the hand-written RK4 adjoint unless config.adjoint says otherwise
         # (``simulate.plant_period_step``, ``hydrajax.adjoint``).
-        store = stores_substeps(config, n, x0, copies=blocks)
         period = lambda x, u, t_k: plant_period_step(x, u, plant, config, flat, store)  # noqa: E731
     else:
         period = lambda x, u, t_k: faulty_period_step(  # noqa: E731
@@ -292,7 +300,72 @@ def _blocked(fn, chunk_size: int, *args):
     return jax.tree_util.tree_map(lambda x: x.reshape((-1,) + x.shape[2:])[:b], out)
 
 
+def _loop_choices(
+    start: LoopStart, n_samples: int, config: SimConfig, chunk_size: int
+) -> tuple[bool, bool]:
+    """(flat state layout, adjoint keeps substep states) for a whole batch of B runs.
+
+    Flat for blocks of at most ``FLAT_STATE_MAX_BLOCK``, the block being min(B,
+    ``chunk_size``); the substep states are kept if the whole batch's fit the adjoint's
+    budget (``stores_substeps``).  Both from B, never from a device's share of it.
+    """
+    b = start.x0.x_p_m.shape[0]
+    flat = config.state_layout == "flat" or (
+        config.state_layout == "auto" and min(b, chunk_size) <= FLAT_STATE_MAX_BLOCK
+    )
+    return flat, stores_substeps(config, n_samples, start.x0)
+
+
+@jax.jit
+def prepare_batch(
+    plant_params: PlantParams,
+    ctrl_params: ControllerParams,
+    reference: Reference,
+    keys: jax.Array,
+    controller_fluid: FluidProps | None = None,
+    config: SimConfig = SimConfig(),
+    sensors: SensorParams | None = None,
+    faults: FaultScenario | None = None,
+) -> LoopStart:
+    """Start matrices and rest states of B closed loops (one program, one device).
+
+    Arguments as :func:`simulate_closed_loop_batch` (``keys`` required).  Built in blocks
+    of ``PREPARE_BLOCK`` (``lax.map``): the program's shapes do not grow with B, and
+    inside a sharded program on 2 CPU host devices (a user's own ``jit`` around the
+    batch) the front-end discretisation of more than ~12 trajectories in one piece
+    deadlocked XLA (measured: 12 ran, 14 hung; both host devices share one thread pool).
+    """
+    prepare = functools.partial(_prepare, config=config, sensors=sensors, faults=faults)
+    return _blocked(
+        prepare, PREPARE_BLOCK, plant_params, ctrl_params, reference, keys, controller_fluid
+    )
+
+
 @functools.partial(jax.jit, static_argnames=("chunk_size", "devices"))
+def run_from_start(
+    start: LoopStart,
+    ctrl_params: ControllerParams,
+    reference: Reference,
+    config: SimConfig = SimConfig(),
+    sensors: SensorParams | None = None,
+    faults: FaultScenario | None = None,
+    chunk_size: int = DEFAULT_CHUNK,
+    devices: int = 1,
+) -> Trajectory:
+    """The time loops of B closed loops from their ``prepare_batch`` start.
+
+    Arguments as :func:`simulate_closed_loop_batch`.  Each device runs its share of the
+    batch in blocks of at most ``chunk_size``; nothing is communicated inside the loop.
+    """
+    flat, store = _loop_choices(start, reference.force_n.shape[-1], config, chunk_size)
+    loop = functools.partial(
+        _time_loop, config=config, sensors=sensors, faults=faults, flat=flat, store=store
+    )
+    return map_over_devices(
+        lambda *a: _blocked(loop, chunk_size, *a), devices, start, ctrl_params, reference
+    )
+
+
 def simulate_closed_loop_batch(
     plant_params: PlantParams,
     ctrl_params: ControllerParams,
@@ -308,7 +381,10 @@ def simulate_closed_loop_batch(
     """Run B closed loops at once, in the fast batch-last layout.
 
     Equal to ``jax.vmap(simulate_closed_loop)`` over the same inputs to rounding (tested),
-    and several times faster: use it for every batch of trajectories.
+    and several times faster: use it for every batch of trajectories.  Two compiled
+    programs, ``prepare_batch`` then ``run_from_start`` (module docstring): called at the
+    top level, the result is the same to the bit for any ``devices``; under a caller's
+    ``jit`` they fuse into one program, equal to rounding (~1e-9 of a loss).
 
     Args:
         plant_params: B plants (leaves with a leading axis B, e.g.
@@ -326,52 +402,22 @@ def simulate_closed_loop_batch(
         faults: one fault scenario applied to every trajectory; None: the healthy rig.
         chunk_size: trajectories per batch-last block; larger batches run block after
             block (the last one padded with copies of the last trajectory).
-        devices: shard the batch over this many local devices (static; each device
-            builds the start matrices of its trajectories and runs them, see
-            ``hydrajax.sharding``).
+        devices: shard the time loops over this many local devices (``hydrajax.sharding``).
 
     Returns:
         Trajectory with (B, K) leaves.
     """
-    if chunk_size < 1:
-        raise ValueError(f"chunk_size must be >= 1, got {chunk_size}")
-    b = reference.force_n.shape[0]
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise ValueError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
+    check_devices(devices)
     if keys is None:
-        keys = broadcast_batch(jax.random.PRNGKey(0), b)
-    run = functools.partial(
-        _prepare_and_loop, config=config, sensors=sensors, faults=faults, chunk_size=chunk_size
+        keys = broadcast_batch(jax.random.PRNGKey(0), reference.force_n.shape[0])
+    start = prepare_batch(
+        plant_params, ctrl_params, reference, keys, controller_fluid, config, sensors, faults
     )
-    return map_over_devices(
-        run, devices, plant_params, ctrl_params, reference, keys, controller_fluid
+    return run_from_start(
+        start, ctrl_params, reference, config, sensors, faults, chunk_size, devices
     )
-
-
-def _prepare_and_loop(
-    plant_params,
-    ctrl_params,
-    reference,
-    keys,
-    controller_fluid,
-    *,
-    config,
-    sensors,
-    faults,
-    chunk_size,
-):
-    """Start matrices and time loop of C trajectories (what one device runs)."""
-    prepare = functools.partial(_prepare, config=config, sensors=sensors, faults=faults)
-    # In blocks of PREPARE_BLOCK: on 2 CPU host devices, the front-end discretisation of
-    # more than ~12 trajectories per device in one piece deadlocked XLA (measured: 12 ran,
-    # 14 hung; both host devices share one thread pool).  Same values either way.
-    start = _blocked(
-        prepare, PREPARE_BLOCK, plant_params, ctrl_params, reference, keys, controller_fluid
-    )
-    b = reference.force_n.shape[0]
-    blocks = -(-b // chunk_size) if b > chunk_size else 1
-    loop = functools.partial(
-        _time_loop, config=config, sensors=sensors, faults=faults, blocks=blocks
-    )
-    return _blocked(loop, chunk_size, start, ctrl_params, reference)
 
 
 @jax.jit
@@ -415,5 +461,6 @@ def simulate_closed_loop(
         sensors,
         faults,
     )
-    traj = _time_loop(start, one(ctrl_params), one(reference), config, sensors, faults)
+    flat, store = _loop_choices(start, reference.force_n.shape[-1], config, 1)
+    traj = _time_loop(start, one(ctrl_params), one(reference), config, sensors, faults, flat, store)
     return jax.tree_util.tree_map(lambda x: x[0], traj)

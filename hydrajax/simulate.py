@@ -35,8 +35,10 @@ ADJOINT_STORE_BUDGET_BYTES = 256 * 2**20
 """``adjoint="auto"`` keeps the substep states for the backward pass while they take at most
 this much (the default tuning loss, 6 runs x 20 s: 111 MB), and recomputes them beyond (e.g.
 128 runs x 20 s would need 2.4 GB).  The budget counts the whole batch of
-``simulate_closed_loop_batch`` (per device when sharded), but only one trajectory under a
-user's ``vmap`` of ``simulate_closed_loop``: choose "recompute" for a large vmapped batch."""
+``simulate_closed_loop_batch`` (all devices together, so that the choice, and with it the
+gradient's last bits, does not depend on the device count), but only one trajectory under
+a user's ``vmap`` of ``simulate_closed_loop``: choose "recompute" for a large vmapped
+batch."""
 
 
 @pytree_dataclass

@@ -7,6 +7,7 @@ jitted batched call (``simulate_closed_loop_batch``) and only the SPEC 6 indices
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any
 
@@ -44,19 +45,18 @@ def _plant_at(depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray) -> Pla
     raise ValueError(f"unknown sweep parameter {name!r}; choose one of {tuple(SECOND_PARAMETERS)}")
 
 
-def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fluid, devices):
-    """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop."""
-    n = depths.shape[0]
+@functools.partial(jax.jit, static_argnames=("name", "nominal_fluid"))
+def _grid_plants(depths, values, *, name, nominal_fluid):
+    """The plants of the grid points and the oils their controllers assume (None: the plant's)."""
     plants = jax.vmap(lambda z, v: _plant_at(z, name, v))(depths, values)
     # beta_scale models a mismatch: the controller keeps the oil model of the depth.
     ctrl_fluid = jax.vmap(plant_params_at_depth)(depths).fluid if nominal_fluid else None
-    tr = simulate_closed_loop_batch(
-        plants,
-        broadcast_batch(ctrl, n),
-        broadcast_batch(reference, n),
-        controller_fluid=ctrl_fluid,
-        devices=devices,
-    )
+    return plants, ctrl_fluid
+
+
+@jax.jit
+def _indices_of(tr) -> dict[str, jnp.ndarray]:
+    """SPEC 6 indices of a batch of trajectories (inf where a run diverged)."""
     sq = jax.vmap(metrics.square_metrics)(tr.t_s, tr.force_n, tr.force_ref_n)
     si = jax.vmap(metrics.sine_metrics)(tr.force_n, tr.force_ref_n)
     t_div = divergence_time_s(tr)
@@ -74,6 +74,24 @@ def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fl
         "diverged": diverged,
         "diverged_at_s": t_div,
     }
+
+
+def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fluid, devices):
+    """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop.
+
+    Called at the top level, so the batch runs as ``simulate_closed_loop_batch``'s two
+    programs and the result does not depend on ``devices`` (``hydrajax.closed_loop``).
+    """
+    n = depths.shape[0]
+    plants, ctrl_fluid = _grid_plants(depths, values, name=name, nominal_fluid=nominal_fluid)
+    tr = simulate_closed_loop_batch(
+        plants,
+        broadcast_batch(ctrl, n),
+        broadcast_batch(reference, n),
+        controller_fluid=ctrl_fluid,
+        devices=devices,
+    )
+    return _indices_of(tr)
 
 
 def sweep(
@@ -112,10 +130,17 @@ def sweep(
     check_devices(devices)
     for ref_name in references:
         ref = make_reference(ref_name, duration_s)
-        run = jax.jit(
-            lambda z, v, ref=ref: _indices(ctrl, z, second, v, ref, second == "beta_scale", devices)
+        res = jax.device_get(
+            _indices(
+                ctrl,
+                jnp.asarray(grid_d),
+                second,
+                jnp.asarray(grid_v),
+                ref,
+                second == "beta_scale",
+                devices,
+            )
         )
-        res = jax.device_get(run(jnp.asarray(grid_d), jnp.asarray(grid_v)))
         out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
     return out
 

@@ -128,7 +128,7 @@ def test_batched_over_depths_equals_separate_calls(how):
         np.testing.assert_allclose(batched.u_ma[i], one.u_ma, rtol=0, atol=1e-9)
 
 
-def test_changing_gain_values_does_not_recompile():
+def test_changing_gain_values_does_not_recompile(xla_compiles):
     ref = make_reference("sine", 0.2)
     p = plant_params_at_depth(0.0)
     c = ControllerParams(kind="efabc")
@@ -142,11 +142,13 @@ def test_changing_gain_values_does_not_recompile():
     n = 2
     plants = jax.vmap(plant_params_at_depth)(jnp.asarray([0.0, 4500.0]))
     refs = broadcast_batch(ref, n)
-    simulate_closed_loop_batch(plants, broadcast_batch(c, n), refs)
-    before = simulate_closed_loop_batch._cache_size()
+    # It is two programs (prepare_batch, run_from_start): count every compilation.
     other = jax.vmap(plant_params_at_depth)(jnp.asarray([1000.0, 11000.0]))
-    simulate_closed_loop_batch(other, broadcast_batch(c2, n), refs)
-    assert simulate_closed_loop_batch._cache_size() == before
+    ctrls = broadcast_batch(c, n), broadcast_batch(c2, n)
+    simulate_closed_loop_batch(plants, ctrls[0], refs)
+    before = len(xla_compiles)
+    simulate_closed_loop_batch(other, ctrls[1], refs)
+    assert len(xla_compiles) == before
 
 
 def test_nan_measurement_is_held_not_propagated():

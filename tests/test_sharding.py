@@ -47,27 +47,24 @@ def test_device_count_is_checked():
         check_devices(10_000)
 
 
-def test_sharded_loss_and_gradient_over_four_devices_equal_one_device():
-    # The default job's loss (3 depths x 2 references = 6 runs, padded to 8 = 2 per device),
-    # 0.5 s horizon.  Measured: the sharded time loop is bit-identical given the same start
-    # matrices (asserted below, exactly); the whole sharded program is not, because XLA
-    # fuses the start computation (line matrices, front-end expm, rest-state solve) with
-    # different neighbours and contracts other a*b + c into FMAs, and the front end's rest
-    # solve (I - Phi)^-1 (condition ~1e4-1e7) and the adaptive loop lift those 1e-16
-    # differences to 2.5e-9 of J and 3.8e-8 of the gradient norm (measured; issue 5 note).
-    # Asserted at 1e-7 (J, terms) and 5e-7 (gradient): >10x the measured rounding, far
-    # below any real error (a dropped or reordered run changes the loss at O(1)).
+def test_sharded_loss_and_gradient_equal_one_device_to_the_bit():
+    # The default job's loss (3 depths x 2 references = 6 runs, padded to 8 = 2 per
+    # device), 0.5 s horizon.  loss_and_grad builds every run's start in one program on one
+    # device and shards only the time loops (hydrajax.closed_loop docstring), so 1, 2 and
+    # 4 devices run the same arithmetic per trajectory: measured J equal to the bit,
+    # gradient to 1.5e-17 (2 devices) and 0 (4).  Asserted at the issue's 1e-12
+    # (relative), on 4 devices.  Not a loose check:
+    # when the start was built inside the sharded program, rounding lifted by the closed
+    # loop gave 2.5e-9 (J) and 3.8e-8 (gradient) -- the size of the loss's response to a
+    # 1e-15 relative change of the plant parameters on one device (issue 5 note).
     out = _run_with_four_devices(
         """
-        import dataclasses, functools, jax, jax.numpy as jnp, numpy as np
+        import jax, jax.numpy as jnp, numpy as np
         jax.config.update("jax_enable_x64", True)
         assert len(jax.devices()) == 4
-        from hydrajax import closed_loop as cl
         from hydrajax.tune import loss as L, optimizer as opt
         from hydrajax.tune.config import TuneConfig
         from hydrajax.tune.params import to_unconstrained
-        from hydrajax.sharding import map_over_devices
-        from hydrajax.simulate import SimConfig
 
         config = TuneConfig()
         base = L.canonical(opt.start_params(config))
@@ -80,27 +77,15 @@ def test_sharded_loss_and_gradient_over_four_devices_equal_one_device():
             (j, aux), g = L.loss_and_grad(z0, base, batch, scales, key, spec=spec,
                                           settings=settings)
             res[devices] = (float(j), np.asarray(g), np.asarray(aux.terms))
-        (j1, g1, t1), (j4, g4, t4) = res[1], res[4]
+        j1, g1, t1 = res[1]
         assert np.all(np.isfinite(g1)) and np.linalg.norm(g1) > 0
-        assert abs(j4 - j1) <= 1e-7 * abs(j1), (j1, j4)
-        assert np.linalg.norm(g4 - g1) <= 5e-7 * np.linalg.norm(g1), np.linalg.norm(g4 - g1)
-        np.testing.assert_allclose(t4, t1, rtol=1e-7)  # each run in its (r, d) place
-
-        # The time loop alone, from start matrices computed once: bit-identical.
-        n = 6
-        plants = jax.vmap(L.plant_params_at_depth)(jnp.asarray([0.0, 4500.0, 11000.0] * 2))
-        ctrl = L.broadcast_batch(base, n)
-        refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, 3, axis=0), batch.refs)
-        keys = jax.random.split(key, n)
-        start = jax.jit(lambda *a: cl._prepare(*a, SimConfig(), None, None))(
-            plants, ctrl, refs, keys, None)
-        loop = lambda s, c, r: cl._time_loop(s, c, r, SimConfig(), None, None)
-        one = jax.jit(loop)(start, ctrl, refs)
-        four = jax.jit(lambda *a: map_over_devices(loop, 4, *a))(start, ctrl, refs)
-        for a, b in zip(one, four):
-            np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
-        print("rel dJ", abs(j4 - j1) / abs(j1), "rel dgrad",
-              np.linalg.norm(g4 - g1) / np.linalg.norm(g1))
+        for devices in (4,):
+            j, g, t = res[devices]
+            assert abs(j - j1) <= 1e-12 * abs(j1), (devices, j1, j)
+            assert np.linalg.norm(g - g1) <= 1e-12 * np.linalg.norm(g1), devices
+            np.testing.assert_allclose(t, t1, rtol=1e-12)  # each run in its (r, d) place
+            print(devices, "rel dJ", abs(j - j1) / abs(j1), "rel dgrad",
+                  np.linalg.norm(g - g1) / np.linalg.norm(g1))
         print("ok")
         """
     )
@@ -108,12 +93,18 @@ def test_sharded_loss_and_gradient_over_four_devices_equal_one_device():
     assert out.strip().endswith("ok"), out
 
 
-def test_sharded_batch_of_64_finishes_and_matches_one_device():
+def test_sharded_batch_of_128_finishes_and_equals_one_device():
     # Regression: building the start matrices of 14+ trajectories per device in one piece
-    # deadlocked XLA on 2 CPU host devices (they share one thread pool); they are now built
-    # in blocks of 8.  32 per device here; a hang fails on the subprocess timeout.
-    # Agreement: rounding of two XLA programs amplified by the loop (measured 6.8e-6 N =
-    # 1.7e-9 A in 0.2 s, cf. test_closed_loop's 1e-10 A); asserted at 1e-8 A = 40 uN.
+    # deadlocked XLA on 2 CPU host devices (they share one thread pool); they are built in
+    # blocks of 8.  32 per device here; a hang fails on the subprocess timeout.  Called at
+    # the top level, the batch is two programs (start on one device, sharded time loops),
+    # so the start is the same to the bit.  The time loop is not, quite, at this size:
+    # XLA's CPU code for the vmapped controller over one block of 128 rows differs from
+    # blocks of 32 or 64 (2 and 4 devices agree with each other to the bit) in the fuzzy
+    # scheduler's gains at ~2e-14 from sample 0 in a few rows, which the loop lifts to
+    # 6.4e-12 of the ESO velocity (6.3e-14 of the force) in 0.2 s (measured; the start
+    # built inside the sharded program gave 1.7e-9 of the force).  Asserted per leaf at
+    # 1e-10 of its largest magnitude; the default loss (6 runs) is exact (test above).
     out = _run_with_four_devices(
         """
         import jax, jax.numpy as jnp, numpy as np
@@ -129,9 +120,14 @@ def test_sharded_batch_of_64_finishes_and_matches_one_device():
         ref = make_reference("sine", 0.2)
         plants = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, n))
         args = (plants, broadcast_batch(ctrl, n), broadcast_batch(ref, n))
-        one = simulate_closed_loop_batch(*args).force_n
-        four = simulate_closed_loop_batch(*args, devices=4).force_n
-        np.testing.assert_allclose(np.asarray(four), np.asarray(one), rtol=0, atol=4e-5)
+        one = simulate_closed_loop_batch(*args)
+        four = simulate_closed_loop_batch(*args, devices=4)
+        worst = 0.0
+        for a, b in zip(one, four):
+            a, b = np.asarray(a, float), np.asarray(b, float)
+            worst = max(worst, np.max(np.abs(b - a)) / max(np.max(np.abs(a)), 1e-300))
+        assert worst <= 1e-10, worst
+        print("worst relative difference", worst)
         print("ok")
         """
     )

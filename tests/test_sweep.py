@@ -102,10 +102,10 @@ def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path
 
 def test_sharded_sweep_over_four_host_devices_equals_one_device():
     # Issue 5: a fresh interpreter with 4 forced host devices; the 5-point grid is padded to
-    # 8 and split 2 per device.  Not bit-equal: XLA's CPU matmuls of the modal lines reorder
-    # their sums with the per-device batch and thread pool (README finding 5), measured
-    # 9.7e-10 relative on M_e ~ 20 N, i.e. 5e-12 of A.  Asserted at 1e-10 of A = 4e-7 N,
-    # the closed-loop batched-vs-loop tolerance; the issue's 1e-12 is not met (issue 5 note).
+    # 8 and split 2 per device.  The sweep builds every run's start in one program on one
+    # device and shards only the time loops (hydrajax.closed_loop), so each run's
+    # arithmetic is the same: measured equal to the bit (when the start was built inside
+    # the sharded program: 9.7e-10 relative on M_e).  Asserted at the issue's 1e-12.
     import subprocess
     import sys
     import textwrap
@@ -122,7 +122,7 @@ def test_sharded_sweep_over_four_host_devices_equals_one_device():
         one = sweep(ctrl, z, ("sine",), duration_s=0.5)
         four = sweep(ctrl, z, ("sine",), duration_s=0.5, devices=4)
         for k in ("M_e_n", "sigma_n", "mu_n"):
-            np.testing.assert_allclose(four["sine"][k], one["sine"][k], rtol=0, atol=4e-7)
+            np.testing.assert_allclose(four["sine"][k], one["sine"][k], rtol=1e-12, atol=0)
         print("ok")
         """
     )

@@ -212,6 +212,45 @@ def test_loss_gradient_matches_central_differences(problem):
         np.testing.assert_allclose(g[i], fd_h2, rtol=1e-4, err_msg=name)
 
 
+def test_staged_gradient_equals_one_program_autodiff(problem):
+    # loss_and_grad runs as three programs and pulls back only the controller's start state
+    # and the parameter copies (tune/loss.py); jax.value_and_grad of the one-program
+    # objective differentiates through everything.  They must agree, w0 included (the ESO
+    # bandwidth reaches J through the front-end matrices built in the start, and is the
+    # one parameter the finite-difference test above cannot check).  Two XLA programs, so
+    # rounding lifted by the loop (README Findings 5): measured on this 2 s problem J 3e-10,
+    # the gradient 8e-9 and its w0 element 4e-8 relative (5e-12 / 5e-11 at 0.5 s), the size
+    # of the loss's response to a 1e-15 change of its inputs.  Asserted at 1e-8 of J, 1e-7
+    # of the gradient norm and 1e-6 of w0's element; a dropped dependency would be O(1).
+    base, z0, spec, batch = problem["base"], problem["z0"], problem["spec"], problem["batch"]
+    scales = jnp.ones((len(REFS), len(DEPTHS)))  # any fixed scales, the same for both
+    key = jax.random.PRNGKey(0)
+    (j_staged, _), g_staged = loss_mod.loss_and_grad(
+        jnp.asarray(z0), base, batch, scales, key, spec=spec, settings=SETTINGS
+    )
+    fused = jax.jit(
+        jax.value_and_grad(
+            lambda z: loss_mod.objective(z, base, batch, scales, key, spec, SETTINGS)[0]
+        )
+    )
+    j_fused, g_fused = fused(jnp.asarray(z0))
+    g_staged, g_fused = np.asarray(g_staged), np.asarray(g_fused)
+    assert abs(float(j_staged) - float(j_fused)) <= 1e-8 * abs(float(j_fused))
+    assert np.linalg.norm(g_staged - g_fused) <= 1e-7 * np.linalg.norm(g_fused)
+    i = spec.index("w0_rad_per_s", 0)
+    assert g_fused[i] != 0.0
+    np.testing.assert_allclose(g_staged[i], g_fused[i], rtol=1e-6)
+    print(
+        "rel dJ",
+        abs(float(j_staged) / float(j_fused) - 1),
+        "rel dgrad",
+        np.linalg.norm(g_staged - g_fused) / np.linalg.norm(g_fused),
+        "w0",
+        g_staged[i],
+        g_fused[i],
+    )
+
+
 def test_divergence_gives_a_large_finite_loss_and_finite_gradients(problem):
     vg, z0, spec = problem["vg"], problem["z0"], problem["spec"]
     batch = problem["batch"]
@@ -481,19 +520,21 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path):
     assert len(lines) == 1 and "learnig_rate" in lines[0] and "error" in lines[0]
 
 
-def test_new_parameter_values_and_depths_reuse_the_compiled_gradient():
+def test_new_parameter_values_and_depths_reuse_the_compiled_gradient(xla_compiles):
     # Issue 5: no retracing in the hot path.  The tuning loop calls loss_and_grad with a
     # new vector every iteration (and the CLI may pass other depths of the same count):
-    # both are array values, so the jitted value-and-grad is traced and compiled once.
+    # both are array values, so its three programs are traced and compiled once.
     base = loss_mod.canonical(gains_io.load_preset("baseline", "efabc"))
     z0, spec = to_unconstrained(base, "efabc")
     ones = jnp.ones((len(REFS), len(DEPTHS)))
     key = jax.random.PRNGKey(0)
     batch = loss_mod.make_batch(DEPTHS, REFS, 0.1)
-    loss_mod.loss_and_grad(z0, base, batch, ones, key, spec=spec, settings=SETTINGS)
-    before = loss_mod._loss_and_grad._cache_size()
     other = loss_mod.make_batch((1000.0, 2000.0, 3000.0), REFS, 0.1)
-    for z, b in ((z0 + 0.01, batch), (z0 - 0.02, other)):
+    vectors = (z0 + 0.01, z0 - 0.02)  # made before counting (each is one small program)
+    loss_mod.loss_and_grad(z0, base, batch, ones, key, spec=spec, settings=SETTINGS)
+    assert len(xla_compiles) >= 3  # the three stages compiled on the first call
+    before = len(xla_compiles)
+    for z, b in zip(vectors, (batch, other), strict=True):
         (_, aux), g = loss_mod.loss_and_grad(z, base, b, ones, key, spec=spec, settings=SETTINGS)
         assert np.all(np.isfinite(np.asarray(g)))
-    assert loss_mod._loss_and_grad._cache_size() == before
+    assert len(xla_compiles) == before

@@ -48,7 +48,13 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax._pytree import broadcast_batch
-from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
+from hydrajax.closed_loop import (
+    LoopStart,
+    Trajectory,
+    prepare_batch,
+    run_from_start,
+    simulate_closed_loop_batch,
+)
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import AMPLITUDE_N, Reference, make_reference
@@ -180,26 +186,40 @@ _guard.defvjp(_guard_fwd, _guard_bwd)
 # --- simulation and terms -------------------------------------------------------------
 
 
-def simulate_batch(params: ControllerParams, batch: Batch, key: jax.Array, devices: int = 1):
-    """All references x depths as one flat batch of R*D closed loops; leaves (R, D, K).
+@jax.jit
+def _flat_runs(params: ControllerParams, batch: Batch, key: jax.Array):
+    """Plants, guarded parameter copies, references and keys of the R*D runs, flat.
 
-    The R*D runs go through ``simulate_closed_loop_batch`` (batch-last plant, one
-    ``vmap``-ed controller), optionally sharded over ``devices`` local devices.  Each run
-    gets its own copy of the parameters so that the gradient guard acts per trajectory.
+    Flat order r * D + d, the order of the (R, D) result.  Each run gets its own copy of
+    the parameters so that the gradient guard acts per trajectory.
     """
     n_ref, n_dep = batch.refs.force_n.shape[0], batch.depths_m.shape[0]
     b = n_ref * n_dep
-    # Flat order r * D + d, the order of the (R, D) result.
     plants = jax.tree_util.tree_map(
         lambda x: jnp.tile(x, (n_ref,) + (1,) * (x.ndim - 1)), batch.plants
     )
     refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_dep, axis=0), batch.refs)
     ctrl = jax.vmap(_guard)(broadcast_batch(params, b))
-    keys = jax.random.split(key, b)
+    return plants, ctrl, refs, jax.random.split(key, b)
+
+
+def _by_reference_and_depth(traj: Trajectory, batch: Batch) -> Trajectory:
+    """(R*D, K) leaves -> (R, D, K)."""
+    shape = (batch.refs.force_n.shape[0], batch.depths_m.shape[0])
+    return jax.tree_util.tree_map(lambda x: x.reshape(shape + x.shape[1:]), traj)
+
+
+def simulate_batch(params: ControllerParams, batch: Batch, key: jax.Array, devices: int = 1):
+    """All references x depths as one flat batch of R*D closed loops; leaves (R, D, K).
+
+    The R*D runs go through ``simulate_closed_loop_batch`` (batch-last plant, one
+    ``vmap``-ed controller), optionally sharded over ``devices`` local devices.
+    """
+    plants, ctrl, refs, keys = _flat_runs(params, batch, key)
     traj = simulate_closed_loop_batch(
         plants, ctrl, refs, config=batch.sim, keys=keys, devices=devices
     )
-    return jax.tree_util.tree_map(lambda x: x.reshape((n_ref, n_dep) + x.shape[1:]), traj)
+    return _by_reference_and_depth(traj, batch)
 
 
 def trajectory_ok(traj: Trajectory, settings: LossSettings) -> jnp.ndarray:
@@ -290,10 +310,16 @@ def objective(
     """J(vector) = log L and its diagnostics (unjitted; see :func:`loss_and_grad`)."""
     params = from_unconstrained(vector, spec, base)
     traj = simulate_batch(params, batch, key, settings.devices)
+    return _objective_of(traj, batch, scales, settings)
+
+
+def _objective_of(
+    traj: Trajectory, batch: Batch, scales: jnp.ndarray, settings: LossSettings
+) -> tuple[jnp.ndarray, LossAux]:
+    """J and its diagnostics from the (R, D, K) trajectories."""
     terms, diverged = raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
     j, per_depth = reduce_terms(terms, scales, settings)
-    aux = LossAux(jnp.exp(j), terms, per_depth, diverged, jnp.sum(diverged))
-    return j, aux
+    return j, LossAux(jnp.exp(j), terms, per_depth, diverged, jnp.sum(diverged))
 
 
 def canonical(tree):
@@ -315,7 +341,14 @@ def loss_and_grad(
     spec: ParamSpec,
     settings: LossSettings,
 ) -> tuple[tuple[jnp.ndarray, LossAux], jnp.ndarray]:
-    """One jitted value-and-grad of J over the whole batch.
+    """Value and gradient of J over the whole batch (three compiled programs).
+
+    The same derivative as ``jax.value_and_grad(objective)`` (tested), split where the
+    batch is sharded (``hydrajax.closed_loop`` docstring): (1) the start of every run and
+    the pullback of its controller state, on one device; (2) the time loops, sharded over
+    ``settings.devices``, and J with its cotangents for the start and the parameter copies;
+    (3) the pullback to the parameter vector.  Results are then the same to the bit for
+    any device count.
 
     Args:
         vector: (spec.size,) unconstrained parameters.
@@ -330,44 +363,76 @@ def loss_and_grad(
     Returns:
         ((J, aux), dJ/dvector).
     """
-    return _loss_and_grad(
-        canonical(vector),
-        canonical(base),
-        batch,
-        canonical(scales),
-        key,
-        spec=spec,
-        settings=settings,
+    start, ctrl, refs, pullback = _start_and_pullback(
+        canonical(vector), canonical(base), batch, key, spec=spec
     )
+    (j, aux), cotangents = _loss_and_cotangents(
+        start, ctrl, refs, batch, canonical(scales), settings=settings
+    )
+    return (j, aux), _pull_back(pullback, cotangents)
 
 
-@functools.partial(jax.jit, static_argnames=("spec", "settings"))
-def _loss_and_grad(
-    vector: jnp.ndarray,
-    base: ControllerParams,
+@functools.partial(jax.jit, static_argnames=("spec",))
+def _start_and_pullback(
+    vector: jnp.ndarray, base: ControllerParams, batch: Batch, key: jax.Array, *, spec: ParamSpec
+):
+    """Stage 1 of ``loss_and_grad``: the runs' start and the VJP of its parameter part."""
+
+    def start_of(v):
+        plants, ctrl, refs, keys = _flat_runs(from_unconstrained(v, spec, base), batch, key)
+        start = prepare_batch(plants, ctrl, refs, keys, config=batch.sim)
+        # Only the controller state depends on the parameters (``LoopStart``): the plant,
+        # its rest state and the controller's model depend on depth alone.  Leaving them
+        # out of the pullback also keeps the plant adjoint on its fast path
+        # (``hydrajax.adjoint``: a plant-parameter tangent switches to autodiff).
+        return (start.c0, ctrl), (start, refs)
+
+    (_, ctrl), pullback, (start, refs) = jax.vjp(start_of, vector, has_aux=True)
+    return start, ctrl, refs, pullback
+
+
+@functools.partial(jax.jit, static_argnames=("settings",))
+def _loss_and_cotangents(
+    start: LoopStart,
+    ctrl: ControllerParams,
+    refs: Reference,
     batch: Batch,
     scales: jnp.ndarray,
-    key: jax.Array,
     *,
-    spec: ParamSpec,
     settings: LossSettings,
-) -> tuple[tuple[jnp.ndarray, LossAux], jnp.ndarray]:
-    return jax.value_and_grad(objective, has_aux=True)(
-        vector, base, batch, scales, key, spec, settings
-    )
+):
+    """Stage 2: the sharded time loops, J, and dJ/d(controller start, parameter copies)."""
+
+    def loss(c0, ctrl_copies):
+        traj = run_from_start(
+            start._replace(c0=c0), ctrl_copies, refs, batch.sim, devices=settings.devices
+        )
+        return _objective_of(_by_reference_and_depth(traj, batch), batch, scales, settings)
+
+    j, pullback, aux = jax.vjp(loss, start.c0, ctrl, has_aux=True)
+    return (j, aux), pullback(jnp.ones_like(j))
+
+
+@jax.jit
+def _pull_back(pullback, cotangents):
+    """Stage 3: dJ/dvector from stage 2's cotangents."""
+    return pullback(cotangents)[0]
 
 
 def evaluate(
     params: ControllerParams, batch: Batch, key: jax.Array, *, settings: LossSettings
 ) -> tuple[jnp.ndarray, jnp.ndarray, Trajectory]:
-    """Forward run of the batch (jitted): raw terms (R, D), divergence flags, trajectories."""
-    return _evaluate(canonical(params), batch, key, settings=settings)
+    """Forward run of the batch: raw terms (R, D), divergence flags, trajectories.
+
+    Compiled programs as ``simulate_closed_loop_batch`` (the same for any device count).
+    """
+    traj = simulate_batch(canonical(params), batch, key, settings.devices)
+    terms, diverged = _terms(traj, batch, settings=settings)
+    return terms, diverged, traj
 
 
 @functools.partial(jax.jit, static_argnames=("settings",))
-def _evaluate(
-    params: ControllerParams, batch: Batch, key: jax.Array, *, settings: LossSettings
-) -> tuple[jnp.ndarray, jnp.ndarray, Trajectory]:
-    traj = simulate_batch(params, batch, key, settings.devices)
-    terms, diverged = raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
-    return terms, diverged, traj
+def _terms(
+    traj: Trajectory, batch: Batch, *, settings: LossSettings
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    return raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
