@@ -89,20 +89,20 @@ def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1
     ref = make_reference("sine", horizon_s)
     plants_at = jax.jit(jax.vmap(plant_params_at_depth))
     copies = jax.jit(broadcast_batch, static_argnums=1)  # one dispatch, not one per leaf
-    worst_error = jax.jit(lambda tr: jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1))
+    worst_error = lambda tr: jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)  # noqa: E731
 
     def run(depths):
         # As a sweep runs it: the batch at the top level, i.e. simulate_closed_loop_batch's
-        # two programs (start on one device, sharded time loops), then a small reduction.
+        # two programs (start on one device, sharded time loops), reduced in the loop's.
         b = depths.shape[0]
-        tr = simulate_closed_loop_batch(
+        return simulate_closed_loop_batch(
             plants_at(depths),
             copies(ctrl, b),
             copies(ref, b),
             config=sim,
             devices=devices,
+            summary=worst_error,
         )
-        return worst_error(tr)
 
     return run
 

@@ -54,7 +54,6 @@ def _grid_plants(depths, values, *, name, nominal_fluid):
     return plants, ctrl_fluid
 
 
-@jax.jit
 def _indices_of(tr) -> dict[str, jnp.ndarray]:
     """SPEC 6 indices of a batch of trajectories (inf where a run diverged)."""
     sq = jax.vmap(metrics.square_metrics)(tr.t_s, tr.force_n, tr.force_ref_n)
@@ -84,14 +83,14 @@ def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fl
     """
     n = depths.shape[0]
     plants, ctrl_fluid = _grid_plants(depths, values, name=name, nominal_fluid=nominal_fluid)
-    tr = simulate_closed_loop_batch(
+    return simulate_closed_loop_batch(
         plants,
         broadcast_batch(ctrl, n),
         broadcast_batch(reference, n),
         controller_fluid=ctrl_fluid,
         devices=devices,
+        summary=_indices_of,
     )
-    return _indices_of(tr)
 
 
 def sweep(
