@@ -14,10 +14,10 @@ blocks over N devices (``hydrajax.sharding``).
 
 The batch runs as two compiled programs: ``prepare_batch`` (the start, on one device) and
 ``run_from_start`` (the time loop, sharded).  Why two: the closed loop lifts a 1e-16
-change of its start to ~1e-9 of the tuning loss (measured: every plant parameter
-perturbed by 1e-15 relative moves J by 1e-9 and its gradient by 2e-8), and XLA compiles
-the start's complex line functions and matrix exponentials with different rounding
-inside a sharded program.  Built by one program whatever the device count, the start is
+change of its start to ~1e-9 of the tuning loss (every plant parameter perturbed by 1e-15
+relative moves J by ~1e-9 and its gradient by ~1e-8: ``experiments/sharding_equality.py``),
+and XLA compiles the start's complex line functions and matrix exponentials with different
+rounding inside a sharded program.  Built by one program whatever the device count, the start is
 the same to the bit, and so is the sharded time loop for the tuning loss and the sweeps
 tested (6-8 runs); a batch of 128 agrees to ~1e-11, XLA's code for the vmapped
 controller over 128 rows differing from 32 in the last bit (``tests/test_sharding.py``).
@@ -409,9 +409,9 @@ def simulate_closed_loop_batch(
         devices: shard the time loops over this many local devices (``hydrajax.sharding``).
         summary: optional function of the (B, K) trajectories, applied inside the time
             loop's program, so that XLA computes only what it needs (a sweep's indices
-            use 6 of the 24 trajectory leaves: measured 0.20 -> 0.16 s for 64 runs of
-            2 s).  Static: pass the same function object every call (a new lambda
-            compiles anew).
+            use 6 of the 24 trajectory leaves; measured in
+            ``experiments/sharding_equality.py``).  Static: pass the same function
+            object every call (a new lambda compiles anew).
 
     Returns:
         Trajectory with (B, K) leaves, or ``summary`` of it.

@@ -317,7 +317,7 @@ def _objective_of(
     traj: Trajectory, batch: Batch, scales: jnp.ndarray, settings: LossSettings
 ) -> tuple[jnp.ndarray, LossAux]:
     """J and its diagnostics from the (R, D, K) trajectories."""
-    terms, diverged = raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
+    terms, diverged = _batch_terms(traj, batch, settings)
     j, per_depth = reduce_terms(terms, scales, settings)
     return j, LossAux(jnp.exp(j), terms, per_depth, diverged, jnp.sum(diverged))
 
@@ -427,12 +427,15 @@ def evaluate(
     Compiled programs as ``simulate_closed_loop_batch`` (the same for any device count).
     """
     traj = simulate_batch(canonical(params), batch, key, settings.devices)
-    terms, diverged = _terms(traj, batch, settings=settings)
+    terms, diverged = _terms(traj, batch, settings)
     return terms, diverged, traj
 
 
-@functools.partial(jax.jit, static_argnames=("settings",))
-def _terms(
-    traj: Trajectory, batch: Batch, *, settings: LossSettings
+def _batch_terms(
+    traj: Trajectory, batch: Batch, settings: LossSettings
 ) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Raw terms and divergence flags of the batch's (R, D, K) trajectories."""
     return raw_terms(traj, batch.plants.valve.u_max_ma[None, :], settings)
+
+
+_terms = jax.jit(_batch_terms, static_argnames=("settings",))
