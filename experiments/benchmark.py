@@ -1,6 +1,6 @@
 """Run the issue-5 benchmark and regenerate BENCHMARKS.md (never typed by hand).
 
-Same measurements as ``hydrajax bench`` (``hydrajax.bench.run_benchmark``); writes the JSON
+Same measurements as ``hydrajax bench`` (``hydrajax.studies.bench.run_benchmark``); writes the JSON
 to experiments/results/benchmark.json and the tables to BENCHMARKS.md at the repository root.
 
 Run:  python experiments/benchmark.py [--quick]
@@ -14,13 +14,14 @@ import pathlib
 
 import jax
 
-from hydrajax.cli import cpu_cores_as_devices
+from hydrajax import files
+from hydrajax.cli.common import cpu_cores_as_devices
 
 # As `hydrajax bench` sees it: one host device per core (before the backend starts), x64.
 cpu_cores_as_devices()
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax.bench import run_benchmark  # noqa: E402
+from hydrajax.studies.bench import run_benchmark  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -160,9 +161,9 @@ def main() -> None:
     result = run_benchmark(quick=args.quick)
     out = ROOT / "experiments" / "results"
     out.mkdir(parents=True, exist_ok=True)
-    (out / "benchmark.json").write_text(json.dumps(result, indent=2) + "\n")
+    files.write_text(out / "benchmark.json", json.dumps(result, indent=2) + "\n")
     text = markdown(result)
-    (ROOT / "BENCHMARKS.md").write_text(text)
+    files.write_text(ROOT / "BENCHMARKS.md", text)
     print(text)
 
 

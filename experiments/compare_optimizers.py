@@ -45,6 +45,7 @@ jax.config.update("jax_enable_x64", True)
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 
+from hydrajax import files, plotting  # noqa: E402
 from hydrajax.tune import loss as loss_mod  # noqa: E402
 from hydrajax.tune import optimizer as opt_mod  # noqa: E402
 from hydrajax.tune.config import Stage, TuneConfig, replace  # noqa: E402
@@ -230,7 +231,7 @@ def main(argv: list[str] | None = None) -> None:
         w.writerows(rows)
     _plot(curves, args.out / "compare_optimizers.png")
     text = _markdown(summary, args)
-    (args.out / "compare_optimizers.md").write_text(text)
+    files.write_text(args.out / "compare_optimizers.md", text)
     print(text)
 
 
@@ -287,12 +288,8 @@ def _markdown(summary: list[dict], args: argparse.Namespace) -> str:
 
 
 def _plot(curves: dict, path: pathlib.Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(len(curves), 2, figsize=(9, 3.2 * len(curves)), squeeze=False)
+    fig = plotting.figure((9, 3.2 * len(curves)), layout="tight")
+    axes = fig.subplots(len(curves), 2, squeeze=False)
     for row, (kind, cs) in zip(axes, curves.items(), strict=True):
         for name, c in cs.items():
             row[0].semilogy(c["trajectories"], c["best_loss"], label=name)
@@ -303,9 +300,7 @@ def _plot(curves: dict, path: pathlib.Path) -> None:
             ax.set_ylabel(f"{kind}: best loss (1 = start)")
             ax.grid(True, which="both", alpha=0.3)
             ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    plotting.save(fig, path, dpi=80)
 
 
 if __name__ == "__main__":

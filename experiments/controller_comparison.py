@@ -23,7 +23,7 @@ jax.config.update("jax_enable_x64", True)
 
 import numpy as np  # noqa: E402
 
-from hydrajax import gains_io  # noqa: E402
+from hydrajax import files, gains_io, plotting  # noqa: E402
 from hydrajax.tune import report  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -39,22 +39,22 @@ def _fmt(x: float, spec: str) -> str:
 
 
 def load() -> dict:
-    files = {}
+    gainfiles = {}
     for kind in KINDS:
         path = TUNED / f"tuned_{kind}.yaml"
         loaded = gains_io.load_gains(path)
-        files[kind] = {"path": path, "loaded": loaded}
-    return files
+        gainfiles[kind] = {"path": path, "loaded": loaded}
+    return gainfiles
 
 
-def table(files: dict, reference: str, columns) -> list[str]:
-    depths = files["efabc"]["loaded"].provenance["depths_m"]
+def table(gainfiles: dict, reference: str, columns) -> list[str]:
+    depths = gainfiles["efabc"]["loaded"].provenance["depths_m"]
     head = "| depth | controller | " + " | ".join(c[1] for c in columns) + " |"
     lines = [head, "|" + "---|" * (2 + len(columns))]
     for z in depths:
         key = report.depth_key(z)
         for kind in KINDS:
-            m = files[kind]["loaded"].metrics[key]
+            m = gainfiles[kind]["loaded"].metrics[key]
             for when in ("before", "after"):
                 row = m[when][reference]
                 label = f"{kind.upper()} {'baseline' if when == 'before' else 'tuned'}"
@@ -65,7 +65,7 @@ def table(files: dict, reference: str, columns) -> list[str]:
     return lines
 
 
-def common_losses(files: dict) -> dict:
+def common_losses(gainfiles: dict) -> dict:
     """The main job's validation loss of all six gain sets, normalised by ONE start (baseline
     EFABC), so that PI, EABC and EFABC are compared on the same yardstick."""
     import jax.numpy as jnp
@@ -85,7 +85,7 @@ def common_losses(files: dict) -> dict:
     for kind in KINDS:
         for when, params in (
             ("baseline", gains_io.load_preset("baseline", kind)),
-            ("tuned", files[kind]["loaded"].params),
+            ("tuned", gainfiles[kind]["loaded"].params),
         ):
             terms, _, _ = loss_mod.evaluate(params, batch, key, settings=settings)
             j, per_depth = loss_mod.reduce_terms(terms, jnp.asarray(scales), settings)
@@ -95,10 +95,10 @@ def common_losses(files: dict) -> dict:
     return out
 
 
-def recompute(files: dict) -> float:
+def recompute(gainfiles: dict) -> float:
     """Largest relative difference between recorded and re-simulated indices."""
     worst = 0.0
-    for kind, f in files.items():
+    for kind, f in gainfiles.items():
         loaded = f["loaded"]
         depths = loaded.provenance["depths_m"]
         again, _ = report.depth_metrics(loaded.params, depths)
@@ -114,19 +114,15 @@ def recompute(files: dict) -> float:
     return worst
 
 
-def plot(files: dict, path: pathlib.Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    depths = files["efabc"]["loaded"].provenance["depths_m"]
+def plot(gainfiles: dict, path: pathlib.Path) -> None:
+    depths = gainfiles["efabc"]["loaded"].provenance["depths_m"]
     panels = (
         ("sine", "M_e_n", "sine M_e (N)"),
         ("square", "t_s_s", "square t_s (s)"),
         ("square", "delta_pct", "square overshoot δ (%)"),
     )
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.3))
+    fig = plotting.figure((11, 3.3), layout="tight")
+    axes = fig.subplots(1, 3)
     x = np.arange(len(depths))
     width = 0.13
     for ax, (ref, key, label) in zip(axes, panels, strict=True):
@@ -134,7 +130,7 @@ def plot(files: dict, path: pathlib.Path) -> None:
         for kind in KINDS:
             for when, hatch in (("before", "//"), ("after", "")):
                 vals = [
-                    float(files[kind]["loaded"].metrics[report.depth_key(z)][when][ref][key])
+                    float(gainfiles[kind]["loaded"].metrics[report.depth_key(z)][when][ref][key])
                     for z in depths
                 ]
                 ax.bar(
@@ -152,20 +148,18 @@ def plot(files: dict, path: pathlib.Path) -> None:
         ax.grid(axis="y", alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
     fig.suptitle("baseline vs tuned (same job, same budget), true force, 20 s", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    plotting.save(fig, path, dpi=80)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--recompute", action="store_true", help="re-simulate and compare")
     args = ap.parse_args()
-    files = load()
+    gainfiles = load()
     OUT.mkdir(parents=True, exist_ok=True)
-    losses = {k: f["loaded"].provenance["loss_value"] for k, f in files.items()}
-    common = common_losses(files)
-    depths = files["efabc"]["loaded"].provenance["depths_m"]
+    losses = {k: f["loaded"].provenance["loss_value"] for k, f in gainfiles.items()}
+    common = common_losses(gainfiles)
+    depths = gainfiles["efabc"]["loaded"].provenance["depths_m"]
     common_rows = [
         "| gain set | loss (1 = baseline EFABC) | " + " | ".join(f"{z:g} m" for z in depths) + " |",
         "|---|---|" + "---|" * len(depths),
@@ -193,23 +187,23 @@ def main() -> None:
         "",
         "## Table 3 analogue: square wave, first rising phase [0, 10 s)",
         "",
-        *table(files, "square", SQUARE),
+        *table(gainfiles, "square", SQUARE),
         "",
         "## Table 4 analogue: sine wave, whole 20 s",
         "",
-        *table(files, "sine", SINE),
+        *table(gainfiles, "sine", SINE),
         "",
         "Figure: `controller_comparison.png`.",
     ]
     if args.recompute:
-        worst = recompute(files)
+        worst = recompute(gainfiles)
         lines += [
             "",
             f"Re-simulated: largest relative difference to the recorded indices {worst:.1e}.",
         ]
     text = "\n".join(lines) + "\n"
-    (OUT / "controller_comparison.md").write_text(text)
-    plot(files, OUT / "controller_comparison.png")
+    files.write_text(OUT / "controller_comparison.md", text)
+    plot(gainfiles, OUT / "controller_comparison.png")
     print(text)
 
 

@@ -18,7 +18,8 @@ import numpy as np
 
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax import gains_io, sweep  # noqa: E402
+from hydrajax import gains_io  # noqa: E402
+from hydrajax.studies import sweep  # noqa: E402
 
 HERE = pathlib.Path(__file__).parent
 TUNED = HERE.parent / "tuning" / "results" / "tuned_efabc.yaml"

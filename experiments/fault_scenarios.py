@@ -19,7 +19,7 @@ jax.config.update("jax_enable_x64", True)
 
 import numpy as np  # noqa: E402
 
-from hydrajax import gains_io  # noqa: E402
+from hydrajax import files, gains_io  # noqa: E402
 from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop  # noqa: E402
 from hydrajax.faults import parse_fault  # noqa: E402
 from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
@@ -88,7 +88,7 @@ def main() -> None:
         " -99.3 kPa gauge).",
     ]
     print(lines[-1])
-    OUT.write_text("\n".join(lines) + "\n")
+    files.write_text(OUT, "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

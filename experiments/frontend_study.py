@@ -21,6 +21,7 @@ import numpy as np
 
 jax.config.update("jax_enable_x64", True)
 
+from hydrajax import files  # noqa: E402
 from hydrajax.control import estimator as est  # noqa: E402
 from hydrajax.control import observer  # noqa: E402
 from hydrajax.control.model import controller_model  # noqa: E402
@@ -134,7 +135,7 @@ def main() -> None:
                 f"{a['p1c_port_kpa']:.1f} | {a['f_est_n']:.2f} | {a['f_port_n']:.1f} |"
             )
     text = "\n".join(lines) + "\n"
-    OUT.write_text(text)
+    files.write_text(OUT, text)
     print(text)
 
 

@@ -19,5 +19,5 @@ then
 fi
 mkdir -p "$out"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$out/gpu.csv" || true
-python3 -m hydrajax.cli bench --json > "$out/bench.json"
+python3 -m hydrajax bench --json > "$out/bench.json"
 echo "gpu_benchmark: wrote $out/bench.json"

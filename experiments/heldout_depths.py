@@ -15,7 +15,8 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax import gains_io, sweep  # noqa: E402
+from hydrajax import files, gains_io  # noqa: E402
+from hydrajax.studies import sweep  # noqa: E402
 
 HERE = pathlib.Path(__file__).parent
 RESULTS = HERE.parent / "tuning" / "results"
@@ -48,7 +49,7 @@ def main() -> None:
             ]
             lines.append(f"| {label} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
-    (HERE / "results" / "heldout_depths.md").write_text(text)
+    files.write_text(HERE / "results" / "heldout_depths.md", text)
     print(text)
 
 

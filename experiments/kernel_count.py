@@ -20,7 +20,11 @@ import jax.numpy as jnp
 
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax import closed_loop, gains_io  # noqa: E402
+from hydrajax import (  # noqa: E402
+    closed_loop,
+    files,  # noqa: E402
+    gains_io,
+)
 from hydrajax._pytree import broadcast_batch, replace  # noqa: E402
 from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
 from hydrajax.references import make_reference  # noqa: E402
@@ -85,7 +89,7 @@ def main() -> None:
     for name, loops in rows:
         cells = ", ".join(f"{LOOP_NAMES[t].split(' (')[0]} x{t}: {k}" for t, k in loops)
         lines.append(f"| {name} | {cells} |")
-    OUT.write_text("\n".join(lines) + "\n")
+    files.write_text(OUT, "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

@@ -27,6 +27,8 @@ import time
 
 import yaml
 
+from hydrajax import files
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
 OUT = REPO / "experiments" / "results" / "main_job_speedup.md"
 
@@ -115,7 +117,7 @@ def main() -> int:
         lines.append(f"| {label} | {commit} | {times} | {med[label]:.0f} | {losses[label]:.4f} |")
     lines += ["", f"Speed-up (median old / median new): **{med['old'] / med['new']:.2f}x**.", ""]
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text("\n".join(lines))
+    files.write_text(OUT, "\n".join(lines))
     print("\n".join(lines))
     return 0
 

@@ -7,7 +7,7 @@
   SPEC 5 expects to limit-cycle at Ts = 0.01 s.  What they actually do is measured here.
 
 Each set runs PI, EABC and EFABC at 0 / 4500 / 11,000 m on the square and sine references
-(one jitted, vmapped call per controller, ``hydrajax.reproduce.run_comparison``) and writes
+(one jitted, vmapped call per controller, ``hydrajax.studies.reproduce.run_comparison``) and writes
 tables, a CSV and figures to ``<out>/<set>/``; with both sets (the default) a top-level
 ``<out>/README.md`` embeds their Table 3/4 analogues and the limit-cycle diagnostics.
 
@@ -28,15 +28,16 @@ jax.config.update("jax_enable_x64", True)
 
 import numpy as np  # noqa: E402
 
-from hydrajax import reproduce  # noqa: E402
+from hydrajax import files  # noqa: E402
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams  # noqa: E402
 from hydrajax.gains_io import load_preset  # noqa: E402
+from hydrajax.studies import reproduce  # noqa: E402
 
 GAIN_SETS = ("baseline", "paper_literal")
 DEFAULT_OUT = pathlib.Path(__file__).parent / "results" / "reproduce"
 DEPTHS_M = reproduce.PAPER_DEPTHS_M
 # A run counts as oscillating if the sine error std over its last 5 s exceeds 5 % of A
-# (the settling band), as in the figures of hydrajax.reproduce.
+# (the settling band), as in the figures of hydrajax.studies.reproduce.
 OSCILLATION_SIGMA_N = reproduce.OSCILLATION_SIGMA_N
 
 
@@ -234,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
         results[name] = result
     if len(results) == len(GAIN_SETS):
         readme = args.out / "README.md"
-        reproduce.atomic_write_text(os.fspath(readme), readme_text(results, sources, walls))
+        files.write_text(os.fspath(readme), readme_text(results, sources, walls))
         print(f"wrote {os.path.relpath(readme)}")
     else:
         print("README.md not updated (it needs both gain sets: run without --gains-set)")

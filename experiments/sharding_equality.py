@@ -28,11 +28,12 @@ import numpy as np  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax import bench, gains_io  # noqa: E402
+from hydrajax import files, gains_io  # noqa: E402
 from hydrajax._pytree import broadcast_batch  # noqa: E402
 from hydrajax.closed_loop import simulate_closed_loop_batch  # noqa: E402
 from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
 from hydrajax.references import make_reference  # noqa: E402
+from hydrajax.studies import bench  # noqa: E402
 from hydrajax.tune import loss as loss_mod  # noqa: E402
 from hydrajax.tune import optimizer as opt_mod  # noqa: E402
 from hydrajax.tune.config import TuneConfig  # noqa: E402
@@ -140,7 +141,7 @@ def main() -> None:
         *forward_measurements(),
         "",
     ]
-    OUT.write_text("\n".join(lines))
+    files.write_text(OUT, "\n".join(lines))
     print("\n".join(lines))
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 jax.config.update("jax_enable_x64", True)
 
+from hydrajax import files  # noqa: E402
 from hydrajax.excitation import standard_command_ma  # noqa: E402
 from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
 from hydrajax.simulate import (  # noqa: E402
@@ -73,7 +74,7 @@ def main() -> None:
         "20 s standard open-loop command, 6-mode `jw` lines, float64. Targets: default <= 0.4 N, "
         "reference <= 4e-3 N.\n\n" + "\n".join(lines) + "\n"
     )
-    (OUT / "substep_study.md").write_text(text)
+    files.write_text(OUT / "substep_study.md", text)
     print(text)
 
 

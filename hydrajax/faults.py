@@ -40,7 +40,6 @@ import math
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, replace, static_field
-from hydrajax.control.sensors import Measurement
 from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
 
@@ -85,17 +84,21 @@ def _vec(x) -> jnp.ndarray:
     return jnp.asarray(x)
 
 
-def sensed(meas: Measurement, frozen: jnp.ndarray, t_s, faults: FaultScenario):
+def sensed(meas, frozen: jnp.ndarray, t_s, faults: FaultScenario):
     """Apply the sensor faults to one sample of clean readings.
 
     Args:
-        meas: the readings the healthy sensors would give (noise included).
+        meas: the readings the healthy sensors would give (noise included): a
+            ``Measurement``-like NamedTuple (x_p_m, p1s_pa, p2s_pa).  Only its type is used
+            to rebuild it, so this module needs nothing from ``control`` (it is a floor
+            below it).
         frozen: (3,) the readings a frozen channel repeats (carried by the caller).
         t_s: sample instant.
         faults: the scenario.
 
     Returns:
-        (faulty Measurement, new ``frozen`` carry: the clean reading while not yet frozen).
+        (faulty readings of the same type, new ``frozen`` carry: the clean reading while
+        not yet frozen).
     """
     clean = jnp.stack([meas.x_p_m, meas.p1s_pa, meas.p2s_pa])
     # Before the onset the carry follows the clean reading; from it on it stays put.
@@ -106,7 +109,7 @@ def sensed(meas: Measurement, frozen: jnp.ndarray, t_s, faults: FaultScenario):
     reading = held + _vec(faults.sensor_drift_per_s) * age
     reading = jnp.clip(reading, _vec(faults.sensor_low), _vec(faults.sensor_high))
     reading = jnp.where(t_s >= _vec(faults.sensor_nan_from_s), jnp.nan, reading)
-    return Measurement(reading[0], reading[1], reading[2]), held
+    return type(meas)(reading[0], reading[1], reading[2]), held
 
 
 def supply_pressure_pa(p_supply_pa, t_s, faults: FaultScenario):

@@ -31,7 +31,6 @@ import importlib.resources
 import math
 import os
 import pathlib
-import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NamedTuple
 
@@ -41,6 +40,7 @@ import numpy as np
 import yaml
 
 import hydrajax
+from hydrajax import files
 from hydrajax._pytree import replace
 from hydrajax.control.backstepping import BacksteppingGains
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams, GainSchedule
@@ -577,36 +577,6 @@ def dumps(doc: Mapping[str, Any], header: str | None = None) -> str:
     return comment + body
 
 
-def _atomic_write_text(path: pathlib.Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that a reader sees the old file or the new, never half.
-
-    The temp file lives in the target's directory (``os.replace`` is atomic only within one
-    file system) and is fsynced before the rename; on any failure it is removed.
-    """
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            # mkstemp makes 0600 files; keep an existing file's mode, else the usual 0644.
-            mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
-            with contextlib.suppress(OSError, AttributeError):
-                os.fchmod(f.fileno(), mode)
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    # Make the rename itself durable; not every platform can open a directory.
-    with contextlib.suppress(OSError, AttributeError):
-        dir_fd = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(dir_fd)
-        finally:
-            os.close(dir_fd)
-
-
 def save_gains(
     path: str | os.PathLike[str],
     params: ControllerParams,
@@ -632,7 +602,7 @@ def save_gains(
     """
     path = pathlib.Path(path)
     text = dumps(gains_to_dict(params, provenance, metrics, partial), header)
-    _atomic_write_text(path, text)
+    files.write_text(path, text)
     return path
 
 

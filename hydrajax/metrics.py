@@ -92,3 +92,62 @@ def sine_metrics(force_n: jnp.ndarray, ref_n: jnp.ndarray) -> SineMetrics:
         sigma_n=jnp.where(finite, jnp.std(err), inf),
         finite=finite,
     )
+
+
+INDEX_NAMES: dict[str, tuple[str, ...]] = {
+    "square": ("t_s_s", "e_s_pct", "delta_pct"),
+    "sine": ("M_e_n", "mu_n", "sigma_n"),
+}
+"""The indices of each reference, in table order (keys of :func:`indices`)."""
+
+DEFINITIONS: dict[str, str] = {
+    "t_s_s": "square, first rising phase: time after which |F - r| <= 5 % of A for the rest of "
+    "the phase, s (inf: never settles)",
+    "e_s_pct": "square: |mean(F - r)| over the last 1 s of the first rising phase, % of A",
+    "delta_pct": "square: overshoot (max F - A) / A over the first rising phase, % (signed)",
+    "M_e_n": "sine: max |F - r| over the run, N",
+    "mu_n": "sine: mean(F - r) over the run, N",
+    "sigma_n": "sine: standard deviation of F - r over the run, N",
+}
+"""One line per index (SPEC 6), for help texts and JSON output."""
+
+
+def indices(
+    traj,
+    reference: str,
+    *,
+    force: str = "force_n",
+    amplitude_n: float = 4000.0,
+    frequency_hz: float = 0.05,
+) -> dict[str, jnp.ndarray]:
+    """SPEC 6 indices of one closed-loop run: the one index function of hydrajax.
+
+    The one diverged-run policy: a run that diverged (``traj.diverged`` latched at any
+    sample: a non-finite output or |F| beyond the divergence force) or whose force is not
+    finite has no indices: every one is ``inf``, never the small number a clipped blow-up
+    could give.  Callers that print JSON turn ``inf`` into null.
+
+    Args:
+        traj: a ``Trajectory`` of one run (leaves (K,)); vmap for a batch.
+        reference: "square" (Table 3) or "sine" (Table 4).
+        force: which force to judge: "force_n" (true, load cell) or "force_pipeline_n"
+            (the controller's estimate).
+        amplitude_n, frequency_hz: the reference's A and f.
+
+    Returns:
+        dict with the ``INDEX_NAMES[reference]`` keys, ``finite`` (all force samples
+        finite) and ``diverged`` (the run diverged), each a scalar array.
+    """
+    f = getattr(traj, force)
+    if reference == "square":
+        m = square_metrics(traj.t_s, f, traj.force_ref_n, amplitude_n, frequency_hz)
+    elif reference == "sine":
+        m = sine_metrics(f, traj.force_ref_n)
+    else:
+        raise ValueError(f"unknown reference {reference!r}; choose one of {tuple(INDEX_NAMES)}")
+    diverged = jnp.any(traj.diverged)
+    bad = diverged | ~m.finite
+    out = {k: jnp.where(bad, jnp.inf, getattr(m, k)) for k in INDEX_NAMES[reference]}
+    out["finite"] = m.finite
+    out["diverged"] = diverged
+    return out

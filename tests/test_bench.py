@@ -10,7 +10,7 @@ import math
 import pytest
 
 from hydrajax import cli
-from hydrajax.cli_bench import summary
+from hydrajax.cli.bench import summary
 
 KEYS = (
     "forward_traj_steps_per_s",

@@ -113,7 +113,7 @@ def test_extrapolated_depth_is_allowed_with_flag_and_noted(capsys):
 
 def test_installed_module_runs_in_a_fresh_process():
     proc = subprocess.run(
-        [sys.executable, "-m", "hydrajax.cli", "fluid", "--depth-m", "0", "--json"],
+        [sys.executable, "-m", "hydrajax", "fluid", "--depth-m", "0", "--json"],
         capture_output=True,
         text=True,
         timeout=300,

@@ -57,7 +57,7 @@ def _env(cache: pathlib.Path) -> dict[str, str]:
 
 
 def _start(config: pathlib.Path, out: pathlib.Path, cache: pathlib.Path) -> subprocess.Popen:
-    argv = [sys.executable, "-m", "hydrajax.cli", "tune", "--config", str(config)]
+    argv = [sys.executable, "-m", "hydrajax", "tune", "--config", str(config)]
     argv += ["--out", str(out), "--quiet", "--resume"]
     return subprocess.Popen(
         argv, env=_env(cache), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True

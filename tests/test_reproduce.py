@@ -1,4 +1,4 @@
-"""hydrajax.reproduce: the batched comparison equals separate runs; tables and files."""
+"""hydrajax.studies.reproduce: the batched comparison equals separate runs; tables and files."""
 
 from __future__ import annotations
 
@@ -10,11 +10,12 @@ import re
 import numpy as np
 import pytest
 
-from hydrajax import metrics, reproduce
+from hydrajax import metrics
 from hydrajax.closed_loop import simulate_closed_loop
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
+from hydrajax.studies import reproduce
 
 DEPTHS_M = (0.0, 11000.0)
 DURATION_S = 2.0  # short horizon: the test checks batching and plumbing, not performance

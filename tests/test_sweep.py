@@ -6,7 +6,7 @@ from hydrajax import cli, gains_io, metrics
 from hydrajax.closed_loop import simulate_closed_loop
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
-from hydrajax.sweep import sweep
+from hydrajax.studies.sweep import sweep
 
 CTRL = gains_io.load_preset("baseline", "efabc")
 
@@ -74,7 +74,7 @@ def test_sweep_cli_rejects_bad_ranges(capsys, tmp_path):
 def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path, monkeypatch):
     import yaml
 
-    from hydrajax import sweep as sweep_mod
+    from hydrajax.studies import sweep as sweep_mod
 
     real = sweep_mod.sweep
     calls = []
@@ -116,7 +116,7 @@ def test_sharded_sweep_over_four_host_devices_equals_one_device():
         jax.config.update("jax_enable_x64", True)
         assert len(jax.devices()) == 4
         from hydrajax import gains_io
-        from hydrajax.sweep import sweep
+        from hydrajax.studies.sweep import sweep
         ctrl = gains_io.load_preset("baseline", "pi")
         z = [0.0, 2750.0, 5500.0, 8250.0, 11000.0]
         one = sweep(ctrl, z, ("sine",), duration_s=0.5)

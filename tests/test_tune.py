@@ -7,7 +7,6 @@ compiled once for the module.
 """
 
 import dataclasses
-import inspect
 import math
 import os
 import pathlib
@@ -480,12 +479,8 @@ def test_gain_file_metrics_are_reproducible(resumed):
 
 
 def _tune_command() -> list[str]:
-    """``hydrajax tune`` once hydrajax.cli wires it in, else the module's own entry point."""
-    from hydrajax import cli
-
-    if "add_tune_parser" in inspect.getsource(cli.build_parser):
-        return [sys.executable, "-m", "hydrajax.cli", "tune"]
-    return [sys.executable, "-m", "hydrajax.cli_tune"]
+    """``hydrajax tune`` through the package entry point (the same path as the console script)."""
+    return [sys.executable, "-m", "hydrajax", "tune"]
 
 
 def test_cli_quick_writes_a_loadable_gain_file(tmp_path):

@@ -1,9 +1,13 @@
-"""Shared body of the tuning/tune_<controller>.py entry points (one job, one config)."""
+"""Shared body of the tuning/tune_<controller>.py entry points (one job, one config).
+
+They go through :func:`hydrajax.cli.main`, the one entry path, so they get exactly what
+``hydrajax tune`` gets (float64, one JAX host device per core, SIGTERM handling).
+"""
 
 import pathlib
 import sys
 
-from hydrajax.cli_tune import main
+from hydrajax.cli import main
 
 HERE = pathlib.Path(__file__).resolve().parent
 

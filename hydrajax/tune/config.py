@@ -21,6 +21,7 @@ from typing import Any
 
 import yaml
 
+from hydrajax import files
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.references import DURATION_S, REFERENCES
 from hydrajax.tune.loss import REDUCTIONS
@@ -337,4 +338,4 @@ def dump_config(config: TuneConfig, header: str | None = None) -> str:
 
 def save_config(path: str | os.PathLike[str], config: TuneConfig, header: str | None = None):
     """Write a config YAML."""
-    pathlib.Path(path).write_text(dump_config(config, header), encoding="utf-8")
+    files.write_text(path, dump_config(config, header))

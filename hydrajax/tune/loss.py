@@ -372,6 +372,32 @@ def loss_and_grad(
     return (j, aux), _pull_back(pullback, cotangents)
 
 
+def loss_and_grad_programs(
+    vector: jnp.ndarray,
+    base: ControllerParams,
+    batch: Batch,
+    scales: jnp.ndarray,
+    key: jax.Array,
+    *,
+    spec: ParamSpec,
+    settings: LossSettings,
+) -> tuple[jax.stages.Lowered, ...]:
+    """The three programs of :func:`loss_and_grad`, lowered for these arguments.
+
+    For measurements (compile time, XLA memory analysis of each program); the first two
+    are run once to get the arguments of the later ones.  Same arguments as
+    :func:`loss_and_grad`.
+    """
+    vector, base, scales = canonical(vector), canonical(base), canonical(scales)
+    start, ctrl, refs, pullback = _start_and_pullback(vector, base, batch, key, spec=spec)
+    _, cotangents = _loss_and_cotangents(start, ctrl, refs, batch, scales, settings=settings)
+    return (
+        _start_and_pullback.lower(vector, base, batch, key, spec=spec),
+        _loss_and_cotangents.lower(start, ctrl, refs, batch, scales, settings=settings),
+        _pull_back.lower(pullback, cotangents),
+    )
+
+
 @functools.partial(jax.jit, static_argnames=("spec",))
 def _start_and_pullback(
     vector: jnp.ndarray, base: ControllerParams, batch: Batch, key: jax.Array, *, spec: ParamSpec

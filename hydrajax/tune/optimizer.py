@@ -20,14 +20,13 @@ Checkpoints (``<out>.ckpt.npz``, written atomically) hold everything the loop ca
 
 from __future__ import annotations
 
-import contextlib
 import csv
+import io
 import json
 import math
 import os
 import pathlib
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from typing import Any, NamedTuple, TextIO
@@ -37,7 +36,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from hydrajax import gains_io
+from hydrajax import files, gains_io
 from hydrajax.control.controller import ControllerParams
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.config import TuneConfig
@@ -189,23 +188,6 @@ def _array_text(a: np.ndarray) -> str:
     return np.asarray(a, dtype=np.uint8).tobytes().decode("utf-8")
 
 
-def _atomic_savez(path: pathlib.Path, arrays: dict[str, np.ndarray]) -> None:
-    """np.savez to a temp file in the same folder, fsync, rename (never a half file)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-            f.flush()
-            os.fsync(f.fileno())
-            with contextlib.suppress(OSError, AttributeError):
-                os.fchmod(f.fileno(), 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
 class _Loop:
     """Mutable loop state; everything in it goes into the checkpoint."""
 
@@ -294,7 +276,7 @@ class _Loop:
 
 def save_checkpoint(path: pathlib.Path, loop: _Loop, config: TuneConfig) -> None:
     """Write the loop state atomically."""
-    _atomic_savez(path, loop.to_arrays(config))
+    files.write_npz(path, loop.to_arrays(config))
 
 
 def load_checkpoint(path: pathlib.Path, config: TuneConfig, opt_template: Any) -> _Loop:
@@ -371,20 +353,12 @@ def write_log(path: pathlib.Path, loop: _Loop, config: TuneConfig) -> None:
     """(Re)write the CSV log from the history (atomic; rewritten whole, so a resumed run's
     log has no duplicate or missing rows)."""
     fields = _csv_fields(config.depths_m)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
-            w = csv.DictWriter(f, fieldnames=fields)
-            w.writeheader()
-            for row in loop.history:
-                w.writerow({k: ("" if row.get(k) is None else row[k]) for k in fields})
-            with contextlib.suppress(OSError, AttributeError):
-                os.fchmod(f.fileno(), 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    buf = io.StringIO(newline="")
+    w = csv.DictWriter(buf, fieldnames=fields)
+    w.writeheader()
+    for row in loop.history:
+        w.writerow({k: ("" if row.get(k) is None else row[k]) for k in fields})
+    files.write_text(path, buf.getvalue())
 
 
 def _finite_or_none(x: float) -> float | None:

@@ -14,11 +14,9 @@ depth).  The optimiser adds ``<out>.csv`` (log) and ``<out>.ckpt.npz`` (checkpoi
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
 import pathlib
-import tempfile
 from collections.abc import Sequence
 from typing import Any
 
@@ -28,7 +26,7 @@ import numpy as np
 import optax
 
 import hydrajax
-from hydrajax import gains_io, metrics
+from hydrajax import files, gains_io, metrics, plotting
 from hydrajax.closed_loop import Trajectory
 from hydrajax.control.controller import ControllerParams
 from hydrajax.references import AMPLITUDE_N, DURATION_S, FREQUENCY_HZ
@@ -37,10 +35,7 @@ from hydrajax.tune.config import dump_config
 from hydrajax.tune.params import from_unconstrained
 
 REPORT_REFERENCES = ("square", "sine")  # Tables 3 and 4
-METRIC_KEYS = {
-    "square": ("t_s_s", "e_s_pct", "delta_pct"),
-    "sine": ("M_e_n", "mu_n", "sigma_n"),
-}
+METRIC_KEYS = metrics.INDEX_NAMES
 
 
 def depth_key(depth_m: float) -> str:
@@ -49,13 +44,9 @@ def depth_key(depth_m: float) -> str:
 
 
 def _metric_dict(traj: Trajectory, name: str, force: str) -> dict[str, Any]:
-    f = getattr(traj, force)
-    if name == "square":
-        m = metrics.square_metrics(traj.t_s, f, traj.force_ref_n, AMPLITUDE_N, FREQUENCY_HZ)
-    else:
-        m = metrics.sine_metrics(f, traj.force_ref_n)
-    out: dict[str, Any] = {k: float(getattr(m, k)) for k in METRIC_KEYS[name]}
-    out["finite"] = bool(m.finite)
+    m = metrics.indices(traj, name, force=force, amplitude_n=AMPLITUDE_N, frequency_hz=FREQUENCY_HZ)
+    out: dict[str, Any] = {k: float(m[k]) for k in METRIC_KEYS[name]}
+    out["finite"] = bool(m["finite"])
     return out
 
 
@@ -98,33 +89,9 @@ def as_file_params(params: ControllerParams, provenance: dict[str, Any]) -> Cont
 # --- plots ----------------------------------------------------------------------------
 
 
-def _save_figure(fig: Any, path: pathlib.Path) -> None:
-    """PNG written to a temp file then renamed (a reader never sees half a file)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=110)
-        os.chmod(tmp, 0o644)  # mkstemp makes 0600 files
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-def _figure(size: tuple[float, float]):
-    # Figure + Agg canvas: no pyplot global state, no display.
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
 def plot_loss(path: pathlib.Path, history: list[dict], validation: list[dict], config) -> None:
     """Training loss per iteration (coloured by stage) and validation loss."""
-    fig = _figure((8.0, 4.5))
+    fig = plotting.figure((8.0, 4.5))
     ax = fig.subplots()
     it = np.array([h["iteration"] for h in history], dtype=float)
     loss = np.array([np.nan if h["loss"] is None else h["loss"] for h in history], dtype=float)
@@ -151,7 +118,7 @@ def plot_loss(path: pathlib.Path, history: list[dict], validation: list[dict], c
     )
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    _save_figure(fig, path)
+    plotting.save(fig, path)
 
 
 def plot_tracking(
@@ -165,7 +132,7 @@ def plot_tracking(
     """Force before/after per depth: full run left, the detail right (step or error)."""
     r = REPORT_REFERENCES.index(name)
     n = len(depths_m)
-    fig = _figure((10.0, 2.6 * n + 0.6))
+    fig = plotting.figure((10.0, 2.6 * n + 0.6))
     axes = np.atleast_2d(fig.subplots(n, 2, squeeze=False))
     for d, depth in enumerate(depths_m):
         t = np.asarray(before.t_s[r, d])
@@ -196,7 +163,7 @@ def plot_tracking(
     for a in axes[-1]:
         a.set_xlabel("t (s)")
     fig.suptitle(f"{kind}: {name} reference, before vs after tuning", fontsize=10)
-    _save_figure(fig, path)
+    plotting.save(fig, path)
 
 
 # --- markdown -------------------------------------------------------------------------
@@ -308,17 +275,7 @@ the YAML (`square_estimated`, `sine_estimated`).
 {dump_config(c).rstrip()}
 ```
 """
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            with contextlib.suppress(OSError, AttributeError):
-                os.fchmod(f.fileno(), 0o644)  # mkstemp makes 0600 files
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    files.write_text(path, text)
 
 
 # --- the whole report -----------------------------------------------------------------

@@ -15,7 +15,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from hydrajax import metrics
+from hydrajax import files, metrics, plotting
 from hydrajax._pytree import broadcast_batch, replace
 from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
@@ -55,24 +55,15 @@ def _grid_plants(depths, values, *, name, nominal_fluid):
 
 
 def _indices_of(tr) -> dict[str, jnp.ndarray]:
-    """SPEC 6 indices of a batch of trajectories (inf where a run diverged)."""
-    sq = jax.vmap(metrics.square_metrics)(tr.t_s, tr.force_n, tr.force_ref_n)
-    si = jax.vmap(metrics.sine_metrics)(tr.force_n, tr.force_ref_n)
-    t_div = divergence_time_s(tr)
-    diverged = jnp.isfinite(t_div)
-    # A diverged run has no indices: inf, never the small number a clipped blow-up could give.
-    undefined = lambda x: jnp.where(diverged, jnp.inf, x)  # noqa: E731
-    return {
-        "t_s_s": undefined(sq.t_s_s),
-        "e_s_pct": undefined(sq.e_s_pct),
-        "delta_pct": undefined(sq.delta_pct),
-        "M_e_n": undefined(si.M_e_n),
-        "mu_n": undefined(si.mu_n),
-        "sigma_n": undefined(si.sigma_n),
-        "finite": si.finite,
-        "diverged": diverged,
-        "diverged_at_s": t_div,
-    }
+    """SPEC 6 indices of a batch of trajectories (``metrics.indices``: inf where diverged)."""
+    out: dict[str, jnp.ndarray] = {}
+    for reference in ("square", "sine"):
+        m = jax.vmap(functools.partial(metrics.indices, reference=reference))(tr)
+        out.update({k: m[k] for k in metrics.INDEX_NAMES[reference]})
+    out["finite"] = m["finite"]
+    out["diverged"] = m["diverged"]
+    out["diverged_at_s"] = divergence_time_s(tr)
+    return out
 
 
 def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fluid, devices):
@@ -158,14 +149,6 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     import io
     import os
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from hydrajax.cli import save_figure_atomically
-    from hydrajax.reproduce import atomic_write_text
-
     os.makedirs(out_dir, exist_ok=True)
     first = next(iter(results.values()))
     depths, second, values = first["depths_m"], first["second"], first["second_values"]
@@ -193,14 +176,14 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
                 w.writerow(row)
     paths = []
     csv_path = os.path.join(out_dir, "sweep.csv")
-    atomic_write_text(csv_path, buf.getvalue())
+    files.write_text(csv_path, buf.getvalue())
     paths.append(csv_path)
     panels = [
         (r, k) for r in refs for k in ({"sine": ("M_e_n", "sigma_n"), "square": ("t_s_s",)}[r])
     ]
     labels = {"M_e_n": "sine M_e (N)", "sigma_n": "sine sigma (N)", "t_s_s": "square t_s (s)"}
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7.5, 2.4 * len(panels)), sharex=True)
-    axes = np.atleast_1d(axes)
+    fig = plotting.figure((7.5, 2.4 * len(panels)), layout="tight")
+    axes = np.atleast_1d(fig.subplots(len(panels), 1, sharex=True))
     for ax, (r, k) in zip(axes, panels, strict=True):
         for label, res in results.items():
             for j, v in enumerate(values):
@@ -212,9 +195,7 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     axes[0].legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("working depth (m)")
     fig.suptitle("depth sweep (gaps: never settled or diverged)", fontsize=10)
-    fig.tight_layout()
     png = os.path.join(out_dir, "sweep.png")
-    save_figure_atomically(fig, png)
-    plt.close(fig)
+    plotting.save(fig, png, dpi=120)
     paths.append(png)
     return paths

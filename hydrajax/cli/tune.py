@@ -9,8 +9,8 @@ square + sine (the built-in config, = ``tuning/three_depths.yaml``) and writes
 Bad input exits 2 with one line ``hydrajax: error: ...``; Ctrl-C writes a checkpoint and
 the best-so-far gains (``partial: true``) and exits 130.
 
-``hydrajax.cli`` wires it in with :func:`add_tune_parser`; ``python -m hydrajax.cli_tune``
-runs it alone.
+``hydrajax.cli`` wires it in with :func:`add_tune_parser`; ``tuning/*.py`` and
+``python -m hydrajax tune`` come in through :func:`hydrajax.cli.main` like every command.
 """
 
 from __future__ import annotations
@@ -20,35 +20,15 @@ import pathlib
 import sys
 from collections.abc import Sequence
 
-PROG = "hydrajax"
-EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
-
-
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
-    return n
-
-
-def local_devices(text: str) -> int:
-    """argparse type of ``--devices``: an integer from 1 to the local device count."""
-    import jax
-
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    available = len(jax.devices())
-    if not 1 <= n <= available:
-        raise argparse.ArgumentTypeError(
-            f"expected 1 to {available} (the local devices), got {text!r}; on a CPU, "
-            "XLA_FLAGS=--xla_force_host_platform_device_count=N makes N devices"
-        )
-    return n
+from hydrajax.cli.common import (
+    EXIT_FAILURE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    PROG,
+    local_devices,
+    positive_int,
+    report_error,
+)
 
 
 def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ()):
@@ -71,7 +51,7 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
     )
     p.add_argument(
         "--iterations",
-        type=_positive_int,
+        type=positive_int,
         metavar="N",
         help="total iterations, spread over the stages in the config's proportions",
     )
@@ -91,11 +71,6 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
     )
     p.set_defaults(handler=run_tune)
     return p
-
-
-def _error(message: str) -> int:
-    print(f"{PROG}: error: {' '.join(str(message).split())}", file=sys.stderr)
-    return EXIT_USAGE
 
 
 def build_config(args: argparse.Namespace):
@@ -150,15 +125,15 @@ def run_tune(args: argparse.Namespace) -> int:
     try:
         config = build_config(args)
     except (ConfigError, ValueError) as e:
-        return _error(str(e))
+        return report_error(str(e))
     out = pathlib.Path(args.out or f"tuning/results/tuned_{config.controller}.yaml")
     if out.suffix not in (".yaml", ".yml"):
-        return _error(f"argument --out: expected a .yaml file, got {str(out)!r}")
+        return report_error(f"argument --out: expected a .yaml file, got {str(out)!r}")
     if not out.parent.exists():
         try:
             out.parent.mkdir(parents=True)
         except OSError as e:
-            return _error(f"argument --out: cannot create {str(out.parent)!r} ({e.strerror})")
+            return report_error(f"argument --out: cannot create {str(out.parent)!r} ({e.strerror})")
     progress = None if args.quiet else sys.stderr
     try:
         result = tune(config, out, resume=args.resume, progress=progress, devices=args.devices)
@@ -168,11 +143,11 @@ def run_tune(args: argparse.Namespace) -> int:
     except (ConfigError, GainsFileError) as e:
         if getattr(args, "debug", False):
             raise
-        return _error(str(e))
+        return report_error(str(e))
     except ValueError as e:  # e.g. a checkpoint from another config, a bad freeze name
         if getattr(args, "debug", False):
             raise
-        return _error(str(e))
+        return report_error(str(e))
     except OSError as e:  # the results could not be written (disk full, permissions)
         if getattr(args, "debug", False):
             raise
@@ -180,31 +155,3 @@ def run_tune(args: argparse.Namespace) -> int:
         return EXIT_FAILURE
     print(result.paths["yaml"])
     return EXIT_OK
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m hydrajax.cli_tune [options]`` (the same as ``hydrajax tune``)."""
-
-    class _Parser(argparse.ArgumentParser):
-        def error(self, message: str):
-            self.exit(EXIT_USAGE, f"{PROG}: error: {' '.join(message.split())}\n")
-
-    parser = _Parser(prog=f"{PROG}")
-    parser.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    add_tune_parser(sub)
-    from hydrajax.cli import terminate_like_interrupt
-
-    terminate_like_interrupt()
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] != "tune":
-        argv = ["tune", *argv]
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as e:
-        return e.code if isinstance(e.code, int) else EXIT_USAGE
-    return args.handler(args)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

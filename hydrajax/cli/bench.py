@@ -1,4 +1,4 @@
-"""``hydrajax bench [--json] [--quick]``: the issue-5 benchmark (see ``hydrajax.bench``).
+"""``hydrajax bench [--json] [--quick]``: the issue-5 benchmark (see ``hydrajax.studies.bench``).
 
 Registered by ``hydrajax.cli.build_parser``.  Prints a summary table, or the full result as
 JSON (SI seconds, MB) with ``--json``; progress goes to stderr.
@@ -59,7 +59,7 @@ def summary(r: dict[str, Any]) -> str:
 
 
 def run_bench(args: argparse.Namespace) -> int:
-    from hydrajax.bench import run_benchmark
+    from hydrajax.studies.bench import run_benchmark
 
     result = run_benchmark(quick=args.quick, progress=sys.stderr)
     print(json.dumps(result, indent=2) if args.json else summary(result))

@@ -10,9 +10,10 @@ import argparse
 import os
 from typing import Any
 
-from hydrajax import cli as _cli
-from hydrajax import gains_io, reproduce
+from hydrajax import gains_io
+from hydrajax.cli import common as _cli
 from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.studies import reproduce
 
 
 def add_reproduce_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:

@@ -14,9 +14,9 @@ from typing import Any
 import jax.numpy as jnp
 import numpy as np
 
-from hydrajax import cli as _cli
 from hydrajax import faults as faults_mod
-from hydrajax import gains_io, metrics
+from hydrajax import gains_io, metrics, plotting
+from hydrajax.cli import common as _cli
 from hydrajax.closed_loop import Trajectory, divergence_time_s, simulate_closed_loop
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
 from hydrajax.physics.plant import plant_params_at_depth
@@ -82,21 +82,14 @@ def _controller(args: argparse.Namespace) -> ControllerParams:
     return gains_io.load_preset(args.preset or "baseline", args.controller)
 
 
-def _metrics_dict(tr: Trajectory, force: Any, reference: str) -> dict[str, float | None]:
+def _metrics_dict(tr: Trajectory, force: str, reference: str) -> dict[str, float | None]:
     """Table 3 (square) or Table 4 (sine) indices; inf (never settled) becomes null in JSON.
 
     A diverged run has no indices: every one is null (the report's ``diverged`` says why),
     never the small number an exploded-and-clipped trajectory could give.
     """
-    if reference == "square":
-        m = metrics.square_metrics(tr.t_s, force, tr.force_ref_n)
-        out = {"t_s_s": m.t_s_s, "e_s_pct": m.e_s_pct, "delta_pct": m.delta_pct}
-    else:
-        m = metrics.sine_metrics(force, tr.force_ref_n)
-        out = {"M_e_n": m.M_e_n, "mu_n": m.mu_n, "sigma_n": m.sigma_n}
-    values = {k: float(v) for k, v in out.items()}
-    if bool(np.any(np.asarray(tr.diverged))):
-        values = dict.fromkeys(values, math.inf)
+    m = metrics.indices(tr, reference, force=force)
+    values = {k: float(m[k]) for k in metrics.INDEX_NAMES[reference]}
     return {k: (v if math.isfinite(v) else None) for k, v in values.items()}
 
 
@@ -123,13 +116,9 @@ def _text(report: dict[str, Any]) -> str:
 
 
 def _plot(tr: Trajectory, report: dict[str, Any], path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     t = np.asarray(tr.t_s)
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 6.5), sharex=True)
+    fig = plotting.figure((7.5, 6.5), layout="tight")
+    axes = fig.subplots(3, 1, sharex=True)
     axes[0].plot(t, np.asarray(tr.force_ref_n) / 1e3, "k--", lw=1, label="reference")
     axes[0].plot(t, np.asarray(tr.force_n) / 1e3, lw=1.2, label="true force (load cell)")
     axes[0].plot(t, np.asarray(tr.force_pipeline_n) / 1e3, lw=0.8, label="pipeline-model force")
@@ -147,9 +136,7 @@ def _plot(tr: Trajectory, report: dict[str, Any], path: str) -> None:
         f"({report['gains_source']})",
         fontsize=10,
     )
-    fig.tight_layout()
-    _cli.save_figure_atomically(fig, path)
-    plt.close(fig)
+    plotting.save(fig, path, dpi=120)
 
 
 def run_simulate(args: argparse.Namespace) -> int:
@@ -186,8 +173,8 @@ def run_simulate(args: argparse.Namespace) -> int:
         "amplitude_n": AMPLITUDE_N,
         "duration_s": args.duration_s,
         "gains_source": args.gains or f"preset {args.preset or 'baseline'}",
-        "metrics": _metrics_dict(tr, tr.force_n, args.reference),
-        "metrics_estimated": _metrics_dict(tr, tr.force_pipeline_n, args.reference),
+        "metrics": _metrics_dict(tr, "force_n", args.reference),
+        "metrics_estimated": _metrics_dict(tr, "force_pipeline_n", args.reference),
         "finite": bool(np.all(np.asarray(tr.finite))),
         "saturated_samples": int(np.sum(np.asarray(tr.saturated))),
         "diverged": math.isfinite(t_div),

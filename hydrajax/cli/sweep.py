@@ -9,11 +9,11 @@ from typing import Any
 
 import numpy as np
 
-from hydrajax import cli as _cli
-from hydrajax import gains_io, sweep
-from hydrajax.cli_tune import local_devices
+from hydrajax import files, gains_io
+from hydrajax.cli import common as _cli
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
+from hydrajax.studies import sweep
 
 MAX_POINTS = 4096  # one vmap call; beyond this a user wants chunks over several calls
 
@@ -84,7 +84,7 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--devices",
-        type=local_devices,
+        type=_cli.local_devices,
         metavar="N",
         help="shard the batch over N local devices (default: all; see README, Performance)",
     )
@@ -155,10 +155,8 @@ def _write_status(out_dir: str, *, partial: bool, done: list[str], requested: in
 
     import yaml
 
-    from hydrajax.reproduce import atomic_write_text
-
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "sweep_status.yaml")
     text = yaml.safe_dump({"partial": partial, "calls_done": done, "calls_requested": requested})
-    atomic_write_text(path, text)
+    files.write_text(path, text)
     return path

@@ -24,7 +24,7 @@ machine conditions.  Measured:
   ratios against batch 64.
   They need the repository checkout (``tests/``) and scipy; otherwise they are null.
 
-Only ``run_benchmark`` does work; ``hydrajax.cli_bench`` is the command-line edge and
+Only ``run_benchmark`` does work; ``hydrajax.cli.bench`` is the command-line edge and
 ``experiments/benchmark.py`` writes BENCHMARKS.md from the same numbers.
 """
 
@@ -174,16 +174,8 @@ def _loss_and_grad_temp_mb(z0, base, batch, scales, key, spec, settings) -> floa
     """XLA temp memory of ``loss_and_grad``'s three programs, summed (MB; None if unknown)."""
     from hydrajax.tune import loss as loss_mod
 
-    canon = loss_mod.canonical
-    z0, base, scales = canon(z0), canon(base), canon(scales)
-    start, ctrl, refs, pullback = loss_mod._start_and_pullback(z0, base, batch, key, spec=spec)
-    _, cotangents = loss_mod._loss_and_cotangents(
-        start, ctrl, refs, batch, scales, settings=settings
-    )
-    lowered = (
-        loss_mod._start_and_pullback.lower(z0, base, batch, key, spec=spec),
-        loss_mod._loss_and_cotangents.lower(start, ctrl, refs, batch, scales, settings=settings),
-        loss_mod._pull_back.lower(pullback, cotangents),
+    lowered = loss_mod.loss_and_grad_programs(
+        z0, base, batch, scales, key, spec=spec, settings=settings
     )
     try:
         sizes = [low.compile().memory_analysis().temp_size_in_bytes for low in lowered]
@@ -195,14 +187,14 @@ def _loss_and_grad_temp_mb(z0, base, batch, scales, key, spec, settings) -> floa
 _FLOAT32_WORKER = """
 import json, sys, jax
 assert not jax.config.jax_enable_x64
-from hydrajax.bench import forward_throughput
+from hydrajax.studies.bench import forward_throughput
 print(json.dumps(forward_throughput([int(sys.argv[1])], float(sys.argv[2]), int(sys.argv[3]))))
 """
 
 _RSS_WORKER = """
 import json, sys, jax
 jax.config.update("jax_enable_x64", True)
-from hydrajax.bench import one_tuning_iteration, peak_rss_mb
+from hydrajax.studies.bench import one_tuning_iteration, peak_rss_mb
 one_tuning_iteration(float(sys.argv[1]), sys.argv[2], sys.argv[3] == "1")
 print(json.dumps({"peak_rss_mb": peak_rss_mb()}))
 """

@@ -24,11 +24,11 @@ printed.  Engineering units (kN, mm/s) appear only in the figures (STYLE 1).
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import math
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -37,8 +37,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from hydrajax import files, plotting
 from hydrajax import metrics as metrics_mod
-from hydrajax.closed_loop import Trajectory, simulate_closed_loop
+from hydrajax._pytree import broadcast_batch
+from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import (
@@ -53,8 +55,8 @@ from hydrajax.simulate import SimConfig
 PAPER_DEPTHS_M: tuple[float, ...] = (0.0, 4500.0, 11000.0)
 PAPER_OILS: tuple[str, ...] = ("10#", "32#", "150#")  # lab oils that emulate those depths
 LABELS: dict[str, str] = {"pi": "PI", "eabc": "EABC", "efabc": "EFABC"}
-SQUARE_INDICES: tuple[str, ...] = ("t_s_s", "e_s_pct", "delta_pct")
-SINE_INDICES: tuple[str, ...] = ("M_e_n", "mu_n", "sigma_n")
+SQUARE_INDICES: tuple[str, ...] = metrics_mod.INDEX_NAMES["square"]
+SINE_INDICES: tuple[str, ...] = metrics_mod.INDEX_NAMES["sine"]
 ON: tuple[str, ...] = ("true", "estimated")
 
 # Steady-oscillation diagnostics over the last TAIL_S of each run (limit cycles show there).
@@ -107,19 +109,17 @@ def square_phase_s(duration_s: float) -> float:
     return min(0.5 / FREQUENCY_HZ, duration_s)
 
 
-def _indices(reference: str, traj: Trajectory, force_n: jnp.ndarray) -> dict[str, jnp.ndarray]:
-    """SPEC 6 indices of one batch of runs (leading depth axis) on one force signal."""
-    if reference == "square":
-        m = jax.vmap(
-            lambda t, f, r: metrics_mod.square_metrics(t, f, r, AMPLITUDE_N, FREQUENCY_HZ)
-        )(traj.t_s, force_n, traj.force_ref_n)
-        names = SQUARE_INDICES
-    else:
-        m = jax.vmap(metrics_mod.sine_metrics)(force_n, traj.force_ref_n)
-        names = SINE_INDICES
-    out = {n: getattr(m, n) for n in names}
-    out["finite"] = m.finite
-    return out
+@functools.partial(jax.jit, static_argnames=("reference_names",))
+def _indices_of(traj: Trajectory, reference_names: tuple[str, ...]) -> dict:
+    """SPEC 6 indices [ref][on][name] -> (n_depth,) of a (n_ref, n_depth, K) trajectory."""
+    mets = {}
+    for i, name in enumerate(reference_names):
+        tr = jax.tree_util.tree_map(lambda x, i=i: x[i], traj)
+        mets[name] = {
+            on: jax.vmap(functools.partial(metrics_mod.indices, reference=name, force=force))(tr)
+            for on, force in (("true", "force_n"), ("estimated", "force_pipeline_n"))
+        }
+    return mets
 
 
 def _batched_kind(
@@ -129,7 +129,7 @@ def _batched_kind(
     config: SimConfig,
     reference_names: tuple[str, ...],
 ) -> tuple[Trajectory, dict]:
-    """All (reference, depth) runs of one controller and their indices.
+    """All (reference, depth) runs of one controller, in one batch, and their indices.
 
     Args:
         plants: PlantParams with a leading depth axis (n_depth,).
@@ -141,20 +141,18 @@ def _batched_kind(
     Returns:
         (Trajectory with leaves (n_ref, n_depth, K), indices [ref][on][name] -> (n_depth,)).
     """
-    per_depth = jax.vmap(simulate_closed_loop, in_axes=(0, None, None, None))
-    per_ref = jax.vmap(per_depth, in_axes=(None, None, 0, None))
-    traj = per_ref(plants, ctrl, refs, config)
-    mets = {}
-    for i, name in enumerate(reference_names):
-        tr = jax.tree_util.tree_map(lambda x, i=i: x[i], traj)
-        mets[name] = {
-            "true": _indices(name, tr, tr.force_n),
-            "estimated": _indices(name, tr, tr.force_pipeline_n),
-        }
-    return traj, mets
-
-
-_batched_kind_jit = jax.jit(_batched_kind, static_argnames=("reference_names",))
+    n_ref = len(reference_names)
+    n_depth = jax.tree_util.tree_leaves(plants)[0].shape[0]
+    # Flatten (reference, depth) into one batch for the batch-last closed loop.
+    flat_plants = jax.tree_util.tree_map(
+        lambda x: jnp.broadcast_to(x, (n_ref, *x.shape)).reshape(-1, *x.shape[1:]), plants
+    )
+    flat_refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_depth, axis=0), refs)
+    traj = simulate_closed_loop_batch(
+        flat_plants, broadcast_batch(ctrl, n_ref * n_depth), flat_refs, config
+    )
+    traj = jax.tree_util.tree_map(lambda x: x.reshape(n_ref, n_depth, *x.shape[1:]), traj)
+    return traj, _indices_of(traj, reference_names)
 
 
 def _diagnostics(traj: Trajectory, ts_s: float) -> dict[str, np.ndarray]:
@@ -232,7 +230,7 @@ def run_comparison(
             raise TypeError(f"gain_sets[{name!r}] is {type(ctrl).__name__}, not ControllerParams")
         t0 = time.perf_counter()
         traj, mets = jax.block_until_ready(
-            _batched_kind_jit(plants, ctrl, refs, config, reference_names=references)
+            _batched_kind(plants, ctrl, refs, config, reference_names=references)
         )
         wall = time.perf_counter() - t0
         result["wall_s"][name] = wall
@@ -252,7 +250,7 @@ def run_comparison(
             tr = jax.tree_util.tree_map(lambda x, i=i: x[i], traj_np)
             result["trajectories"][name][ref] = tr
             result["metrics"][name][ref] = {
-                on: {k: np.asarray(v) for k, v in mets[ref][on].items() if k != "finite"}
+                on: {k: np.asarray(mets[ref][on][k]) for k in metrics_mod.INDEX_NAMES[ref]}
                 for on in ON
             }
             result["finite"][name][ref] = {on: np.asarray(mets[ref][on]["finite"]) for on in ON}
@@ -528,12 +526,7 @@ MM_PER_M = 1e3
 
 
 def _figure(n_rows: int, n_cols: int, width_in: float = 10.0, row_in: float = 2.4):
-    # Figure + Agg canvas directly: no pyplot global state, no display needed.
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width_in, 0.6 + row_in * n_rows), layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = plotting.figure((width_in, 0.6 + row_in * n_rows))
     axes = fig.subplots(n_rows, n_cols, sharex=True, squeeze=False)
     return fig, axes
 
@@ -707,41 +700,6 @@ def plot_force_estimate(result: Mapping[str, Any], title: str):
 # ----------------------------------------------------------------------------------------
 
 
-def _atomic_write_bytes(path: str, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temp file in the same folder and ``os.replace``."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path), suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        # mkstemp makes the file 0600; give it the permissions a plain open() would.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_write_text(path: str, text: str) -> None:
-    """Write UTF-8 text atomically (temp file in the same folder + ``os.replace``)."""
-    _atomic_write_bytes(path, text.encode("utf-8"))
-
-
-def _save_png(fig, path: str, dpi: int = PNG_DPI, max_bytes: int = MAX_PNG_BYTES) -> None:
-    """Save a figure atomically, lowering the resolution until it is below ``max_bytes``."""
-    while True:
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=dpi)
-        data = buf.getvalue()
-        if len(data) <= max_bytes or dpi <= 50:
-            break
-        dpi = int(dpi * 0.85)
-    _atomic_write_bytes(path, data)
-
-
 def write_report(
     result: Mapping[str, Any], out_dir: str | os.PathLike, title: str, paper_note: str | None
 ) -> list[str]:
@@ -763,7 +721,7 @@ def write_report(
 
     def put_text(fname: str, text: str) -> None:
         path = os.path.join(out_dir, fname)
-        atomic_write_text(path, text)
+        files.write_text(path, text)
         written.append(path)
 
     put_text("table3.md", _report_markdown(result, title, paper_note, "square"))
@@ -792,6 +750,6 @@ def write_report(
     ]
     for fname, fig in figures:
         path = os.path.join(out_dir, fname)
-        _save_png(fig, path)
+        files.write_figure(fig, path, dpi=PNG_DPI, max_bytes=MAX_PNG_BYTES)
         written.append(path)
     return written

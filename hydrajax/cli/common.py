@@ -1,0 +1,303 @@
+"""What every ``hydrajax`` command shares: the error contract, converters, devices, signals.
+
+Bad input exits with status 2 after printing exactly one line ``hydrajax: error: ...`` to
+stderr (``UsageError`` raised anywhere in a command, or argparse's own errors through
+``CliParser``); ``--debug`` shows the traceback instead.  SI values are converted to
+engineering units (MPa, cSt, GPa, L/min) only here, at the edge, for people; JSON stays SI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import sys
+from collections.abc import Callable
+from typing import Any, NoReturn
+
+import numpy as np
+
+from hydrajax.physics import fluid
+
+PROG = "hydrajax"
+
+EXIT_OK = 0
+EXIT_FAILURE = 1  # the input was valid but something failed (e.g. the plot file not written)
+EXIT_USAGE = 2  # bad command line; same status as argparse's own errors
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, what shells report for Ctrl-C (SIGTERM too, see below)
+
+# Engineering units, used only for human-readable output and plots (STYLE 1).
+PA_PER_MPA = 1e6
+PA_PER_GPA = 1e9
+M2_PER_S_PER_CST = 1e-6
+M_PER_MM = 1e-3
+M3_PER_S_PER_L_PER_MIN = 1e-3 / 60.0
+
+# Oil temperatures accepted: the MIL-H-5606 service range of the 10# oil class that
+# fluid.py's temperature law is fitted to; far outside it the exponential fit is meaningless.
+TEMPERATURE_RANGE_C = (-54.0, 135.0)
+
+
+class UsageError(Exception):
+    """Bad command-line input found after argparse has run (reported like argparse's own)."""
+
+
+class CliParser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr and exit status 2, no usage dump.
+
+    Subparsers created by ``add_subparsers`` inherit this class, so unknown choices and
+    missing arguments of every subcommand are reported the same way.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``hydrajax: error: <message>`` on one line and exit with status 2."""
+        self.exit(EXIT_USAGE, f"{PROG}: error: {one_line(message)}\n")
+
+
+# ----------------------------------------------------------------------------------------
+# Validation of single values (argparse ``type=`` converters)
+# ----------------------------------------------------------------------------------------
+
+
+def one_line(message: str) -> str:
+    """Collapse a message onto one line (the error contract is exactly one stderr line)."""
+    return " ".join(message.split())
+
+
+def _parse_finite(text: str, meaning: str) -> float:
+    """Parse a finite float or raise ArgumentTypeError naming the value and what is allowed."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r}") from None
+    # float() accepts 'nan' and 'inf'; no physical quantity here may be either.
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r} (not finite)")
+    return value
+
+
+def finite_number(unit: str) -> Callable[[str], float]:
+    """Converter for a finite number in ``unit`` (e.g. a depth, checked further later)."""
+
+    def convert(text: str) -> float:
+        return _parse_finite(text, f"a finite number in {unit}")
+
+    return convert
+
+
+def positive_number(unit: str) -> Callable[[str], float]:
+    """Converter for a finite number > 0 in ``unit`` (viscosity, modulus, lengths...)."""
+
+    def convert(text: str) -> float:
+        meaning = f"a finite number > 0 in {unit}"
+        value = _parse_finite(text, meaning)
+        if value <= 0.0:
+            raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r}")
+        return value
+
+    return convert
+
+
+def temperature_c(text: str) -> float:
+    """Converter for an oil temperature in degrees C, inside ``TEMPERATURE_RANGE_C``."""
+    low, high = TEMPERATURE_RANGE_C
+    meaning = f"a temperature from {low:g} to {high:g} degrees C (MIL-H-5606 oil range)"
+    value = _parse_finite(text, meaning)
+    if not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r}")
+    return value
+
+
+def mode_count(text: str) -> int:
+    """Converter for the number of modal sections n (an integer >= 1)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
+def frequency_list(text: str) -> tuple[float, ...]:
+    """Converter for a comma-separated list of frequencies in Hz, each finite and > 0."""
+    allowed = "a comma-separated list of finite frequencies > 0 in Hz, e.g. 10,57.88,100"
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected {allowed}, got {text!r}")
+    freqs = []
+    for item in text.split(","):
+        try:
+            value = float(item)
+        except ValueError:  # also catches '' from '10,,20' or a trailing comma
+            value = math.nan
+        if not (math.isfinite(value) and value > 0.0):
+            raise argparse.ArgumentTypeError(f"expected {allowed}, got {text!r} (entry {item!r})")
+        freqs.append(value)
+    return tuple(freqs)
+
+
+def positive_int(text: str) -> int:
+    """Converter for a count (an integer >= 1): iterations, scenarios, devices."""
+    return mode_count(text)
+
+
+def local_devices(text: str) -> int:
+    """argparse type of ``--devices``: an integer from 1 to the local device count."""
+    import jax
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    available = len(jax.devices())
+    if not 1 <= n <= available:
+        raise argparse.ArgumentTypeError(
+            f"expected 1 to {available} (the local devices), got {text!r}; on a CPU, "
+            "XLA_FLAGS=--xla_force_host_platform_device_count=N makes N devices"
+        )
+    return n
+
+
+# ----------------------------------------------------------------------------------------
+# Validation of combinations (after argparse)
+# ----------------------------------------------------------------------------------------
+
+
+def checked_depth_m(depth_m: float, allow_extrapolation: bool) -> float:
+    """Depth range check of ``fluid.validate_depth``, re-worded as an error on --depth-m."""
+    try:
+        return fluid.validate_depth(depth_m, allow_extrapolation=allow_extrapolation)
+    except ValueError as exc:
+        raise UsageError(f"argument --depth-m: {exc}") from exc
+
+
+def warn_if_extrapolated(depth_m: float) -> None:
+    """One stderr note when the ambient-pressure map is extrapolated (stdout stays clean)."""
+    if depth_m > fluid.MAX_DEPTH_M:
+        print(
+            f"{PROG}: warning: depth {depth_m:g} m is beyond {fluid.MAX_DEPTH_M:g} m; "
+            "the ambient-pressure map is extrapolated",
+            file=sys.stderr,
+        )
+
+
+def checked_plot_path(path: str | None) -> str | None:
+    """Refuse a --plot target that cannot be a PNG in an existing folder, before computing."""
+    if path is None:
+        return None
+    if not path.lower().endswith(".png"):
+        raise UsageError(f"argument --plot: expected a file name ending in .png, got {path!r}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise UsageError(f"argument --plot: folder {folder!r} does not exist (path {path!r})")
+    # The temp file of the atomic write is created in that folder, so it must be writable.
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"argument --plot: folder {folder!r} is not writable (path {path!r})")
+    return path
+
+
+def require_finite_results(report: dict[str, Any], inputs: str) -> None:
+    """Refuse a report with inf/NaN numbers: accepted but absurd inputs (e.g. nu = 1e300).
+
+    Each input is checked for sign and finiteness alone; only the computation shows whether
+    a combination leaves float64's range.  Peaks that were not found are None, not NaN.
+    """
+    values = np.array(_numbers(report), dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise UsageError(
+            f"{inputs} give non-finite results; check the values and their SI units "
+            "(nu in m^2/s, beta_e in Pa, rho in kg/m^3, lengths in m)"
+        )
+
+
+def _numbers(tree: Any) -> list[float]:
+    """All numbers in a nested dict/list report, None skipped."""
+    if isinstance(tree, dict):
+        return [x for v in tree.values() for x in _numbers(v)]
+    if isinstance(tree, list | tuple):
+        return [x for v in tree for x in _numbers(v)]
+    return [] if tree is None else [float(tree)]
+
+
+def to_json(report: dict[str, Any]) -> str:
+    """Strict JSON (no NaN), indented, with each innermost number list kept on one line."""
+    text = json.dumps(report, indent=2, allow_nan=False)
+    # Innermost lists hold only numbers ([re, im] pairs, matrix rows): join their lines, or
+    # a 3-frequency response would take 60 lines.
+    return _INNER_LIST.sub(lambda m: "[" + " ".join(m.group(1).split()) + "]", text)
+
+
+_INNER_LIST = re.compile(r"\[([^\[\]{}\"]*)\]")
+
+
+def add_depth_arguments(parser: argparse.ArgumentParser, *, required: bool) -> None:
+    """--depth-m, --temperature-c, --allow-extrapolation (shared by fluid and line)."""
+    parser.add_argument(
+        "--depth-m",
+        type=finite_number("m"),
+        required=required,
+        metavar="Z",
+        help=f"working depth below the surface, m (0 to {fluid.MAX_DEPTH_M:g})",
+    )
+    parser.add_argument(
+        "--temperature-c",
+        type=temperature_c,
+        default=fluid.T_REF_C if required else None,
+        metavar="T",
+        help=f"oil temperature, degrees C (default {fluid.T_REF_C:g})",
+    )
+    parser.add_argument(
+        "--allow-extrapolation",
+        action="store_true",
+        help=f"allow depths beyond {fluid.MAX_DEPTH_M:g} m (extrapolated pressure map)",
+    )
+
+
+def report_error(message: str) -> int:
+    """Print the one-line error contract to stderr and return the usage status."""
+    print(f"{PROG}: error: {one_line(message)}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def cpu_cores_as_devices() -> None:
+    """Let JAX's CPU backend start with one host device per usable core (the CLI's default).
+
+    ``tune`` and ``sweep`` shard their independent runs over the local devices
+    (``--devices``, default: as many as useful), so on a CPU each core runs its share of
+    the trajectories: measured 2.5x on the main job's value-and-grad on 2 cores
+    (``experiments/main_job_speedup.py``).  Nothing changes if XLA_FLAGS already sets
+    ``--xla_force_host_platform_device_count`` (``=1`` turns this off) or if a backend
+    has already started (the flag is read once, when JAX creates its CPU client).  Other
+    platforms (GPU) ignore the flag.
+    """
+    flags = os.environ.get("XLA_FLAGS", "")
+    if "xla_force_host_platform_device_count" in flags:
+        return
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    if cores > 1:
+        flag = f"--xla_force_host_platform_device_count={cores}"
+        os.environ["XLA_FLAGS"] = f"{flags} {flag}".strip()
+
+
+def _raise_interrupt(signum: int, frame: Any) -> NoReturn:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def terminate_like_interrupt() -> None:
+    """Make SIGTERM (a batch system's stop, ``kill PID``) act like Ctrl-C.
+
+    ``tune`` and ``sweep`` then write their checkpoint / finished part and exit 130.  Python
+    runs the handler between bytecodes, so a signal that arrives inside one compiled XLA call
+    takes effect when that call returns (one tuning iteration: seconds).  Only the main thread
+    may install handlers; elsewhere (an embedding application) the default is kept.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _raise_interrupt)
