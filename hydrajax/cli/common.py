@@ -272,16 +272,28 @@ def cpu_cores_as_devices() -> None:
     has already started (the flag is read once, when JAX creates its CPU client).  Other
     platforms (GPU) ignore the flag.
     """
-    flags = os.environ.get("XLA_FLAGS", "")
-    if "xla_force_host_platform_device_count" in flags:
+    flags = os.environ.get("XLA_FLAGS")
+    if "xla_force_host_platform_device_count" in (flags or ""):
         return
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         cores = os.cpu_count() or 1
-    if cores > 1:
-        flag = f"--xla_force_host_platform_device_count={cores}"
-        os.environ["XLA_FLAGS"] = f"{flags} {flag}".strip()
+    if cores <= 1:
+        return
+    flag = f"--xla_force_host_platform_device_count={cores}"
+    os.environ["XLA_FLAGS"] = f"{flags or ''} {flag}".strip()
+    try:
+        import jax
+
+        jax.devices()  # the CPU client reads XLA_FLAGS once, when it starts: now
+    finally:
+        # Leave the environment as it was: a process this one starts (a test's subprocess
+        # after an in-process ``main``, a benchmark worker) chooses its own devices.
+        if flags is None:
+            del os.environ["XLA_FLAGS"]
+        else:
+            os.environ["XLA_FLAGS"] = flags
 
 
 def _raise_interrupt(signum: int, frame: Any) -> NoReturn:

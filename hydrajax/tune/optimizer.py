@@ -112,30 +112,39 @@ def loss_settings(config: TuneConfig, devices: int = 1) -> loss_mod.LossSettings
     )
 
 
-def learning_rate(config: TuneConfig, iteration: int) -> float:
-    """Peak-relative schedule value at ``iteration`` (0-based), before the multiplier.
+def make_schedule(config: TuneConfig) -> optax.Schedule:
+    """The iteration-indexed learning rate of a job, before the NaN-safety multiplier.
 
     ``cosine``: every stage restarts (a new horizon is a new problem) at
     ``learning_rate * stage_lr_decay**s``, warms up linearly from 10 % over
-    ``warmup_iterations`` and decays by a half cosine to ``final_lr_fraction`` of its peak.
-    ``exponential``: one decay from ``learning_rate`` to ``final_lr_fraction`` of it over
-    all iterations.  ``constant``: ``learning_rate``.
+    ``warmup_iterations`` and decays by a half cosine to ``final_lr_fraction`` of its peak
+    at the stage's last iteration (``optax.warmup_cosine_decay_schedule`` per stage, joined
+    by ``optax.join_schedules``).  ``exponential``: one decay from ``learning_rate`` to
+    ``final_lr_fraction`` of it over all iterations.  ``constant``: ``learning_rate``.
     """
     lr, frac = float(config.learning_rate), float(config.final_lr_fraction)
     if config.schedule == "constant":
-        return lr
+        return optax.constant_schedule(lr)
     if config.schedule == "exponential":
-        return lr * frac ** (iteration / max(config.total_iterations - 1, 1))
-    s = stage_of(config, iteration)
-    j = iteration - sum(st.iterations for st in config.stages[:s])
-    n = config.stages[s].iterations
-    peak = lr * float(config.stage_lr_decay) ** s
-    warm = min(config.warmup_iterations, n - 1)
-    if j < warm:
-        return peak * (0.1 + 0.9 * j / warm)
-    span = max(n - 1 - warm, 1)
-    cos = 0.5 * (1.0 + math.cos(math.pi * (j - warm) / span))
-    return peak * (frac + (1.0 - frac) * cos)
+        return optax.exponential_decay(lr, max(config.total_iterations - 1, 1), frac)
+    pieces, boundaries, start = [], [], 0
+    for s, stage in enumerate(config.stages):
+        n = stage.iterations
+        peak = lr * float(config.stage_lr_decay) ** s
+        warm = min(config.warmup_iterations, n - 1)
+        span = max(n - 1 - warm, 1)
+        pieces.append(
+            optax.warmup_cosine_decay_schedule(0.1 * peak, peak, warm, warm + span, frac * peak)
+        )
+        if s:
+            boundaries.append(start)
+        start += n
+    return optax.join_schedules(pieces, boundaries)
+
+
+def learning_rate(config: TuneConfig, iteration: int) -> float:
+    """:func:`make_schedule` of ``config`` at ``iteration`` (0-based), as a float."""
+    return float(make_schedule(config)(iteration))
 
 
 def make_optimizer(config: TuneConfig) -> optax.GradientTransformation:
@@ -188,101 +197,242 @@ def _array_text(a: np.ndarray) -> str:
     return np.asarray(a, dtype=np.uint8).tobytes().decode("utf-8")
 
 
-class _Loop:
-    """Mutable loop state; everything in it goes into the checkpoint."""
+class LoopState(NamedTuple):
+    """Everything the loop carries from one iteration to the next (all of it checkpointed).
 
-    def __init__(self, x0: np.ndarray, opt_state: Any, key: np.ndarray):
-        self.iteration = 0
-        self.x = x0
-        self.opt_state = opt_state
-        self.lr_mult = 1.0
-        self.key = key
-        self.best_x = x0
-        self.best_loss = math.inf
-        self.best_iteration = 0
-        self.best_opt = opt_state
-        self.good_x: np.ndarray | None = None  # last accepted point (None at a stage start)
-        self.good_opt: Any = None
-        self.good_loss = math.inf  # its loss
-        self.n_rejected = 0
-        self.history: list[dict[str, Any]] = []
-        self.validation: list[dict[str, Any]] = []
+    The step logic is a set of functions of this state (:func:`judge_step`,
+    :func:`apply_step`, :func:`with_validation`, :func:`rollback_to_best`,
+    :func:`start_stage`), each returning a new state; :func:`optimise` only orchestrates.
 
-    def to_arrays(self, config: TuneConfig) -> dict[str, np.ndarray]:
-        opt_leaves = jax.tree_util.tree_leaves(self.opt_state)
-        out = {
-            "version": np.asarray(CHECKPOINT_VERSION),
-            "config_json": _text_array(_config_json(config)),
-            "iteration": np.asarray(self.iteration),
-            "vector": np.asarray(self.x),
-            "lr_mult": np.asarray(self.lr_mult),
-            "rng": np.asarray(self.key),
-            "best_vector": np.asarray(self.best_x),
-            "best_loss": np.asarray(self.best_loss),
-            "best_iteration": np.asarray(self.best_iteration),
-            "has_good": np.asarray(self.good_x is not None),
-            "good_vector": np.asarray(self.x if self.good_x is None else self.good_x),
-            "good_loss": np.asarray(self.good_loss),
-            "n_rejected": np.asarray(self.n_rejected),
-            "history_json": _text_array(json.dumps(self.history)),
-            "validation_json": _text_array(json.dumps(self.validation)),
-            "n_opt": np.asarray(len(opt_leaves)),
-        }
-        good_leaves = jax.tree_util.tree_leaves(
-            self.opt_state if self.good_opt is None else self.good_opt
+    Attributes:
+        iteration: iterations done.
+        x: current unconstrained vector; opt_state: its Adam state.
+        lr_mult: NaN-safety multiplier of the schedule (halves on a rejected step).
+        key: PRNG key of the job (folded with the iteration for each loss evaluation).
+        best_x, best_loss, best_iteration, best_opt: the best validated point.
+        good_x, good_opt, good_loss: the last accepted point of this stage (None / inf at a
+            stage start: nothing accepted yet at this horizon).
+        n_rejected: rejected steps so far.
+        history: one dict per iteration (the CSV rows); validation: one per validation.
+    """
+
+    iteration: int
+    x: np.ndarray
+    opt_state: Any
+    lr_mult: float
+    key: np.ndarray
+    best_x: np.ndarray
+    best_loss: float
+    best_iteration: int
+    best_opt: Any
+    good_x: np.ndarray | None
+    good_opt: Any
+    good_loss: float
+    n_rejected: int
+    history: tuple[dict[str, Any], ...]
+    validation: tuple[dict[str, Any], ...]
+
+
+def initial_state(x0: np.ndarray, opt_state: Any, key: np.ndarray) -> LoopState:
+    """The state before the first iteration."""
+    return LoopState(
+        iteration=0,
+        x=x0,
+        opt_state=opt_state,
+        lr_mult=1.0,
+        key=key,
+        best_x=x0,
+        best_loss=math.inf,
+        best_iteration=0,
+        best_opt=opt_state,
+        good_x=None,
+        good_opt=None,
+        good_loss=math.inf,
+        n_rejected=0,
+        history=(),
+        validation=(),
+    )
+
+
+class StepVerdict(NamedTuple):
+    """What one loss evaluation says about the current point.
+
+    Attributes:
+        accepted: J and the gradient are finite, no run diverged and the loss did not jump.
+        blew_up: finite, but more than ``max_loss_increase`` x the last accepted loss (the
+            last step crossed a stability edge).
+        loss: exp(J) (inf if J is not finite).
+        grad_norm: Euclidean norm of the gradient (inf if not finite).
+    """
+
+    accepted: bool
+    blew_up: bool
+    loss: float
+    grad_norm: float
+
+
+def judge_step(
+    j: float, g: np.ndarray, n_diverged: int, good_loss: float, max_loss_increase: float
+) -> StepVerdict:
+    """Accept or reject the point just evaluated (pure)."""
+    gnorm = float(np.sqrt(np.sum(g * g))) if np.all(np.isfinite(g)) else math.inf
+    finite = math.isfinite(j) and math.isfinite(gnorm) and n_diverged == 0
+    loss = math.exp(j) if math.isfinite(j) else math.inf
+    blew_up = finite and loss > max_loss_increase * good_loss
+    return StepVerdict(finite and not blew_up, blew_up, loss, gnorm)
+
+
+def apply_step(
+    state: LoopState,
+    verdict: StepVerdict,
+    g: np.ndarray,
+    lr: float,
+    update: Callable[..., tuple[Any, Any]],
+    lr_recovery: float,
+) -> LoopState:
+    """Take the optimiser step (accepted) or roll back (rejected).
+
+    Accepted: Adam's update scaled by ``lr``; the old point becomes the last good one and the
+    multiplier recovers.  Rejected: back to the last accepted point of this stage (or to the
+    best validated point if there is none, or if it is the point that just failed), with
+    half the step.
+
+    Args:
+        state: the loop state at the evaluated point.
+        verdict: :func:`judge_step` of that evaluation.
+        g: the gradient there.
+        lr: schedule value x multiplier for this iteration.
+        update: ``optax`` update function ``(g, opt_state, x) -> (updates, opt_state)``.
+        lr_recovery: factor by which the multiplier grows back after an accepted step.
+    """
+    if verdict.accepted:
+        updates, new_opt = update(jnp.asarray(g), state.opt_state, jnp.asarray(state.x))
+        return state._replace(
+            x=state.x + lr * np.asarray(updates),
+            opt_state=new_opt,
+            good_x=state.x,
+            good_opt=state.opt_state,
+            good_loss=verdict.loss,
+            lr_mult=min(1.0, state.lr_mult * lr_recovery),
         )
-        best_leaves = jax.tree_util.tree_leaves(self.best_opt)
-        for i, (a, b, c) in enumerate(zip(opt_leaves, good_leaves, best_leaves, strict=True)):
-            out[f"opt_{i}"] = np.asarray(a)
-            out[f"good_opt_{i}"] = np.asarray(b)
-            out[f"best_opt_{i}"] = np.asarray(c)
-        return out
-
-    @classmethod
-    def from_arrays(cls, d: Any, config: TuneConfig, opt_template: Any, source: str) -> _Loop:
-        if int(d["version"]) != CHECKPOINT_VERSION:
-            raise ValueError(f"{source}: checkpoint version {int(d['version'])} is not supported")
-        saved = json.loads(_array_text(d["config_json"]))
-        if saved != json.loads(_config_json(config)):
-            diff = sorted(k for k in saved if saved[k] != config.to_dict().get(k))
-            raise ValueError(
-                f"{source}: checkpoint was made with a different config "
-                f"(differs in: {', '.join(diff) or 'keys'}); remove it or drop --resume"
-            )
-        treedef = jax.tree_util.tree_structure(opt_template)
-        n = int(d["n_opt"])
-
-        def tree(prefix: str) -> Any:
-            return jax.tree_util.tree_unflatten(
-                treedef, [jnp.asarray(d[f"{prefix}_{i}"]) for i in range(n)]
-            )
-
-        opt, good_opt = tree("opt"), tree("good_opt")
-        loop = cls(np.asarray(d["vector"]), opt, np.asarray(d["rng"]))
-        loop.iteration = int(d["iteration"])
-        loop.lr_mult = float(d["lr_mult"])
-        loop.best_x = np.asarray(d["best_vector"])
-        loop.best_loss = float(d["best_loss"])
-        loop.best_iteration = int(d["best_iteration"])
-        loop.best_opt = tree("best_opt")
-        if bool(d["has_good"]):
-            loop.good_x, loop.good_opt = np.asarray(d["good_vector"]), good_opt
-        loop.good_loss = float(d["good_loss"])
-        loop.n_rejected = int(d["n_rejected"])
-        loop.history = json.loads(_array_text(d["history_json"]))
-        loop.validation = json.loads(_array_text(d["validation_json"]))
-        return loop
+    state = state._replace(n_rejected=state.n_rejected + 1, lr_mult=state.lr_mult * 0.5)
+    if state.good_x is not None and not np.array_equal(state.good_x, state.x):
+        return state._replace(x=state.good_x, opt_state=state.good_opt)
+    return state._replace(x=state.best_x.copy())
 
 
-def save_checkpoint(path: pathlib.Path, loop: _Loop, config: TuneConfig) -> None:
+def with_validation(
+    state: LoopState, iteration: int, loss: float, per_depth: np.ndarray
+) -> LoopState:
+    """Record a full-horizon validation of ``state.x``; it becomes the best if it is."""
+    entry = {"iteration": iteration, "loss": loss, "per_depth": [float(v) for v in per_depth]}
+    state = state._replace(validation=(*state.validation, entry))
+    if loss < state.best_loss:
+        state = state._replace(
+            best_loss=loss,
+            best_x=state.x.copy(),
+            best_iteration=iteration,
+            best_opt=state.opt_state,
+        )
+    return state
+
+
+def rollback_to_best(state: LoopState) -> LoopState:
+    """Back to the best validated point with half the step (the short windows led over a
+    stability edge of the full horizon)."""
+    return start_stage(state)._replace(
+        x=state.best_x.copy(),
+        opt_state=state.best_opt,
+        lr_mult=state.lr_mult * 0.5,
+        n_rejected=state.n_rejected + 1,
+    )
+
+
+def start_stage(state: LoopState) -> LoopState:
+    """Nothing is accepted yet at a new horizon."""
+    return state._replace(good_x=None, good_opt=None, good_loss=math.inf)
+
+
+def state_to_arrays(state: LoopState, config: TuneConfig) -> dict[str, np.ndarray]:
+    """The checkpoint's arrays (format ``CHECKPOINT_VERSION``)."""
+    opt_leaves = jax.tree_util.tree_leaves(state.opt_state)
+    out = {
+        "version": np.asarray(CHECKPOINT_VERSION),
+        "config_json": _text_array(_config_json(config)),
+        "iteration": np.asarray(state.iteration),
+        "vector": np.asarray(state.x),
+        "lr_mult": np.asarray(state.lr_mult),
+        "rng": np.asarray(state.key),
+        "best_vector": np.asarray(state.best_x),
+        "best_loss": np.asarray(state.best_loss),
+        "best_iteration": np.asarray(state.best_iteration),
+        "has_good": np.asarray(state.good_x is not None),
+        "good_vector": np.asarray(state.x if state.good_x is None else state.good_x),
+        "good_loss": np.asarray(state.good_loss),
+        "n_rejected": np.asarray(state.n_rejected),
+        "history_json": _text_array(json.dumps(list(state.history))),
+        "validation_json": _text_array(json.dumps(list(state.validation))),
+        "n_opt": np.asarray(len(opt_leaves)),
+    }
+    good_leaves = jax.tree_util.tree_leaves(
+        state.opt_state if state.good_opt is None else state.good_opt
+    )
+    best_leaves = jax.tree_util.tree_leaves(state.best_opt)
+    for i, (a, b, c) in enumerate(zip(opt_leaves, good_leaves, best_leaves, strict=True)):
+        out[f"opt_{i}"] = np.asarray(a)
+        out[f"good_opt_{i}"] = np.asarray(b)
+        out[f"best_opt_{i}"] = np.asarray(c)
+    return out
+
+
+def state_from_arrays(d: Any, config: TuneConfig, opt_template: Any, source: str) -> LoopState:
+    """Inverse of :func:`state_to_arrays`; refuses another version or another config."""
+    if int(d["version"]) != CHECKPOINT_VERSION:
+        raise ValueError(f"{source}: checkpoint version {int(d['version'])} is not supported")
+    saved = json.loads(_array_text(d["config_json"]))
+    if saved != json.loads(_config_json(config)):
+        diff = sorted(k for k in saved if saved[k] != config.to_dict().get(k))
+        raise ValueError(
+            f"{source}: checkpoint was made with a different config "
+            f"(differs in: {', '.join(diff) or 'keys'}); remove it or drop --resume"
+        )
+    treedef = jax.tree_util.tree_structure(opt_template)
+    n = int(d["n_opt"])
+
+    def tree(prefix: str) -> Any:
+        return jax.tree_util.tree_unflatten(
+            treedef, [jnp.asarray(d[f"{prefix}_{i}"]) for i in range(n)]
+        )
+
+    has_good = bool(d["has_good"])
+    return LoopState(
+        iteration=int(d["iteration"]),
+        x=np.asarray(d["vector"]),
+        opt_state=tree("opt"),
+        lr_mult=float(d["lr_mult"]),
+        key=np.asarray(d["rng"]),
+        best_x=np.asarray(d["best_vector"]),
+        best_loss=float(d["best_loss"]),
+        best_iteration=int(d["best_iteration"]),
+        best_opt=tree("best_opt"),
+        good_x=np.asarray(d["good_vector"]) if has_good else None,
+        good_opt=tree("good_opt") if has_good else None,
+        good_loss=float(d["good_loss"]),
+        n_rejected=int(d["n_rejected"]),
+        history=tuple(json.loads(_array_text(d["history_json"]))),
+        validation=tuple(json.loads(_array_text(d["validation_json"]))),
+    )
+
+
+def save_checkpoint(path: pathlib.Path, state: LoopState, config: TuneConfig) -> None:
     """Write the loop state atomically."""
-    files.write_npz(path, loop.to_arrays(config))
+    files.write_npz(path, state_to_arrays(state, config))
 
 
-def load_checkpoint(path: pathlib.Path, config: TuneConfig, opt_template: Any) -> _Loop:
+def load_checkpoint(path: pathlib.Path, config: TuneConfig, opt_template: Any) -> LoopState:
     """Read a checkpoint written by :func:`save_checkpoint` for the same config."""
     with np.load(path, allow_pickle=False) as d:
-        return _Loop.from_arrays(d, config, opt_template, str(path))
+        return state_from_arrays(d, config, opt_template, str(path))
 
 
 # --- progress and log -----------------------------------------------------------------
@@ -349,14 +499,14 @@ def _csv_fields(depths: tuple[float, ...]) -> list[str]:
     ]
 
 
-def write_log(path: pathlib.Path, loop: _Loop, config: TuneConfig) -> None:
+def write_log(path: pathlib.Path, state: LoopState, config: TuneConfig) -> None:
     """(Re)write the CSV log from the history (atomic; rewritten whole, so a resumed run's
     log has no duplicate or missing rows)."""
     fields = _csv_fields(config.depths_m)
     buf = io.StringIO(newline="")
     w = csv.DictWriter(buf, fieldnames=fields)
     w.writeheader()
-    for row in loop.history:
+    for row in state.history:
         w.writerow({k: ("" if row.get(k) is None else row[k]) for k in fields})
     files.write_text(path, buf.getvalue())
 
@@ -408,6 +558,7 @@ def optimise(
     opt = make_optimizer(config)
     total = config.total_iterations
     update = jax.jit(opt.update)
+    schedule = make_schedule(config)
 
     # The start's raw terms on the validation horizon normalise every loss; the shorter
     # stage horizons take the prefix of the same runs (the loop is causal).
@@ -431,13 +582,15 @@ def optimise(
         return float(np.exp(float(j))), np.asarray(per_depth)
 
     if resume and ckpt.exists():
-        loop = load_checkpoint(ckpt, config, opt.init(jnp.asarray(x0)))
+        state = load_checkpoint(ckpt, config, opt.init(jnp.asarray(x0)))
         if progress is not None:
-            print(f"resuming from {ckpt} at iteration {loop.iteration}/{total}", file=progress)
+            print(f"resuming from {ckpt} at iteration {state.iteration}/{total}", file=progress)
     else:
         if resume and progress is not None:
             print(f"no checkpoint at {ckpt}: starting afresh", file=progress)
-        loop = _Loop(x0, opt.init(jnp.asarray(x0)), np.asarray(jax.random.PRNGKey(config.seed)))
+        state = initial_state(
+            x0, opt.init(jnp.asarray(x0)), np.asarray(jax.random.PRNGKey(config.seed))
+        )
 
     bar = Progress(progress, total)
     timings: list[dict[str, Any]] = [
@@ -446,29 +599,21 @@ def optimise(
     ]
     step_times: dict[int, list[float]] = {}
 
-    def record_validation(k: int, loss: float, per_depth: np.ndarray) -> None:
-        loop.validation.append(
-            {"iteration": k, "loss": loss, "per_depth": [float(v) for v in per_depth]}
-        )
-        if loss < loop.best_loss:
-            loop.best_loss, loop.best_x, loop.best_iteration = loss, loop.x.copy(), k
-            loop.best_opt = loop.opt_state
-
     def result(completed: bool) -> OptimiseResult:
         return OptimiseResult(
             config=config,
             spec=spec,
             base=base,
             start_vector=x0,
-            best_vector=loop.best_x,
-            final_vector=loop.x,
-            best_loss=loop.best_loss,
-            best_iteration=loop.best_iteration,
-            iterations_done=loop.iteration,
+            best_vector=state.best_x,
+            final_vector=state.x,
+            best_loss=state.best_loss,
+            best_iteration=state.best_iteration,
+            iterations_done=state.iteration,
             completed=completed,
-            history=loop.history,
-            validation=loop.validation,
-            n_rejected=loop.n_rejected,
+            history=list(state.history),
+            validation=list(state.validation),
+            n_rejected=state.n_rejected,
             timings=timings,
             wall_s=time.perf_counter() - t_call,
         )
@@ -489,137 +634,115 @@ def optimise(
             left += c_est * sum(1 for s in later if s not in step_times)
         return left
 
+    def timed(s: int, dt: float) -> None:
+        """Per-stage step times; the first call of a stage is compile + one step."""
+        if s not in step_times:
+            step_times[s] = []
+            timings[s]["first_call_s"] = dt
+        else:
+            if not step_times[s]:
+                timings[s]["compile_s"] = max(timings[s]["first_call_s"] - dt, 0.0)
+            step_times[s].append(dt)
+
     current_stage, batch, scales = -1, None, None
     try:
-        if loop.iteration == 0 and not loop.validation:
-            record_validation(0, *validate_point(loop.x))
-            bar.message(f"start: validation loss {loop.best_loss:.4f} (1 = start parameters)")
-        while loop.iteration < total:
-            i = loop.iteration
+        if state.iteration == 0 and not state.validation:
+            state = with_validation(state, 0, *validate_point(state.x))
+            bar.message(f"start: validation loss {state.best_loss:.4f} (1 = start parameters)")
+        while state.iteration < total:
+            # One iteration computes ``nxt`` from ``state``; ``state`` is replaced only at
+            # its end, so an interrupt anywhere checkpoints a consistent point.
+            i = state.iteration
             s = stage_of(config, i)
             stage = config.stages[s]
+            nxt = state
             if s != current_stage:
                 current_stage = s
                 batch = loss_mod.make_batch(config.depths_m, config.references, stage.horizon_s)
                 scales = jnp.asarray(stage_scales[s])
                 if i == sum(st.iterations for st in config.stages[:s]):
-                    # Nothing accepted yet at this horizon.
-                    loop.good_x, loop.good_opt, loop.good_loss = None, None, math.inf
+                    nxt = start_stage(nxt)
                 bar.message(
                     f"stage {s + 1}/{len(config.stages)}: {stage.horizon_s:g} s windows, "
                     f"{stage.iterations} iterations (compiling...)"
                 )
             t0 = time.perf_counter()
-            key = jax.random.fold_in(jnp.asarray(loop.key), i)
+            key = jax.random.fold_in(jnp.asarray(nxt.key), i)
             (j, aux), g = loss_mod.loss_and_grad(
-                jnp.asarray(loop.x), base, batch, scales, key, spec=spec, settings=settings
+                jnp.asarray(nxt.x), base, batch, scales, key, spec=spec, settings=settings
             )
             j, g = float(j), np.asarray(g)
             per_depth = np.asarray(aux.per_depth)
             n_div = int(aux.n_diverged)
             dt = time.perf_counter() - t0
-            if s not in step_times:
-                step_times[s] = []
-                timings[s]["first_call_s"] = dt
-            else:
-                if not step_times[s]:  # first call = compile + one step
-                    timings[s]["compile_s"] = max(timings[s]["first_call_s"] - dt, 0.0)
-                step_times[s].append(dt)
-            gnorm = float(np.sqrt(np.sum(g * g))) if np.all(np.isfinite(g)) else math.inf
-            accepted = math.isfinite(j) and math.isfinite(gnorm) and n_div == 0
-            # A loss jump means the last step crossed a stability edge: undo it.
-            blew_up = accepted and math.exp(j) > config.max_loss_increase * loop.good_loss
-            accepted = accepted and not blew_up
-            lr = learning_rate(config, i) * loop.lr_mult
+            timed(s, dt)
+            verdict = judge_step(j, g, n_div, nxt.good_loss, config.max_loss_increase)
+            lr = float(schedule(i)) * nxt.lr_mult
+            full_horizon = n_samples(stage.horizon_s) == k_val
             val_loss = None
-            if accepted:
-                loss_now = math.exp(j)
-                if n_samples(stage.horizon_s) == k_val:
-                    # Full horizon: this evaluation is a validation of the current point.
-                    record_validation(i, loss_now, per_depth)
-                    val_loss = loss_now
-                updates, new_opt = update(jnp.asarray(g), loop.opt_state, jnp.asarray(loop.x))
-                new_x = loop.x + lr * np.asarray(updates)
-                loop.good_x, loop.good_opt, loop.good_loss = loop.x, loop.opt_state, loss_now
-                loop.x, loop.opt_state = new_x, new_opt
-                loop.lr_mult = min(1.0, loop.lr_mult * config.lr_recovery)
-            else:
-                loss_now = math.exp(j) if math.isfinite(j) else math.inf
-                loop.n_rejected += 1
-                loop.lr_mult *= 0.5
-                if loop.good_x is not None and not np.array_equal(loop.good_x, loop.x):
-                    loop.x, loop.opt_state = loop.good_x, loop.good_opt
-                else:
-                    loop.x = loop.best_x.copy()
-            loop.iteration = i + 1
-            k = loop.iteration
-            if (k % config.validate_every == 0 or k == total) and not (
-                n_samples(stage.horizon_s) == k_val and k != total
-            ):
-                v_loss, v_depth = validate_point(loop.x)
-                record_validation(k, v_loss, v_depth)
+            if verdict.accepted and full_horizon:
+                # Full horizon: this evaluation is a validation of the current point.
+                nxt = with_validation(nxt, i, verdict.loss, per_depth)
+                val_loss = verdict.loss
+            nxt = apply_step(nxt, verdict, g, lr, update, config.lr_recovery)
+            k = i + 1
+            nxt = nxt._replace(iteration=k)
+            if (k % config.validate_every == 0 or k == total) and not (full_horizon and k != total):
+                v_loss, v_depth = validate_point(nxt.x)
+                nxt = with_validation(nxt, k, v_loss, v_depth)
                 val_loss = v_loss
-                if v_loss > config.max_loss_increase * loop.best_loss:
-                    # The short windows led over a stability edge of the full horizon:
-                    # back to the best validated point, with half the step.
-                    loop.x, loop.opt_state = loop.best_x.copy(), loop.best_opt
-                    loop.good_x, loop.good_opt, loop.good_loss = None, None, math.inf
-                    loop.lr_mult *= 0.5
-                    loop.n_rejected += 1
+                if v_loss > config.max_loss_increase * nxt.best_loss:
+                    nxt = rollback_to_best(nxt)
                     bar.message(
                         f"it {k}: validation loss {v_loss:.4g} > {config.max_loss_increase:g} x "
-                        f"best {loop.best_loss:.4g}: back to iteration {loop.best_iteration}"
+                        f"best {nxt.best_loss:.4g}: back to iteration {nxt.best_iteration}"
                     )
+            row = {
+                "iteration": k,
+                "stage": s + 1,
+                "horizon_s": stage.horizon_s,
+                "loss": _finite_or_none(verdict.loss),
+                **{
+                    f"loss_{d:g}m": _finite_or_none(float(v))
+                    for d, v in zip(config.depths_m, per_depth, strict=True)
+                },
+                "n_diverged": n_div,
+                "accepted": int(verdict.accepted),
+                "grad_norm": _finite_or_none(verdict.grad_norm),
+                "lr": lr,
+                "val_loss": val_loss,
+                "seconds": dt,
+            }
+            state = nxt._replace(history=(*nxt.history, row))
             worst = int(np.argmax(per_depth))
-            loop.history.append(
-                {
-                    "iteration": k,
-                    "stage": s + 1,
-                    "horizon_s": stage.horizon_s,
-                    "loss": _finite_or_none(loss_now),
-                    **{
-                        f"loss_{d:g}m": _finite_or_none(float(v))
-                        for d, v in zip(config.depths_m, per_depth, strict=True)
-                    },
-                    "n_diverged": n_div,
-                    "accepted": int(accepted),
-                    "grad_norm": _finite_or_none(gnorm),
-                    "lr": lr,
-                    "val_loss": val_loss,
-                    "seconds": dt,
-                }
-            )
+            rejected = "loss jump" if verdict.blew_up else f"{n_div} diverged"
             bar.line(
                 f"it {k}/{total}  stage {s + 1} ({stage.horizon_s:g} s)  "
-                f"loss {_fmt(loss_now, '.4f')}  worst {config.depths_m[worst]:g} m  "
-                f"|g| {_fmt(gnorm, '.2e')}  lr {lr:.3g}  {dt:.2f} s/it  "
-                f"best val {loop.best_loss:.4f}  ETA {_fmt_time(eta(k))}"
-                + (
-                    ""
-                    if accepted
-                    else f"  REJECTED ({'loss jump' if blew_up else f'{n_div} diverged'})"
-                )
+                f"loss {_fmt(verdict.loss, '.4f')}  worst {config.depths_m[worst]:g} m  "
+                f"|g| {_fmt(verdict.grad_norm, '.2e')}  lr {lr:.3g}  {dt:.2f} s/it  "
+                f"best val {state.best_loss:.4f}  ETA {_fmt_time(eta(k))}"
+                + ("" if verdict.accepted else f"  REJECTED ({rejected})")
             )
             if k % config.checkpoint_every == 0 or k == total:
-                save_checkpoint(ckpt, loop, config)
-                write_log(log, loop, config)
+                save_checkpoint(ckpt, state, config)
+                write_log(log, state, config)
             if stop_after is not None and k >= stop_after and k < total:
-                save_checkpoint(ckpt, loop, config)
-                write_log(log, loop, config)
+                save_checkpoint(ckpt, state, config)
+                write_log(log, state, config)
                 bar.close()
                 return result(completed=False)
         bar.close()
         for s, v in step_times.items():
             if v:
                 timings[s]["step_s"] = float(np.median(v))
-        save_checkpoint(ckpt, loop, config)
-        write_log(log, loop, config)
+        save_checkpoint(ckpt, state, config)
+        write_log(log, state, config)
     except KeyboardInterrupt:
-        # The loop variables change only at the end of an iteration: they are consistent.
-        # (Also after the last iteration: an interrupt while the final checkpoint is being
-        # written must still leave the best-so-far file; --resume then only reports.)
-        save_checkpoint(ckpt, loop, config)
-        write_log(log, loop, config)
+        # ``state`` changes only at the end of an iteration: it is consistent.  (Also after
+        # the last iteration: an interrupt while the final checkpoint is being written must
+        # still leave the best-so-far file; --resume then only reports.)
+        save_checkpoint(ckpt, state, config)
+        write_log(log, state, config)
         bar.close()
         if on_interrupt is not None:
             on_interrupt(result(completed=False))
