@@ -19,8 +19,8 @@ if _CACHE != "off":
     # Programs that compile in under 0.2 s are cheaper to compile than to read back.
     os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0.2")
     os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_ENTRY_SIZE_BYTES", "0")
-    # Bounded (least recently used entries go first): about 2 suites' worth.
-    os.environ.setdefault("JAX_COMPILATION_CACHE_MAX_SIZE", str(2 * 2**30))
+    # Unbounded (a bound needs the ``filelock`` package): one suite writes a few hundred
+    # MB; delete the folder to reclaim it.
 
 import jax  # noqa: E402
 import pytest  # noqa: E402

@@ -5,8 +5,10 @@
 * SIGTERM writes a checkpoint and a valid ``partial: true`` best-so-far file and exits 130;
 * ``--resume`` after all of that finishes with exactly the gains of an uninterrupted run.
 
-The processes share a persistent XLA compilation cache (in the test's tmp folder), so only
-the first one compiles; the whole module takes about a minute on 2 cores.
+The kills are triggered by the job's own events (its start-up, the n-th checkpoint write,
+a checkpoint's temp file on disk) rather than by wall-clock sleeps, so a short job serves
+on a fast or a slow machine alike.  The processes share the suite's persistent XLA
+compilation cache (tests/conftest.py), so only the first one compiles.
 """
 
 from __future__ import annotations
@@ -27,17 +29,15 @@ import yaml
 from hydrajax import gains_io
 
 # A tiny job: PI at two depths, 0.5 s windows, a checkpoint after every iteration so that
-# the kills land between, during and after checkpoint writes.
+# the kills land between, during and after checkpoint writes.  Every kill is triggered
+# within the first ~10 checkpoints, so 40 iterations cannot finish before one.
 CONFIG = {
     "controller": "pi",
     "depths_m": [0.0, 11000.0],
     "references": ["sine"],
     "reference_weights": [1.0],
-    # Long enough that the three kills (<= 8 s each, ~4 s of it start-up) cannot finish it,
-    # even together (each resumes the last): 60 iterations were not, once the gradient got
-    # faster, and the SIGTERM then hit the job's final checkpoint write (now also handled).
-    "stages": [{"horizon_s": 1.0, "iterations": 300}],
-    "validation_horizon_s": 1.0,
+    "stages": [{"horizon_s": 0.5, "iterations": 40}],
+    "validation_horizon_s": 0.5,
     "checkpoint_every": 1,
     "validate_every": 5,
     "warmup_iterations": 0,
@@ -45,22 +45,17 @@ CONFIG = {
 KILL_SEED = 20261216  # the random kill moments are reproducible
 
 
-def _env(cache: pathlib.Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env.update(
-        JAX_COMPILATION_CACHE_DIR=str(cache),
-        JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS="0",
-        JAX_PERSISTENT_CACHE_MIN_ENTRY_SIZE_BYTES="0",
-        JAX_PLATFORMS="cpu",
-    )
+def _env() -> dict[str, str]:
+    env = dict(os.environ)  # carries the suite's compilation cache (conftest)
+    env.update(JAX_PLATFORMS="cpu", JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS="0")
     return env
 
 
-def _start(config: pathlib.Path, out: pathlib.Path, cache: pathlib.Path) -> subprocess.Popen:
+def _start(config: pathlib.Path, out: pathlib.Path) -> subprocess.Popen:
     argv = [sys.executable, "-m", "hydrajax", "tune", "--config", str(config)]
     argv += ["--out", str(out), "--quiet", "--resume"]
     return subprocess.Popen(
-        argv, env=_env(cache), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        argv, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
 
 
@@ -86,50 +81,71 @@ def _assert_outputs_valid(out: pathlib.Path) -> dict[str, bool]:
     return present
 
 
+def _mtime(path: pathlib.Path) -> int:
+    return path.stat().st_mtime_ns if path.exists() else 0
+
+
+def _wait_for_checkpoints(p: subprocess.Popen, ckpt: pathlib.Path, n: int, timeout_s=120.0):
+    """Block until ``ckpt`` has been rewritten ``n`` times by ``p`` (or ``p`` ended)."""
+    seen, last = 0, _mtime(ckpt)
+    deadline = time.monotonic() + timeout_s
+    while seen < n and p.poll() is None and time.monotonic() < deadline:
+        now = _mtime(ckpt)
+        if now != last:
+            seen, last = seen + 1, now
+        time.sleep(0.002)
+    return seen
+
+
+def _wait_for_temp_file(p: subprocess.Popen, folder: pathlib.Path, timeout_s=120.0) -> bool:
+    """Block until a checkpoint temp file is on disk (a write in progress), or time out."""
+    deadline = time.monotonic() + timeout_s
+    while p.poll() is None and time.monotonic() < deadline:
+        if any(f.name.endswith(".tmp") for f in os.scandir(folder)):
+            return True
+    return False
+
+
 @pytest.fixture(scope="module")
 def job(tmp_path_factory):
     d = tmp_path_factory.mktemp("interrupt")
     config = d / "tiny.yaml"
     config.write_text(yaml.safe_dump(CONFIG))
-    cache = d / "xla-cache"
     ref = d / "ref" / "tuned.yaml"
     ref.parent.mkdir()
-    t0 = time.perf_counter()
-    p = _start(config, ref, cache)
-    _, err = p.communicate(timeout=300)
+    p = _start(config, ref)
+    _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err
-    return {
-        "dir": d,
-        "config": config,
-        "cache": cache,
-        "ref": ref,
-        "ref_s": time.perf_counter() - t0,
-    }
+    return {"dir": d, "config": config, "ref": ref}
 
 
 def test_sigkill_sigterm_and_resume_give_the_uninterrupted_result(job):
     out = job["dir"] / "killed" / "tuned.yaml"
     out.parent.mkdir()
+    ckpt = out.with_suffix(".ckpt.npz")
     rng = np.random.default_rng(KILL_SEED)
-    # Three SIGKILLs at random moments of a (cached-compile) run: from start-up to well into
-    # the iterations; after each, whatever is on disk must be valid.
-    for _ in range(3):
-        p = _start(job["config"], out, job["cache"])
-        time.sleep(float(rng.uniform(2.0, 8.0)))
+    # Three SIGKILLs: during start-up (before any checkpoint), while a checkpoint is being
+    # written (its temp file is on disk), and between checkpoints after a random number of
+    # iterations; after each, whatever is at the target paths must be valid.
+    kills = ("start-up", "during a write", "between writes")
+    for moment in kills:
+        p = _start(job["config"], out)
+        if moment == "start-up":
+            time.sleep(float(rng.uniform(0.5, 2.0)))
+        elif moment == "during a write":
+            _wait_for_checkpoints(p, ckpt, int(rng.integers(1, 4)))
+            _wait_for_temp_file(p, out.parent)
+        else:
+            _wait_for_checkpoints(p, ckpt, int(rng.integers(1, 6)))
+            time.sleep(float(rng.uniform(0.0, 0.05)))
         # A run that ended on its own was not killed: the test would prove nothing.
-        assert p.poll() is None, "the job finished before SIGKILL: lengthen CONFIG's stage"
+        assert p.poll() is None, f"the job finished before SIGKILL ({moment})"
         p.send_signal(signal.SIGKILL)
         p.communicate(timeout=60)
         _assert_outputs_valid(out)
     # SIGTERM once the run is iterating (its checkpoint has been rewritten).
-    ckpt = out.with_suffix(".ckpt.npz")
-    before = ckpt.stat().st_mtime_ns if ckpt.exists() else 0
-    p = _start(job["config"], out, job["cache"])
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and p.poll() is None:
-        if ckpt.exists() and ckpt.stat().st_mtime_ns != before:
-            break
-        time.sleep(0.05)
+    p = _start(job["config"], out)
+    _wait_for_checkpoints(p, ckpt, 2)
     if p.poll() is None:
         p.send_signal(signal.SIGTERM)
     _, err = p.communicate(timeout=120)
@@ -141,8 +157,8 @@ def test_sigkill_sigterm_and_resume_give_the_uninterrupted_result(job):
     assert present.get("yaml") and present.get("ckpt")
     assert gains_io.load_gains(out).partial  # best-so-far, marked as such
     # Resume to the end: bit-for-bit the uninterrupted gains (same machine, same XLA).
-    p = _start(job["config"], out, job["cache"])
-    _, err = p.communicate(timeout=300)
+    p = _start(job["config"], out)
+    _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err
     resumed, reference = gains_io.load_gains(out), gains_io.load_gains(job["ref"])
     assert not resumed.partial

@@ -135,14 +135,14 @@ def test_rejects_unknown_reference():
         reproduce.run_comparison({"pi": ControllerParams(kind="pi")}, references=("ramp",))
 
 
-def test_batched_call_is_one_compile_per_kind(result):
-    # A second comparison with other gain values of the same kinds must not retrace.
-    before = reproduce._batched_kind_jit._cache_size()
+def test_batched_call_is_one_compile_per_kind(result, xla_compiles):
+    # A second comparison with other gain values of the same kinds compiles nothing new:
+    # the batch's programs and the indices are reused (values are arguments, not constants).
     sets = {k: ControllerParams(kind=k, w0_rad_per_s=31.0) for k in KINDS}
     reproduce.run_comparison(
         sets, depths_m=DEPTHS_M, references=(REFERENCE,), duration_s=DURATION_S, progress=False
     )
-    assert reproduce._batched_kind_jit._cache_size() == before
+    assert xla_compiles == []
 
 
 def test_diverged_run_is_reported_not_nan(result, tmp_path):

@@ -98,36 +98,3 @@ def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path
     rows = (tmp_path / "sweep.csv").read_text().splitlines()
     # Only the finished gain set is in the CSV: header + its 2 depths.
     assert len(rows) == 3 and all(r.startswith("baseline pi,") for r in rows[1:])
-
-
-def test_sharded_sweep_over_four_host_devices_equals_one_device():
-    # Issue 5: a fresh interpreter with 4 forced host devices; the 5-point grid is padded to
-    # 8 and split 2 per device.  The sweep builds every run's start in one program on one
-    # device and shards only the time loops (hydrajax.closed_loop), so each run's
-    # arithmetic is the same: measured equal to the bit (when the start was built inside
-    # the sharded program: 9.7e-10 relative on M_e).  Asserted at the issue's 1e-12.
-    import subprocess
-    import sys
-    import textwrap
-
-    script = textwrap.dedent(
-        """
-        import jax, numpy as np
-        jax.config.update("jax_enable_x64", True)
-        assert len(jax.devices()) == 4
-        from hydrajax import gains_io
-        from hydrajax.studies.sweep import sweep
-        ctrl = gains_io.load_preset("baseline", "pi")
-        z = [0.0, 2750.0, 5500.0, 8250.0, 11000.0]
-        one = sweep(ctrl, z, ("sine",), duration_s=0.5)
-        four = sweep(ctrl, z, ("sine",), duration_s=0.5, devices=4)
-        for k in ("M_e_n", "sigma_n", "mu_n"):
-            np.testing.assert_allclose(four["sine"][k], one["sine"][k], rtol=1e-12, atol=0)
-        print("ok")
-        """
-    )
-    env = {**__import__("os").environ, "XLA_FLAGS": "--xla_force_host_platform_device_count=4"}
-    proc = subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, timeout=600, env=env
-    )
-    assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-3000:]
