@@ -40,7 +40,7 @@ from hydrajax.control.controller import (
     controller_step,
 )
 from hydrajax.control.model import ControllerModel, controller_model
-from hydrajax.control.sensors import Measurement, SensorParams, measure
+from hydrajax.control.sensors import Measurement, SensorParams, filter_init, sense
 from hydrajax.faults import FaultScenario, faulty_period_step, sensed
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
@@ -143,7 +143,13 @@ class LoopStart(NamedTuple):
     Built by :func:`prepare_batch` from the parameters alone: the modal line matrices, the
     controller's model and discretised front end (matrix exponentials), the rest states.
     Only ``c0`` depends on the controller parameters (its front-end matrices on the ESO
-    bandwidth); the rest is a function of the plant and the oil the controller assumes.
+    bandwidth); the rest is a function of the plant and the rig the controller assumes.
+
+    Attributes:
+        sensors: per-run sensor settings (leading axis B) when they were given per run,
+            else None (shared settings are an argument of the time loop).
+        filter0: the sensors' low-pass state before the first sample (None without
+            sensors; ``hydrajax.control.sensors.sense``).
     """
 
     plants: plant_mod.Plant
@@ -152,6 +158,25 @@ class LoopStart(NamedTuple):
     c0: ControllerState
     frozen0: jnp.ndarray
     keys: jax.Array
+    sensors: SensorParams | None = None
+    filter0: Measurement | None = None
+
+
+def sensors_per_run(sensors: SensorParams | None) -> bool:
+    """Whether ``sensors`` holds one setting per run (leaves with a leading batch axis).
+
+    Shared settings (scalar leaves) keep the shape of the program they had before per-run
+    settings existed (``in_axes=None``), so their results are unchanged to the bit.
+    """
+    return sensors is not None and any(jnp.ndim(x) > 0 for x in jax.tree_util.tree_leaves(sensors))
+
+
+def _sense_all(sensors: SensorParams, per_run: bool, ts_s):
+    """Sensor chain of a block of C runs: (outputs, keys, low-pass state) -> (readings, state)."""
+    axis = 0 if per_run else None
+    return lambda y, k, z: jax.vmap(sense, in_axes=(0, 0, axis, 0, None))(  # noqa: E731
+        y, k, sensors, z, ts_s
+    )
 
 
 def _prepare(
@@ -160,29 +185,40 @@ def _prepare(
     reference: Reference,
     keys: jax.Array,
     controller_fluid: FluidProps | None,
+    controller_plant: PlantParams | None,
+    run_sensors: SensorParams | None,
+    *,
     config: SimConfig,
     sensors: SensorParams | None,
     faults: FaultScenario | None,
 ) -> LoopStart:
+    """The start of C runs; ``run_sensors``: per-run settings (C,), else ``sensors`` shared."""
     n = reference.force_n.shape[-1]
     plants = jax.vmap(plant_mod.build_plant)(plant_params)
-    fluid = plant_params.fluid if controller_fluid is None else controller_fluid
+    # The controller's model: the nominal rig it is built from (default: the true plant,
+    # the behaviour before issue 14) and the oil it assumes (default: that rig's).
+    model_plant = plant_params if controller_plant is None else controller_plant
+    fluid = model_plant.fluid if controller_fluid is None else controller_fluid
     models: ControllerModel = jax.vmap(lambda p, f: controller_model(p, config.ts_s, fluid=f))(
-        plant_params, fluid
+        model_plant, fluid
     )
     x0 = jax.vmap(plant_mod.equilibrium_state)(plants)
     y0 = jax.vmap(plant_mod.outputs)(x0, plants)
-    if sensors is None:
-        sample_keys = None
+    active = run_sensors if run_sensors is not None else sensors
+    if active is None:
+        sample_keys, filter0 = None, None
         m0 = _ideal_measurement(y0)
     else:
         sample_keys = jax.vmap(lambda k: jax.random.split(k, n))(keys)  # (C, K, 2)
-        m0 = jax.vmap(measure, in_axes=(0, 0, None))(y0, sample_keys[:, 0], sensors)
+        filter0 = jax.vmap(filter_init)(y0)
+        sense_all = _sense_all(active, run_sensors is not None, config.ts_s)
+        # The time loop repeats this first sample with the same key and low-pass state.
+        m0, _ = sense_all(y0, sample_keys[:, 0], filter0)
     frozen0 = jnp.stack(list(m0), axis=-1)
     if faults is not None:
         m0, _ = jax.vmap(sensed, in_axes=(0, 0, None, None))(m0, frozen0, 0.0, faults)
     c0 = jax.vmap(controller_init)(ctrl_params, models, m0)
-    return LoopStart(plants, models, x0, c0, frozen0, sample_keys)
+    return LoopStart(plants, models, x0, c0, frozen0, sample_keys, run_sensors, filter0)
 
 
 def _time_loop(
@@ -211,10 +247,13 @@ def _time_loop(
     t = jnp.arange(n) * config.ts_s
     models = start.models
     plant = _batch_last(start.plants)
-    if sensors is None:
-        measure_all = lambda y, k: _ideal_measurement(y)  # noqa: E731
+    # Per-run sensor settings travel in the start (split with it into blocks and devices).
+    per_run = start.sensors is not None
+    active = start.sensors if per_run else sensors
+    if active is None:
+        sense_all = lambda y, k, z: (_ideal_measurement(y), z)  # noqa: E731
     else:
-        measure_all = lambda y, k: jax.vmap(measure, in_axes=(0, 0, None))(y, k, sensors)  # noqa: E731
+        sense_all = _sense_all(active, per_run, config.ts_s)
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
     x0 = _batch_last(start.x0)
@@ -234,10 +273,10 @@ def _time_loop(
             period = jax.checkpoint(period)
 
     def step(carry, inputs):
-        x, c, frozen, diverged = carry
+        x, c, frozen, diverged, z = carry
         r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)  # (C,) leaves
-        meas = measure_all(y, k)
+        meas, z = sense_all(y, k, z)
         if faults is not None:
             meas, frozen = sensed_all(meas, frozen, t_k, faults)
         c, u, diag = step_controllers(c, meas, r, r_dot, ctrl_params, models)
@@ -271,13 +310,14 @@ def _time_loop(
             finite=finite,
             diverged=diverged,
         )
-        return (x_next, c, frozen, diverged), out
+        return (x_next, c, frozen, diverged, z), out
 
     carry0 = (
         x0,
         start.c0,
         start.frozen0,
         jnp.zeros(reference.force_n.shape[:-1], bool),
+        start.filter0,
     )
     xs = (
         jnp.swapaxes(reference.force_n, 0, 1),
@@ -327,18 +367,31 @@ def prepare_batch(
     config: SimConfig = SimConfig(),
     sensors: SensorParams | None = None,
     faults: FaultScenario | None = None,
+    controller_plant: PlantParams | None = None,
 ) -> LoopStart:
     """Start matrices and rest states of B closed loops (one program, one device).
 
-    Arguments as :func:`simulate_closed_loop_batch` (``keys`` required).  Built in blocks
+    Arguments as :func:`simulate_closed_loop_batch` (``keys`` required); per-run
+    ``sensors`` are kept in the start (``LoopStart.sensors``), so that
+    :func:`run_from_start` needs them no more.  Built in blocks
     of ``PREPARE_BLOCK`` (``lax.map``): the program's shapes do not grow with B, and
     inside a sharded program on 2 CPU host devices (a user's own ``jit`` around the
     batch) the front-end discretisation of more than ~12 trajectories in one piece
     deadlocked XLA (measured: 12 ran, 14 hung; both host devices share one thread pool).
     """
-    prepare = functools.partial(_prepare, config=config, sensors=sensors, faults=faults)
+    run_sensors = sensors if sensors_per_run(sensors) else None
+    shared = None if run_sensors is not None else sensors
+    prepare = functools.partial(_prepare, config=config, sensors=shared, faults=faults)
     return _blocked(
-        prepare, PREPARE_BLOCK, plant_params, ctrl_params, reference, keys, controller_fluid
+        prepare,
+        PREPARE_BLOCK,
+        plant_params,
+        ctrl_params,
+        reference,
+        keys,
+        controller_fluid,
+        controller_plant,
+        run_sensors,
     )
 
 
@@ -356,9 +409,13 @@ def run_from_start(
 ) -> Any:
     """The time loops of B closed loops from their ``prepare_batch`` start.
 
-    Arguments as :func:`simulate_closed_loop_batch`.  Each device runs its share of the
-    batch in blocks of at most ``chunk_size``; nothing is communicated inside the loop.
+    Arguments as :func:`simulate_closed_loop_batch`; shared ``sensors`` must be the ones
+    given to :func:`prepare_batch`, per-run ones are taken from ``start`` (the argument
+    is then ignored).  Each device runs its share of the batch in blocks of at most
+    ``chunk_size``; nothing is communicated inside the loop.
     """
+    if start.sensors is not None:
+        sensors = None  # per-run settings: split with the start, never closed over whole
     flat, store = _loop_choices(start, reference.force_n.shape[-1], config, chunk_size)
     loop = functools.partial(
         _time_loop, config=config, sensors=sensors, faults=faults, flat=flat, store=store
@@ -381,6 +438,7 @@ def simulate_closed_loop_batch(
     chunk_size: int = DEFAULT_CHUNK,
     devices: int = 1,
     summary: Callable[[Trajectory], Any] | None = None,
+    controller_plant: PlantParams | None = None,
 ) -> Any:
     """Run B closed loops at once, in the fast batch-last layout.
 
@@ -397,12 +455,14 @@ def simulate_closed_loop_batch(
             B copies of one gain set.
         reference: B references, leaves (B, K).
         config: sampling period and substeps (shared).
-        sensors: sensor noise / quantisation (shared); None: ideal sensors (the default,
-            and the same result as an all-zero ``SensorParams()`` without drawing the
-            per-sample random numbers).
+        sensors: sensor noise / low-pass / quantisation: shared (scalar leaves) or one
+            setting per run (leaves (B,), e.g. ``scenarios.scenario_sensors``); None:
+            ideal sensors (the default, and the same result as an all-zero
+            ``SensorParams()`` without drawing the per-sample random numbers).
         keys: (B, 2) PRNG keys for sensor noise (default: PRNGKey(0) for every trajectory,
             what ``simulate_closed_loop`` uses).
-        controller_fluid: B oils the controllers assume; default: each plant's.
+        controller_fluid: B oils the controllers assume; default: the oil of
+            ``controller_plant`` (each true plant's when that is None).
         faults: one fault scenario applied to every trajectory; None: the healthy rig.
         chunk_size: trajectories per batch-last block; larger batches run block after
             block (the last one padded with copies of the last trajectory).
@@ -412,6 +472,9 @@ def simulate_closed_loop_batch(
             use 6 of the 24 trajectory leaves; measured in
             ``experiments/sharding_equality.py``).  Static: pass the same function
             object every call (a new lambda compiles anew).
+        controller_plant: B rigs the controllers are built from (``controller_model``:
+            geometry, valve, load, oil); default: each true plant, the behaviour before
+            issue 14 (bit for bit).  ``controller_fluid``, if given, overrides its oil.
 
     Returns:
         Trajectory with (B, K) leaves, or ``summary`` of it.
@@ -422,7 +485,15 @@ def simulate_closed_loop_batch(
     if keys is None:
         keys = broadcast_batch(jax.random.PRNGKey(0), reference.force_n.shape[0])
     start = prepare_batch(
-        plant_params, ctrl_params, reference, keys, controller_fluid, config, sensors, faults
+        plant_params,
+        ctrl_params,
+        reference,
+        keys,
+        controller_fluid,
+        config,
+        sensors,
+        faults,
+        controller_plant,
     )
     return run_from_start(
         start, ctrl_params, reference, config, sensors, faults, chunk_size, devices, summary
@@ -439,6 +510,7 @@ def simulate_closed_loop(
     key: jax.Array | None = None,
     controller_fluid: FluidProps | None = None,
     faults: FaultScenario | None = None,
+    controller_plant: PlantParams | None = None,
 ) -> Trajectory:
     """Run one controller against one plant on one reference.
 
@@ -452,8 +524,10 @@ def simulate_closed_loop(
         config: sampling period (= controller period) and RK4 substeps.
         sensors: sensor noise / quantisation; None (default): ideal sensors.
         key: PRNG key for sensor noise (default PRNGKey(0)).
-        controller_fluid: oil the controller assumes; default: the plant's (depth known).
+        controller_fluid: oil the controller assumes; default: that of ``controller_plant``
+            (the true plant's when None: depth known).
         faults: sensor and plant faults (``hydrajax.faults``); None: the healthy rig.
+        controller_plant: the rig the controller is built from; default: the true plant.
 
     Returns:
         Trajectory sampled at t_k = k Ts.
@@ -466,9 +540,11 @@ def simulate_closed_loop(
         one(reference),
         one(key),
         one(controller_fluid),
-        config,
-        sensors,
-        faults,
+        one(controller_plant),
+        None,
+        config=config,
+        sensors=sensors,
+        faults=faults,
     )
     flat, store = _loop_choices(start, reference.force_n.shape[-1], config, 1)
     traj = _time_loop(start, one(ctrl_params), one(reference), config, sensors, faults, flat, store)

@@ -24,11 +24,8 @@ by ``python -m hydrajax.gains_io --write-presets``.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import datetime
-import difflib
 import importlib.resources
-import math
 import os
 import pathlib
 from collections.abc import Callable, Mapping, Sequence
@@ -40,7 +37,7 @@ import numpy as np
 import yaml
 
 import hydrajax
-from hydrajax import files
+from hydrajax import files, schema
 from hydrajax._pytree import replace
 from hydrajax.control.backstepping import BacksteppingGains
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams, GainSchedule
@@ -139,66 +136,27 @@ class LoadedGains(NamedTuple):
 # --------------------------------------------------------------------------------------
 
 
-def _join(path: str, key: str | int) -> str:
-    """Key path of a child: ``gains`` + ``k1_per_s`` -> ``gains.k1_per_s``; lists as [i]."""
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{key}" if path else key
-
-
-def _type_name(value: Any) -> str:
-    return "null" if value is None else type(value).__name__
-
-
-def _is_number(value: Any) -> bool:
-    # bool is an int subclass, but `true` for a gain is a typo, not 1.
-    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(
-        value, bool | np.bool_
-    )
+# The generic checks are hydrajax.schema's, raising GainsFileError (same messages).
+_join = schema.join
+_type_name = schema.type_name
+_is_number = schema.is_number
 
 
 def _number(value: Any, key: str, allow_inf: bool = False) -> float:
     """A finite float (or +inf if allowed) from a YAML number; rejects bools and strings."""
-    if not _is_number(value):
-        hint = ""
-        if isinstance(value, str):
-            with contextlib.suppress(ValueError):
-                float(value)
-                # YAML 1.1 needs a dot and a signed exponent: 5e5 is text, 5.0e+5 a float.
-                hint = " (YAML 1.1 reads exponents without a dot and sign as text: write 5.0e+5)"
-        raise GainsFileError(f"expected a number, got {_type_name(value)} {value!r}{hint}", key)
-    x = float(value)
-    if math.isnan(x) or (math.isinf(x) and not (allow_inf and x > 0)):
-        allowed = "a finite number or .inf" if allow_inf else "a finite number"
-        raise GainsFileError(f"expected {allowed}, got {x!r}", key)
-    return x
+    return schema.number(value, key, allow_inf, error=GainsFileError)
 
 
 def _mapping(value: Any, key: str) -> Mapping[str, Any]:
     """``value`` as a mapping with string keys."""
-    if not isinstance(value, Mapping):
-        raise GainsFileError(f"expected a mapping, got {_type_name(value)}", key or "(top level)")
-    for k in value:
-        if not isinstance(k, str):
-            raise GainsFileError(
-                f"keys must be strings, got {_type_name(k)} {k!r}", key or "(top level)"
-            )
-    return value
+    return schema.mapping(value, key, error=GainsFileError)
 
 
 def _check_keys(
     d: Mapping[str, Any], key: str, required: Sequence[str], optional: Sequence[str] = ()
 ) -> None:
     """Reject unknown keys (with a did-you-mean hint) and missing required ones."""
-    known = (*required, *optional)
-    for k in d:
-        if k not in known:
-            close = difflib.get_close_matches(k, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; expected {', '.join(known)}"
-            raise GainsFileError(f"unknown key{hint}", _join(key, k))
-    for k in required:
-        if k not in d:
-            raise GainsFileError("missing required key", _join(key, k))
+    schema.check_keys(d, key, required, optional, error=GainsFileError)
 
 
 def _choice(value: Any, key: str, choices: Sequence[str]) -> str:

@@ -15,7 +15,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1] / "hydrajax"
 
 # Floors, bottom first.  A module may import from its own floor or below, never above.
 FLOORS: tuple[tuple[str, ...], ...] = (
-    ("hydrajax", "hydrajax._pytree", "hydrajax.files", "hydrajax.plotting"),
+    ("hydrajax", "hydrajax._pytree", "hydrajax.files", "hydrajax.plotting", "hydrajax.schema"),
     ("hydrajax.physics",),
     ("hydrajax.integrate", "hydrajax.adjoint", "hydrajax.faults", "hydrajax.simulate"),
     ("hydrajax.control",),
@@ -25,6 +25,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.sharding",
         "hydrajax.excitation",
         "hydrajax.closed_loop",
+        "hydrajax.scenarios",
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),

@@ -35,9 +35,8 @@ M2_PER_S_PER_CST = 1e-6
 M_PER_MM = 1e-3
 M3_PER_S_PER_L_PER_MIN = 1e-3 / 60.0
 
-# Oil temperatures accepted: the MIL-H-5606 service range of the 10# oil class that
-# fluid.py's temperature law is fitted to; far outside it the exponential fit is meaningless.
-TEMPERATURE_RANGE_C = (-54.0, 135.0)
+# Oil temperatures accepted (``fluid.TEMPERATURE_RANGE_C``: the MIL-H-5606 service range).
+TEMPERATURE_RANGE_C = fluid.TEMPERATURE_RANGE_C
 
 
 class UsageError(Exception):

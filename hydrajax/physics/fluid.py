@@ -37,6 +37,10 @@ T_REF_C = 2.0  # SPEC 1: deep-sea default temperature
 VISCOSITY_TEMP_COEFF_PER_K = 0.0309
 THERMAL_EXPANSION_PER_K = 7.0e-4
 
+TEMPERATURE_RANGE_C = (-54.0, 135.0)
+"""Oil temperatures the temperature law may be used at: the MIL-H-5606 service range of the
+10# oil class it is fitted to; far outside it the exponential fit is meaningless."""
+
 
 @pytree_dataclass
 class FluidProps:
