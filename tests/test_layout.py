@@ -26,6 +26,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.excitation",
         "hydrajax.closed_loop",
         "hydrajax.scenarios",
+        "hydrajax.specs",
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),
