@@ -48,6 +48,18 @@ NOMINAL_LINE_LENGTH_M = float(LineGeometry().length_m)  # Table 2: 3.474 m
 NOMINAL_SUPPLY_PA = float(ValveParams().p_supply_pa)  # Table 2: 15 MPa
 
 
+COULOMB_SMOOTHING_S_PER_KG = 1e-5
+"""v_s per newton of Coulomb friction in the sampled rigs, m/s/N: v_s = 1e-5 F_c (3 mm/s
+at 300 N).  Why: below |v| ~ v_s the smoothed law F_c tanh(v / v_s) is a viscous damper of
+F_c / v_s, and the piston against the stiff load lives there (a 4 kN step moves it 80 um).
+With the cylinder's default v_s = 0.1 mm/s, 300 N gives F_c / (v_s m) = 1.7e5 1/s, far
+beyond explicit RK4's stability limit of ~2.8 / h = 1.1e4 1/s at h = 0.25 ms: the integration
+chatters, the loss becomes rough at every scale and finite differences of the gradient do
+not converge (measured: -0.069 / -0.110 / -0.104 / -0.063 at h = 1e-3..1e-6 against an
+adjoint -0.111).  1e-5 s/kg keeps F_c / (v_s m) h <= 1.4 for m = 17.8 kg (a factor 2 of
+margin); below 10 N the default v_s stays."""
+
+
 class UncertaintyError(schema.SchemaError):
     """An invalid uncertainty range; the message names the key (``uncertainty.beta_scale``)."""
 
@@ -364,6 +376,9 @@ def truth_plant(s: Scenario) -> PlantParams:
             stiffness_n_per_m=p.cylinder.stiffness_n_per_m * s.stiffness_scale,
             damping_n_s_per_m=p.cylinder.damping_n_s_per_m * s.damping_scale,
             f_coulomb_n=s.coulomb_n,
+            v_coulomb_m_per_s=jnp.maximum(
+                p.cylinder.v_coulomb_m_per_s, COULOMB_SMOOTHING_S_PER_KG * s.coulomb_n
+            ),
         ),
     )
 

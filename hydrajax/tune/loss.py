@@ -165,22 +165,22 @@ def make_batch(
 
 
 @jax.custom_vjp
-def _guard(tree):
+def gradient_guard(tree):
     """Identity; in reverse mode a cotangent with any non-finite entry becomes 0."""
     return tree
 
 
-def _guard_fwd(tree):
+def _gradient_guard_fwd(tree):
     return tree, None
 
 
-def _guard_bwd(_, ct):
+def _gradient_guard_bwd(_, ct):
     leaves = jax.tree_util.tree_leaves(ct)
     ok = jnp.all(jnp.stack([jnp.all(jnp.isfinite(c)) for c in leaves]))
     return (jax.tree_util.tree_map(lambda c: jnp.where(ok, c, jnp.zeros_like(c)), ct),)
 
 
-_guard.defvjp(_guard_fwd, _guard_bwd)
+gradient_guard.defvjp(_gradient_guard_fwd, _gradient_guard_bwd)
 
 
 # --- simulation and terms -------------------------------------------------------------
@@ -199,7 +199,7 @@ def _flat_runs(params: ControllerParams, batch: Batch, key: jax.Array):
         lambda x: jnp.tile(x, (n_ref,) + (1,) * (x.ndim - 1)), batch.plants
     )
     refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_dep, axis=0), batch.refs)
-    ctrl = jax.vmap(_guard)(broadcast_batch(params, b))
+    ctrl = jax.vmap(gradient_guard)(broadcast_batch(params, b))
     return plants, ctrl, refs, jax.random.split(key, b)
 
 

@@ -1,0 +1,318 @@
+"""Robust tuning loss (issue 14): specifications as exact penalties, a risk measure over rigs.
+
+One evaluation runs n sampled rigs (``hydrajax.scenarios``: depth, oil, mismatch, friction,
+sensor noise; the controller built from the nominal rig at the rig's depth) on the square
+and the sine reference, 2n closed loops in one batch.  Per rig s the loss is
+
+    l_s = w_p (ISE_sq,s / S_sq + ISE_si,s / S_si) / 2  +  w_c sum_j v_j,s
+
+where ISE is mean_k ((F_k - r_k) / A)^2 of the true force, S the same of the start
+parameters (``scales``: 1.0 means "as good as the start"), and v_j >= 0 the violation of
+spec j (``hydrajax.specs``; zero exactly when the spec holds, growing with the violation;
+an exact penalty, so a large enough w_c makes the penalised minimum the constrained one):
+
+* overshoot (square, first rising phase [0, 1/(2f))):
+  v = (max_k F_k / A - 1 - delta_max / 100)_+ / (delta_max / 100);
+* settling (square): the error envelope after t_s,max, not the scalar t_s (whose
+  derivative is zero almost everywhere):  v = mean_{k: t_s,max <= t_k < 1/(2f)}
+  (|F_k - r_k| / A - b)_+ / b, b = 5 % (SPEC 6's band);
+* sine max error: v = (max_k |F_k - r_k| - M_max)_+ / M_max;
+* command RMS (optional): v = (max over both runs of rms(u) - u_max,rms)_+ / u_max,rms.
+
+A rig whose run diverged (non-finite, or |F| > ``divergence_force_n``) gets the fixed
+violation ``DIVERGED_VIOLATION`` on every spec and the penalty ISE (F_div / A)^2, with the
+error masked before squaring and its parameter cotangent zeroed by the gradient guard
+(``hydrajax.tune.loss.gradient_guard``), as in the nominal loss.
+
+Over rigs the losses reduce by a risk measure, not the mean:
+
+* ``cvar``: CVaR_alpha, the mean of the ceil(alpha n) largest l_s (alpha = 0.25: the worst
+  quarter; its gradient flows through those rigs);
+* ``soft_worst``: T logsumexp(l_s / T) - T log n (between the mean and the max);
+* ``mean``: for contrast.
+
+The optimiser minimises J = log(risk).  Everything is one jitted value-and-grad; the rigs
+are an argument, so each iteration can draw a fresh batch without recompiling.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import NamedTuple
+
+import jax
+import jax.numpy as jnp
+
+from hydrajax._pytree import broadcast_batch
+from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
+from hydrajax.control.controller import ControllerParams
+from hydrajax.metrics import SETTLING_BAND
+from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, Reference, make_reference
+from hydrajax.scenarios import Scenario, scenario_plants, scenario_sensors
+from hydrajax.simulate import SimConfig
+from hydrajax.specs import Specs
+from hydrajax.tune.loss import canonical, gradient_guard
+from hydrajax.tune.params import ParamSpec, from_unconstrained
+
+RISKS: tuple[str, ...] = ("cvar", "soft_worst", "mean")
+ROBUST_REFERENCES: tuple[str, ...] = ("square", "sine")
+DIVERGED_VIOLATION = 10.0
+"""Violation of every spec on a diverged rig: ten times "twice the limit"."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustSettings:
+    """Static settings of the robust loss (hashable: a static ``jit`` argument).
+
+    Attributes:
+        specs: the limits (``hydrajax.specs.Specs``; None switches a spec off).
+        risk: "cvar", "soft_worst" or "mean" over rigs.
+        cvar_alpha: fraction of the worst rigs CVaR averages.
+        temperature: T of ``soft_worst``.
+        spec_weight: w_c, weight of the spec violations.
+        performance_weight: w_p, weight of the normalised ISE (the secondary goal).
+        divergence_force_n: |F| above which a run counts as diverged, N.
+        amplitude_n, frequency_hz: the references' A and f.
+        devices: local devices the 2n runs are sharded over (execution only).
+    """
+
+    specs: Specs = Specs()
+    risk: str = "cvar"
+    cvar_alpha: float = 0.25
+    temperature: float = 0.1
+    spec_weight: float = 10.0
+    performance_weight: float = 1.0
+    divergence_force_n: float = 1e6
+    amplitude_n: float = AMPLITUDE_N
+    frequency_hz: float = FREQUENCY_HZ
+    devices: int = 1
+
+    def __post_init__(self):
+        if self.risk not in RISKS:
+            raise ValueError(f"unknown risk {self.risk!r}; choose one of {RISKS}")
+        if not 0.0 < self.cvar_alpha <= 1.0:
+            raise ValueError(f"cvar_alpha must be in (0, 1], got {self.cvar_alpha}")
+        if not self.temperature > 0:
+            raise ValueError(f"temperature must be > 0, got {self.temperature}")
+        if not (self.spec_weight >= 0 and self.performance_weight >= 0):
+            raise ValueError("spec_weight and performance_weight must be >= 0")
+
+
+class RobustBatch(NamedTuple):
+    """One evaluation's runs (a pytree: pass it through ``jit``).
+
+    Attributes:
+        scenarios: n rigs (leaves (n,)).
+        refs: square and sine, leaves (2, K).
+        sim: sampling and integration settings.
+    """
+
+    scenarios: Scenario
+    refs: Reference
+    sim: SimConfig = SimConfig()
+
+
+class RobustAux(NamedTuple):
+    """Diagnostics of one evaluation.
+
+    Attributes:
+        risk: the risk measure of the per-rig losses (exp(J)).
+        per_scenario: (n,) l_s.
+        violations: (n, S) v_j,s of the active specs (``Specs.active`` order).
+        performance: (2, n) raw ISE of the square and the sine run.
+        diverged: (n,) either run of the rig diverged.
+        n_diverged: their count.
+    """
+
+    risk: jnp.ndarray
+    per_scenario: jnp.ndarray
+    violations: jnp.ndarray
+    performance: jnp.ndarray
+    diverged: jnp.ndarray
+    n_diverged: jnp.ndarray
+
+
+def make_robust_batch(
+    scenarios: Scenario, horizon_s: float, sim: SimConfig | None = None
+) -> RobustBatch:
+    """The square and the sine of ``horizon_s`` for every rig of ``scenarios``."""
+    sim = SimConfig() if sim is None else sim
+    refs = [make_reference(name, horizon_s, float(sim.ts_s)) for name in ROBUST_REFERENCES]
+    stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
+    return RobustBatch(scenarios=scenarios, refs=stacked, sim=sim)
+
+
+def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int = 1) -> Trajectory:
+    """The 2n closed loops of a batch (truth rigs, nominal controller models, sensors);
+    leaves (2, n, K): [0] square, [1] sine.  Common random numbers: both references of a
+    rig see the same rig and the same sensor-noise key."""
+    n = batch.scenarios.depth_m.shape[0]
+    both = jax.tree_util.tree_map(lambda x: jnp.concatenate([x, x]), batch.scenarios)
+    truth, nominal = scenario_plants(both)
+    refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n, axis=0), batch.refs)
+    # One guarded copy of the parameters per run: a diverged run's NaN cotangent is zeroed
+    # alone, the others still count.
+    ctrl = jax.vmap(gradient_guard)(broadcast_batch(params, 2 * n))
+    traj = simulate_closed_loop_batch(
+        truth,
+        ctrl,
+        refs,
+        batch.sim,
+        sensors=scenario_sensors(both),
+        keys=both.key,
+        devices=devices,
+        controller_plant=nominal,
+    )
+    return jax.tree_util.tree_map(lambda x: x.reshape((2, n) + x.shape[1:]), traj)
+
+
+def _ok(traj: Trajectory, settings: RobustSettings) -> jnp.ndarray:
+    """(...,) True where the force stayed finite and below the divergence threshold."""
+    force = jnp.where(jnp.isfinite(traj.force_n), traj.force_n, jnp.inf)
+    return jnp.all(jnp.abs(force) <= settings.divergence_force_n, axis=-1) & ~jnp.any(
+        traj.diverged, axis=-1
+    )
+
+
+def spec_violations(
+    traj: Trajectory, settings: RobustSettings
+) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
+    """Violations, raw ISE and divergence of a (2, n, K) robust trajectory.
+
+    Returns:
+        (violations (n, S) in ``settings.specs.active`` order, performance (2, n),
+        diverged (n,)).
+    """
+    a = settings.amplitude_n
+    specs = settings.specs
+    ok2 = _ok(traj, settings)  # (2, n)
+    okk = ok2[..., None]
+    # Double where: a diverged run's samples are replaced before any arithmetic.
+    force = jnp.where(okk, traj.force_n, 0.0)
+    ref = jnp.where(okk, traj.force_ref_n, 0.0)
+    err = (force - ref) / a
+    performance = jnp.where(ok2, jnp.mean(err**2, axis=-1), (settings.divergence_force_n / a) ** 2)
+    t = traj.t_s[0]  # (n, K), the same for both references
+    phase = t < 0.5 / settings.frequency_hz - 1e-9  # first rising phase of the square
+    sq_force, sq_err, si_err = force[0], err[0], err[1]
+    out = []
+    for name in specs.active:
+        limit = getattr(specs, name)
+        if name == "overshoot_pct":
+            peak = jnp.max(jnp.where(phase, sq_force, -jnp.inf), axis=-1) / a
+            v = jnp.maximum(peak - 1.0 - limit / 100.0, 0.0) / max(limit / 100.0, 1e-3)
+        elif name == "settling_time_s":
+            after = phase & (t >= limit - 1e-9)
+            excess = jnp.maximum(jnp.abs(sq_err) - SETTLING_BAND, 0.0) / SETTLING_BAND
+            count = jnp.maximum(jnp.sum(after, axis=-1), 1)
+            v = jnp.sum(jnp.where(after, excess, 0.0), axis=-1) / count
+        elif name == "sine_max_error_n":
+            v = jnp.maximum(jnp.max(jnp.abs(si_err), axis=-1) * a - limit, 0.0) / limit
+        else:  # command_rms_ma, both runs
+            u = jnp.where(okk, traj.u_ma, 0.0)
+            rms = jnp.sqrt(jnp.mean(u**2, axis=-1) + 1e-30)  # + tiny: finite gradient at 0
+            v = jnp.maximum(jnp.max(rms, axis=0) - limit, 0.0) / limit
+        out.append(v)
+    diverged = ~jnp.all(ok2, axis=0)
+    n = diverged.shape[0]
+    violations = jnp.stack(out, axis=-1) if out else jnp.zeros((n, 0), force.dtype)
+    violations = jnp.where(diverged[:, None], DIVERGED_VIOLATION, violations)
+    return violations, performance, diverged
+
+
+def risk_of(per_scenario: jnp.ndarray, settings: RobustSettings) -> jnp.ndarray:
+    """The risk measure of the per-rig losses (n,) (module docstring)."""
+    n = per_scenario.shape[0]
+    if settings.risk == "mean":
+        return jnp.mean(per_scenario)
+    if settings.risk == "soft_worst":
+        t = settings.temperature
+        return t * (jax.nn.logsumexp(per_scenario / t) - math.log(n))
+    m = max(1, math.ceil(settings.cvar_alpha * n))
+    return jnp.mean(jax.lax.top_k(per_scenario, m)[0])
+
+
+def robust_terms(
+    traj: Trajectory, scales: jnp.ndarray, settings: RobustSettings
+) -> tuple[jnp.ndarray, RobustAux]:
+    """J = log(risk) and its diagnostics from a (2, n, K) trajectory.
+
+    Args:
+        traj: :func:`simulate_robust`'s trajectories.
+        scales: (2,) raw ISE of the start parameters for the square and the sine
+            (e.g. their mean over the validation rigs).
+        settings: loss settings.
+    """
+    violations, performance, diverged = spec_violations(traj, settings)
+    perf = jnp.mean(performance / scales[:, None], axis=0)  # (n,)
+    per_scenario = settings.performance_weight * perf + settings.spec_weight * jnp.sum(
+        violations, axis=-1
+    )
+    risk = risk_of(per_scenario, settings)
+    j = jnp.log(jnp.maximum(risk, 1e-300))
+    aux = RobustAux(risk, per_scenario, violations, performance, diverged, jnp.sum(diverged))
+    return j, aux
+
+
+def robust_objective(
+    vector: jnp.ndarray,
+    base: ControllerParams,
+    batch: RobustBatch,
+    scales: jnp.ndarray,
+    spec: ParamSpec,
+    settings: RobustSettings,
+) -> tuple[jnp.ndarray, RobustAux]:
+    """J(vector) = log(risk) over the batch's rigs (unjitted)."""
+    params = from_unconstrained(vector, spec, base)
+    traj = simulate_robust(params, batch, settings.devices)
+    return robust_terms(traj, scales, settings)
+
+
+@functools.partial(jax.jit, static_argnames=("spec", "settings"))
+def _robust_value_and_grad(vector, base, batch, scales, *, spec, settings):
+    return jax.value_and_grad(robust_objective, has_aux=True)(
+        vector, base, batch, scales, spec, settings
+    )
+
+
+def robust_loss_and_grad(
+    vector: jnp.ndarray,
+    base: ControllerParams,
+    batch: RobustBatch,
+    scales: jnp.ndarray,
+    *,
+    spec: ParamSpec,
+    settings: RobustSettings,
+) -> tuple[tuple[jnp.ndarray, RobustAux], jnp.ndarray]:
+    """Value and gradient of J over the batch's rigs (one compiled program per horizon
+    and batch size; new rigs or parameter values reuse it)."""
+    return _robust_value_and_grad(
+        canonical(vector), canonical(base), batch, canonical(scales), spec=spec, settings=settings
+    )
+
+
+@functools.partial(jax.jit, static_argnames=("settings",))
+def _evaluate(params, batch, scales, *, settings):
+    traj = simulate_robust(params, batch, settings.devices)
+    j, aux = robust_terms(traj, scales, settings)
+    return j, aux
+
+
+def robust_evaluate(
+    params: ControllerParams, batch: RobustBatch, scales: jnp.ndarray, *, settings: RobustSettings
+) -> tuple[jnp.ndarray, RobustAux]:
+    """Forward evaluation of J and its diagnostics (validation)."""
+    return _evaluate(canonical(params), batch, canonical(scales), settings=settings)
+
+
+@functools.partial(jax.jit, static_argnames=("settings",))
+def start_scales(params: ControllerParams, batch: RobustBatch, *, settings: RobustSettings):
+    """(2,) mean raw ISE of square and sine over the batch's rigs that did not diverge:
+    the ``scales`` that make the start parameters' performance term 1."""
+    traj = simulate_robust(params, batch, settings.devices)
+    _, performance, diverged = spec_violations(traj, settings)
+    keep = ~diverged
+    total = jnp.sum(jnp.where(keep[None, :], performance, 0.0), axis=-1)
+    return total / jnp.maximum(jnp.sum(keep), 1)
