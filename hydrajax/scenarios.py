@@ -182,7 +182,7 @@ def uncertainty_from_dict(d: Any, where: str = "uncertainty") -> UncertaintyRang
     """Ranges from a YAML ``uncertainty:`` block (missing keys keep the SPEC 9 defaults).
 
     Each key is a field of :class:`UncertaintyRanges`: ``[low, high]`` or one number (a
-    fixed value); ``line_lengths_m`` a list of lengths.  ``off: true`` starts from
+    fixed value); ``line_lengths_m`` a list of lengths.  ``all_off: true`` starts from
     ``UncertaintyRanges.off()`` instead of the defaults (the other keys then switch single
     uncertainties on).
 
@@ -192,16 +192,17 @@ def uncertainty_from_dict(d: Any, where: str = "uncertainty") -> UncertaintyRang
             the key (``uncertainty.beta_scale: ...``).
     """
     d = {} if d is None else schema.mapping(d, where, error=UncertaintyError)
-    schema.check_keys(d, where, (), ("off", *_FIELDS), error=UncertaintyError)
-    off = d.get("off", False)
+    # Not ``off``: YAML 1.1 reads a bare off (the key too) as the boolean false.
+    schema.check_keys(d, where, (), ("all_off", *_FIELDS), error=UncertaintyError)
+    off = d.get("all_off", False)
     if not isinstance(off, bool):
         raise UncertaintyError(
             f"expected true or false, got {schema.type_name(off)} {off!r}",
-            schema.join(where, "off"),
+            schema.join(where, "all_off"),
         )
     kwargs: dict[str, Any] = {}
     for k, v in d.items():
-        if k == "off":
+        if k == "all_off":
             continue
         kwargs[k] = _lengths(v, k, where) if k == "line_lengths_m" else _range(v, k, where)
     base = UncertaintyRanges.off() if off else UncertaintyRanges()

@@ -127,7 +127,7 @@ def test_uncertainty_dict_round_trip_and_fixed_values():
     assert sc.uncertainty_from_dict(None) == r
     fixed = sc.uncertainty_from_dict({"beta_scale": 1.2, "line_lengths_m": [3.747]})
     assert fixed.beta_scale == (1.2, 1.2) and fixed.line_lengths_m == (3.747,)
-    off = sc.uncertainty_from_dict({"off": True, "coulomb_n": [0.0, 100.0]})
+    off = sc.uncertainty_from_dict({"all_off": True, "coulomb_n": [0.0, 100.0]})
     assert off == dataclasses.replace(sc.UncertaintyRanges.off(), coulomb_n=(0.0, 100.0))
 
 
@@ -148,7 +148,7 @@ def test_uncertainty_dict_round_trip_and_fixed_values():
         ({"coulomb_n": [-1.0, 300.0]}, r"uncertainty\.coulomb_n: .* outside the admissible"),
         ({"line_lengths_m": []}, r"uncertainty\.line_lengths_m: expected a non-empty list"),
         ({"line_lengths_m": [3.4, -1.0]}, r"uncertainty\.line_lengths_m\[1\]: -1\.0 is out of"),
-        ({"off": "yes"}, r"uncertainty\.off: expected true or false"),
+        ({"all_off": "yes"}, r"uncertainty\.all_off: expected true or false"),
         ([1, 2], r"uncertainty: expected a mapping"),
     ],
 )

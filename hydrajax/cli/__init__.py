@@ -1,9 +1,9 @@
 """Command-line edge of hydrajax (``hydrajax --help`` and ``hydrajax <command> --help``).
 
 Commands, one module each: ``fluid``, ``line``, ``simulate``, ``reproduce``, ``sweep``,
-``tune``, ``bench``; what they share (error contract, converters, devices, signals) is in
-:mod:`hydrajax.cli.common`.  Nothing outside this package imports it; ``python -m hydrajax``
-and the ``tuning/*.py`` scripts come in through :func:`main`.
+``tune``, ``verify``, ``bench``; what they share (error contract, converters, devices,
+signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this package imports it;
+``python -m hydrajax`` and the ``tuning/*.py`` scripts come in through :func:`main`.
 
 This package is the edge: it alone turns on float64 (inside ``main``, never at import time)
 and starts JAX's CPU backend with one host device per core.  Bad input exits with status 2
@@ -33,7 +33,7 @@ from hydrajax.cli.common import (
     terminate_like_interrupt,
 )
 
-COMMANDS = ("fluid", "line", "simulate", "reproduce", "sweep", "tune", "bench")
+COMMANDS = ("fluid", "line", "simulate", "reproduce", "sweep", "tune", "verify", "bench")
 
 
 def build_parser() -> CliParser:
@@ -56,6 +56,7 @@ def build_parser() -> CliParser:
     from hydrajax.cli.simulate import add_simulate_parser
     from hydrajax.cli.sweep import add_sweep_parser
     from hydrajax.cli.tune import add_tune_parser
+    from hydrajax.cli.verify import add_verify_parser
 
     for add in (
         add_fluid_parser,
@@ -64,6 +65,7 @@ def build_parser() -> CliParser:
         add_reproduce_parser,
         add_sweep_parser,
         add_tune_parser,
+        add_verify_parser,
         add_bench_parser,
     ):
         add(sub, [debug_flag])
