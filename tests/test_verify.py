@@ -97,7 +97,7 @@ def test_bad_out_folder_exits_2(capsys, no_simulation, tmp_path):
 # --- the statistics of a verification, on synthetic indices (nothing simulated) --------
 
 
-def _fake_rows(n, g, square_bad=(), sine_bad=(), diverged=(), grid_never=()):
+def _fake_rows(n, g, square_bad=(), sine_bad=(), diverged=(), grid_never=(), never=()):
     """run_rows stand-in: every run well inside the specs except the listed ones."""
 
     def run_rows(ctrl, rows, references, duration_s, **kwargs):
@@ -125,6 +125,8 @@ def _fake_rows(n, g, square_bad=(), sine_bad=(), diverged=(), grid_never=()):
                 out[k][n + i] = np.inf
         for j in grid_never:
             out["t_s_s"][2 * n + j] = np.inf
+        for i in never:
+            out["t_s_s"][i] = np.inf
         return out
 
     return run_rows
@@ -167,7 +169,7 @@ def test_verification_statistics_on_synthetic_runs(monkeypatch, tmp_path):
 
 
 def test_divergence_and_a_never_settled_grid_fail_the_verification(monkeypatch):
-    n, g = 4, 2
+    n, g = 12, 2  # the same n as above: one compile of the sampler
     monkeypatch.setattr(v, "run_rows", _fake_rows(n, g, diverged=[2], grid_never=[1]))
     res = v.verify(ControllerParams(), n_scenarios=n, grid_depths_m=[0.0, 500.0], eps=0.9)
     assert res["diverged"] == 1 and res["grid_failures_m"] == [500.0]
@@ -178,6 +180,17 @@ def test_divergence_and_a_never_settled_grid_fail_the_verification(monkeypatch):
     doc = v.report_json(res)
     assert doc["runs"][2]["M_e_n"] is None  # inf -> null in JSON
     json.dumps(doc, allow_nan=False)
+
+
+def test_worst_case_among_never_settled_is_the_largest_overshoot(monkeypatch):
+    n = 12
+    rows = _fake_rows(n, 0, square_bad=[(1, 3.0), (3, 40.0)], never=[1, 3])
+    monkeypatch.setattr(v, "run_rows", rows)
+    res = v.verify(ControllerParams(), n_scenarios=n, grid_depths_m=[])
+    over = res["specs"]["overshoot_pct"]
+    # Both never settled (margin -inf); the one with 40 % overshoot is the worst rig.
+    assert over["violations"] == 2 and over["worst_scenario"] == 3 and over["worst_value"] == 40.0
+    assert res["never_settled"] == 2
 
 
 def test_no_violation_in_enough_scenarios_passes(monkeypatch):

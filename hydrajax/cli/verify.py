@@ -246,6 +246,12 @@ def run_verify(args: argparse.Namespace) -> int:
         loaded = gains_io.load_gains(args.gains)
     except gains_io.GainsFileError as exc:
         raise _cli.UsageError(f"argument --gains: {exc}") from exc
+    if loaded.partial:
+        print(
+            f"{_cli.PROG}: warning: {args.gains} holds an interrupted tuning run's "
+            "best-so-far gains (partial: true)",
+            file=sys.stderr,
+        )
     ranges, file_specs = _uncertainty(args.uncertainty)
     specs = _specs(file_specs or sp.Specs(), args.spec)
     if not specs.active:

@@ -256,8 +256,11 @@ def verify(
     results = {}
     for name in specs.active:
         margins = np.array([d["margins"][name] for d in runs])
+        values = np.array([d[SPEC_INDEX[name]] for d in runs])
         k = int(np.sum(margins < 0.0))
-        worst = int(np.argmin(margins))
+        # The worst: the smallest margin; among equal ones (-inf: diverged or never
+        # settled) the largest index value.
+        worst = int(np.lexsort((-values, margins))[0])
         bound = violation_bound(k, n, beta)
         results[name] = {
             "limit": getattr(specs, name),
@@ -326,7 +329,7 @@ def statement(result: dict[str, Any], name: str) -> str:
         claim = "no bound on the violation probability can be given"
     else:
         claim = (
-            f"the violation probability is below {100.0 * r['violation_bound']:.3g} % "
+            f"the violation probability is below {100.0 * r['violation_bound']:.4g} % "
             f"with {conf:g} % confidence"
         )
     return f"{head}{claim}; at the stated {100.0 * s['eps']:g} % the spec {verdict}"
@@ -456,7 +459,7 @@ def markdown(result: dict[str, Any], label: str = "") -> str:
     for name, r in result["specs"].items():
         lines.append(
             f"| {name} | {_fmt(r['limit'])} {r['unit']} | {100 * r['pass_rate']:.1f} % | "
-            f"{r['violations']} | {100 * r['violation_bound']:.3g} % | "
+            f"{r['violations']} | {100 * r['violation_bound']:.4g} % | "
             f"{'yes' if r['holds'] else '**no**'} | {_fmt(r['worst_value'])} | "
             f"{_fmt(r['worst_margin'])} | #{r['worst_scenario']} | "
             f"{_fmt(r['grid_worst_margin'])} |"
@@ -464,7 +467,7 @@ def markdown(result: dict[str, Any], label: str = "") -> str:
     j = result["joint"]
     lines += [
         f"| all together | - | {100 * j['pass_rate']:.1f} % | {j['violations']} | "
-        f"{100 * j['violation_bound']:.3g} % | {'yes' if j['holds'] else '**no**'} | | | | |",
+        f"{100 * j['violation_bound']:.4g} % | {'yes' if j['holds'] else '**no**'} | | | | |",
         "",
     ]
     lines += [f"- **{name}**: {statement(result, name)}." for name in result["specs"]]
@@ -523,6 +526,8 @@ def plot_depth(result: dict[str, Any], path: str) -> None:
             gv, _ = _clipped(np.array([d[key] for d in result["grid"]]), top)
             ax.plot(gz, gv, "-", lw=1.2, color="k", label="nominal grid")
         ax.axhline(r["limit"], color="tab:orange", lw=1, ls="--", label="limit")
+        if key in ("M_e_n", "u_rms_ma") and finite.size and np.min(finite) > 0.0:
+            ax.set_yscale("log")  # errors of failing gains span decades
         ax.set_ylabel(f"{key} ({r['unit']})")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
@@ -533,23 +538,30 @@ def plot_depth(result: dict[str, Any], path: str) -> None:
 
 def plot_margins(result: dict[str, Any], path: str) -> None:
     """Sorted normalised margins (margin / limit) of each spec: the pass rate is where the
-    curve crosses 0; -inf (diverged / never settled) drawn at the bottom."""
+    curve crosses 0.  Symmetric-log axis (linear within +-1), so gains that miss a spec
+    by orders of magnitude still show; -inf (diverged / never settled) at the bottom."""
     fig = plotting.figure((6.5, 3.8), layout="tight")
     ax = fig.subplots()
     n = len(result["runs"])
     frac = (np.arange(n) + 0.5) / n
-    bottom = -1.5
-    for name, r in result["specs"].items():
-        m = np.sort(np.array([d["margins"][name] for d in result["runs"]]) / r["limit"])
-        shown = np.where(np.isfinite(m), np.maximum(m, bottom), bottom)
+    curves = {
+        name: np.sort(np.array([d["margins"][name] for d in result["runs"]]) / r["limit"])
+        for name, r in result["specs"].items()
+    }
+    finite = np.concatenate([m[np.isfinite(m)] for m in curves.values()] + [np.array([-1.0])])
+    bottom = 2.0 * min(float(np.min(finite)), -1.0)
+    for name, m in curves.items():
+        shown = np.where(np.isfinite(m), m, bottom)
+        r = result["specs"][name]
         ax.step(frac, shown, where="mid", label=f"{name} ({100 * r['pass_rate']:.1f} % met)")
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_ylim(bottom - 0.05, 1.05)
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_ylim(1.2 * bottom, 1.5)
     ax.set_xlabel("fraction of scenarios (sorted by margin)")
     ax.set_ylabel("margin / limit (> 0: met; 1: index 0)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="lower right")
-    fig.suptitle("verification: spec margins", fontsize=10)
+    fig.suptitle("verification: spec margins (bottom line: diverged or never settled)", fontsize=10)
     plotting.save(fig, path, dpi=110)
 
 
