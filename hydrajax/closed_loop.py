@@ -69,6 +69,10 @@ class Trajectory(NamedTuple):
         theta4_hat, theta5_hat: adaptive estimates.
         saturated: command saturated at this sample.
         measurement_held: a non-finite sensor reading was replaced by the last good one.
+        x_v_m: spool displacement (true).
+        x_p_meas_m, p1s_meas_pa, p2s_meas_pa: what the sensors read (noise, quantisation
+            and sensor faults included, before the controller holds a non-finite
+            reading): the signals a rig logs (``hydrajax.logs``).
         finite: all plant outputs finite at this sample.
         diverged: the run has diverged at or before this sample (a non-finite output, or
             |F| > ``DIVERGENCE_FORCE_N``); it stays True once set (see ``divergence_time_s``).
@@ -98,6 +102,10 @@ class Trajectory(NamedTuple):
     measurement_held: jnp.ndarray
     finite: jnp.ndarray
     diverged: jnp.ndarray
+    x_v_m: jnp.ndarray
+    x_p_meas_m: jnp.ndarray
+    p1s_meas_pa: jnp.ndarray
+    p2s_meas_pa: jnp.ndarray
 
 
 DIVERGENCE_FORCE_N = 1e6
@@ -270,6 +278,10 @@ def _time_loop(
             measurement_held=diag.measurement_held,
             finite=finite,
             diverged=diverged,
+            x_v_m=y.x_v_m,
+            x_p_meas_m=meas.x_p_m,
+            p1s_meas_pa=meas.p1s_pa,
+            p2s_meas_pa=meas.p2s_pa,
         )
         return (x_next, c, frozen, diverged), out
 
@@ -409,7 +421,7 @@ def simulate_closed_loop_batch(
         devices: shard the time loops over this many local devices (``hydrajax.sharding``).
         summary: optional function of the (B, K) trajectories, applied inside the time
             loop's program, so that XLA computes only what it needs (a sweep's indices
-            use 6 of the 24 trajectory leaves; measured in
+            use 6 of the 28 trajectory leaves; measured in
             ``experiments/sharding_equality.py``).  Static: pass the same function
             object every call (a new lambda compiles anew).
 

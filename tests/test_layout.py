@@ -22,6 +22,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
     (
         "hydrajax.references",
         "hydrajax.metrics",
+        "hydrajax.health",
         "hydrajax.sharding",
         "hydrajax.excitation",
         "hydrajax.closed_loop",
