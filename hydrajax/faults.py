@@ -79,6 +79,28 @@ class FaultScenario:
     cavitation: bool = static_field(default=False)
 
 
+def fault_onsets_s(faults: FaultScenario) -> list[tuple[str, float]]:
+    """(name, onset time in s) of every timed fault that is switched on (concrete values).
+
+    Dropout, freeze and supply sag count when their onset is finite, drift when its rate
+    is not 0, the stuck spool when its interval is; saturation and cavitation act from the
+    start.  Callers check the onsets against a run's horizon (``hydrajax.api.run``).
+    """
+    out: list[tuple[str, float]] = []
+    for c, channel in enumerate(CHANNELS):
+        for name, field in (("dropout", "sensor_nan_from_s"), ("freeze", "sensor_freeze_from_s")):
+            t = float(jnp.asarray(getattr(faults, field))[c])
+            if math.isfinite(t):
+                out.append((f"{name}:{channel}", t))
+        if float(jnp.asarray(faults.sensor_drift_per_s)[c]) != 0.0:
+            out.append((f"drift:{channel}", float(jnp.asarray(faults.sensor_drift_from_s)[c])))
+    if float(faults.supply_sag_fraction) != 0.0 and math.isfinite(float(faults.supply_sag_from_s)):
+        out.append(("supply-sag", float(faults.supply_sag_from_s)))
+    if math.isfinite(float(faults.spool_stuck_from_s)):
+        out.append(("spool-stuck", float(faults.spool_stuck_from_s)))
+    return out
+
+
 def _vec(x) -> jnp.ndarray:
     """A per-channel field (3-tuple or (3,) array) as one (3,) array."""
     return jnp.asarray(x)

@@ -80,6 +80,22 @@ CRITERIA: tuple[str, ...] = (
 )
 """The criteria of a verdict, in the order reasons are given."""
 
+DEFINITIONS: dict[str, str] = {
+    "diverged": "a non-finite output or |F| > 1e6 N at any sample",
+    "oscillating": f"RMS of F - r over the judged {WINDOW_S:g} s window > "
+    f"{100 * ERROR_RMS_FRACTION:g} % of A",
+    "spectral_peak": "a spectral line of F - r (detrended, Hann) > "
+    f"{100 * PEAK_AMPLITUDE_FRACTION:g} % of A at >= {PEAK_MIN_HARMONIC:g} x f_ref and "
+    f">= {PEAK_MIN_CYCLES:g} cycles per window",
+    "saturating": f"command saturated on > {100 * SATURATION_FRACTION:g} % of the window's samples",
+    "estimate_departs": "RMS of (pipeline-model force - true force) over the window > "
+    f"{100 * ESTIMATE_RMS_FRACTION:g} % of A",
+    "window": f"the last {WINDOW_S:g} s, or the {WINDOW_S:g} s before the last square edge when "
+    f"that edge is less than {GRACE_S:g} s + {WINDOW_S:g} s before the end; a window within "
+    f"{GRACE_S:g} s of the start is judged on divergence and saturation only",
+}
+"""One line per criterion (help texts, JSON ``definitions``)."""
+
 
 class HealthArrays(NamedTuple):
     """The numbers behind a verdict (scalar arrays for one run; leading axes for a batch).

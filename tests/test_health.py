@@ -80,7 +80,7 @@ def test_a_line_near_the_reference_frequency_is_not_well_above_it():
 
 def test_saturation_over_20_percent_of_the_last_second():
     def sat(fraction):
-        return lambda t: (t >= 5.0 - fraction - 1e-9)  # the last `fraction` s saturated
+        return lambda t: t >= 5.0 - fraction - 1e-9  # the last `fraction` s saturated
 
     over = health.health(fake_run(saturated=sat(0.25)))
     under = health.health(fake_run(saturated=sat(0.15)))

@@ -15,7 +15,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1] / "hydrajax"
 
 # Floors, bottom first.  A module may import from its own floor or below, never above.
 FLOORS: tuple[tuple[str, ...], ...] = (
-    ("hydrajax", "hydrajax._pytree", "hydrajax.files", "hydrajax.plotting"),
+    ("hydrajax", "hydrajax._pytree", "hydrajax.files", "hydrajax.plotting", "hydrajax.logs"),
     ("hydrajax.physics",),
     ("hydrajax.integrate", "hydrajax.adjoint", "hydrajax.faults", "hydrajax.simulate"),
     ("hydrajax.control",),
@@ -29,7 +29,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),
-    ("hydrajax.studies",),
+    ("hydrajax.studies", "hydrajax.api"),
     ("hydrajax.cli", "hydrajax.__main__"),
 )
 
@@ -169,3 +169,57 @@ def test_private_names_are_not_used_across_modules():
                     f"{path.relative_to(ROOT)}:{node.lineno} {node.value.id}.{node.attr}"
                 )
     assert not offenders, "\n".join(offenders)
+
+
+def _lazy_exports() -> dict[str, str]:
+    """The package root's ``_EXPORTS`` (public name -> defining module), read with ast."""
+    tree = ast.parse((ROOT / "__init__.py").read_text(encoding="utf-8"))
+    for node in tree.body:
+        target = node.target if isinstance(node, ast.AnnAssign) else None
+        if isinstance(node, ast.Assign) and len(node.targets) == 1:
+            target = node.targets[0]
+        if isinstance(target, ast.Name) and target.id == "_EXPORTS":
+            return ast.literal_eval(node.value)
+    raise AssertionError("hydrajax/__init__.py defines no _EXPORTS")
+
+
+def _top_level_names(module: str) -> set[str]:
+    """Names a module defines or imports at its top level."""
+    path = ROOT.parent / (module.replace(".", "/") + ".py")
+    if not path.exists():
+        path = ROOT.parent / module.replace(".", "/") / "__init__.py"
+    names: set[str] = set()
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.FunctionDef | ast.ClassDef):
+            names.add(node.name)
+        elif isinstance(node, ast.Assign):
+            names.update(t.id for t in node.targets if isinstance(t, ast.Name))
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            names.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom):
+            names.update(a.asname or a.name for a in node.names)
+    return names
+
+
+def test_root_imports_nothing_eagerly():
+    # ``import hydrajax`` (done by gains_io and tune.report for __version__) must stay
+    # free: the public names are imported by the root's __getattr__ on first use only.
+    tree = ast.parse((ROOT / "__init__.py").read_text(encoding="utf-8"))
+    eager = [
+        a.name if isinstance(node, ast.Import) else (node.module or "")
+        for node in tree.body
+        if isinstance(node, ast.Import | ast.ImportFrom)
+        for a in node.names
+    ]
+    assert set(eager) <= {"__future__", "importlib", "typing"}, eager
+    assert GRAPH["hydrajax"] == set()
+
+
+def test_root_lazy_exports_are_library_names_below_the_cli():
+    # The lazy face is a floor of its own, at the top of the library (with hydrajax.api):
+    # each name must exist where it points, and never in the CLI.
+    top = _floor("hydrajax.api")
+    for name, module in _lazy_exports().items():
+        assert module in GRAPH, f"{name}: no module {module}"
+        assert _floor(module) <= top and not module.startswith("hydrajax.cli"), (name, module)
+        assert name in _top_level_names(module), f"{module} defines no {name}"
