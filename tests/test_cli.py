@@ -251,6 +251,55 @@ def test_plot_with_json_keeps_stdout_pure_json(capsys, tmp_path):
 # ----------------------------------------------------------------------------------------
 
 
+def test_line_runs_with_a_depth_alone_and_plots_magnitude_and_phase(capsys, tmp_path):
+    # Issue 17: `hydrajax line --depth-m 6000 --plot F.png` needs no other option.
+    target = tmp_path / "bode.png"
+    rc, out, err = run_cli(capsys, ["line", "--depth-m", "6000", "--plot", str(target)])
+    assert rc == 0 and err == "", err
+    assert "n = 6 modes, method jw" in out  # the plant's own lines are the default
+    for f in ("1.000", "10.000", "50.000", "100.000"):  # the default table
+        assert f in out
+    assert target.stat().st_size > 10_000
+
+
+def test_line_defaults_are_the_plants_lines():
+    from hydrajax.cli import line as line_cli
+    from hydrajax.physics.plant import DEFAULT_TRUTH_MODES, PlantParams
+
+    method = PlantParams.__dataclass_fields__["modal_method"].default
+    assert line_cli.DEFAULT_MODES == DEFAULT_TRUTH_MODES and method == line_cli.DEFAULT_METHOD
+
+
+def test_freq_range_sets_the_plot_grid(ref_report):
+    from hydrajax.cli import line as line_cli
+
+    const = line.line_constants(fluid.fluid_at_depth(0.0), line.LineGeometry())
+    grid = line_cli.plot_grid_hz(ref_report, const, (2.0, 500.0))
+    # geomspace ends exactly on its bounds (to rounding of exp(log(x))).
+    assert grid[0] == pytest.approx(2.0, rel=1e-12) and grid[-1] == pytest.approx(500.0, rel=1e-12)
+
+
+def test_peak_legend_is_in_the_axis_unit(ref_report):
+    from hydrajax.cli import line as line_cli
+
+    label = line_cli._peak_label("exact", "exact", ref_report)
+    gain = ref_report["first_peak_gain"]["exact"]
+    assert f"{20 * math.log10(gain):.2f} dB" in label and f"x{gain:.4g}" in label
+
+
+def test_command_stubs_carry_the_commands_own_help():
+    # `hydrajax --help` lists one-line stubs (only the command asked for is imported):
+    # their help must be the command modules' own.
+    full = cli.build_parser()
+    stubs = cli.build_parser(["fluid"])
+
+    def helps(parser):
+        action = next(a for a in parser._actions if a.dest == "command")
+        return {a.dest: a.help for a in action._choices_actions}
+
+    assert helps(full) == helps(stubs) == cli.COMMAND_HELP
+
+
 def test_help_exits_zero(capsys):
     rc, out, _ = run_cli(capsys, ["line", "--help"])
     assert rc == 0 and "--freq-hz" in out
@@ -312,7 +361,12 @@ BAD_INPUTS = {
         with_option(BASE, "--temperature-c", "20"),
         ["--temperature-c", "20", "--depth-m"],
     ),
-    "missing modes": (without_option(BASE, "--modes"), ["--modes"]),
+    "freq range reversed": (
+        with_option(BASE, "--freq-range", "100:10"),
+        ["--freq-range", "100:10"],
+    ),
+    "freq range text": (with_option(BASE, "--freq-range", "1-100"), ["--freq-range", "F1:F2"]),
+    "freq range zero": (with_option(BASE, "--freq-range", "0:100"), ["--freq-range", "0 < F1"]),
     "plot not png": (with_option(BASE, "--plot", "bode.jpg"), ["--plot", "bode.jpg", ".png"]),
     "plot folder missing": (
         with_option(BASE, "--plot", "/nonexistent-hydrajax-folder/bode.png"),

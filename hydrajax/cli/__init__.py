@@ -8,17 +8,21 @@ and the ``tuning/*.py`` scripts come in through :func:`main`.
 This package is the edge: it alone turns on float64 (inside ``main``, never at import time)
 and starts JAX's CPU backend with one host device per core.  Bad input exits with status 2
 after printing exactly one line ``hydrajax: error: ...`` to stderr; ``--debug`` shows the
-traceback instead.  Command modules are imported by the parser only, so a command does not
-pay for the imports of the others.
+traceback instead; a ``ValueError`` from the library (an argument out of its range that no
+check here caught) is reported the same way.  ``build_parser`` imports only the module of
+the command asked for, so a command does not pay for the imports of the others
+(``experiments/startup_time.py``).
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import os
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from hydrajax.cli.common import (
     EXIT_FAILURE,
@@ -34,10 +38,38 @@ from hydrajax.cli.common import (
 )
 
 COMMANDS = ("fluid", "line", "simulate", "reproduce", "sweep", "tune", "bench")
+COMMAND_HELP: dict[str, str] = {
+    "fluid": "oil properties at a depth",
+    "line": "exact vs modal line response",
+    "simulate": "closed-loop run at one depth",
+    "reproduce": "paper comparison, Tables 3-4",
+    "sweep": "indices vs depth, one batched call",
+    "tune": "gradient-tune a controller across depths (writes a gain YAML)",
+    "bench": "speed / memory benchmark of the closed loop and the tuning gradient",
+}
+"""One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
 
 
-def build_parser() -> CliParser:
-    """The ``hydrajax`` argument parser with its subcommands."""
+def _add_command(sub: Any, name: str, parents: list[argparse.ArgumentParser]) -> None:
+    """Import command ``name``'s module and add its full subparser."""
+    module = importlib.import_module(f"hydrajax.cli.{name}")
+    getattr(module, f"add_{name}_parser")(sub, parents)
+
+
+def command_of(argv: Sequence[str]) -> str | None:
+    """The command an argument list asks for: its first word that names one, or None."""
+    return next((a for a in argv if a in COMMANDS), None)
+
+
+def build_parser(argv: Sequence[str] | None = None) -> CliParser:
+    """The ``hydrajax`` argument parser with its subcommands.
+
+    Args:
+        argv: the arguments it will parse.  Only the command they name gets its full
+            subparser, so only that command's module (and what it imports: JAX, the
+            closed loop, matplotlib, ...) is imported; the others are one-line stubs
+            that ``hydrajax --help`` lists.  None: every command in full.
+    """
     # --debug is accepted before or after the subcommand; SUPPRESS keeps a subparser's
     # default from overwriting a --debug given before it.
     debug_flag = argparse.ArgumentParser(add_help=False)
@@ -49,24 +81,12 @@ def build_parser() -> CliParser:
     sub = parser.add_subparsers(
         dest="command", required=True, metavar="{" + ",".join(COMMANDS) + "}"
     )
-    from hydrajax.cli.bench import add_bench_parser
-    from hydrajax.cli.fluid import add_fluid_parser
-    from hydrajax.cli.line import add_line_parser
-    from hydrajax.cli.reproduce import add_reproduce_parser
-    from hydrajax.cli.simulate import add_simulate_parser
-    from hydrajax.cli.sweep import add_sweep_parser
-    from hydrajax.cli.tune import add_tune_parser
-
-    for add in (
-        add_fluid_parser,
-        add_line_parser,
-        add_simulate_parser,
-        add_reproduce_parser,
-        add_sweep_parser,
-        add_tune_parser,
-        add_bench_parser,
-    ):
-        add(sub, [debug_flag])
+    wanted = None if argv is None else command_of(argv)
+    for name in COMMANDS:
+        if argv is None or name == wanted:
+            _add_command(sub, name, [debug_flag])
+        else:
+            sub.add_parser(name, help=COMMAND_HELP[name], parents=[debug_flag])
     return parser
 
 
@@ -87,12 +107,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     jax.config.update("jax_enable_x64", True)
     terminate_like_interrupt()
     try:
-        args = build_parser().parse_args(argv)
+        words = sys.argv[1:] if argv is None else list(argv)
+        args = build_parser(words).parse_args(words)
     except SystemExit as exc:  # argparse: --help (0) or a usage error already printed (2)
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
     try:
         return args.handler(args)
     except UsageError as exc:
+        if args.debug:
+            raise
+        return report_error(str(exc))
+    except ValueError as exc:
+        # The library raises ValueError for a value out of its range (a depth, a duration,
+        # a file's content...): input reached it unchecked here, so it is bad input too.
         if args.debug:
             raise
         return report_error(str(exc))

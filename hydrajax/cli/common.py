@@ -138,6 +138,30 @@ def frequency_list(text: str) -> tuple[float, ...]:
     return tuple(freqs)
 
 
+def nonnegative_number(unit: str) -> Callable[[str], float]:
+    """Converter for a finite number >= 0 in ``unit`` (noise levels, quantisation steps)."""
+
+    def convert(text: str) -> float:
+        meaning = f"a finite number >= 0 in {unit}"
+        value = _parse_finite(text, meaning)
+        if value < 0.0:
+            raise argparse.ArgumentTypeError(f"expected {meaning}, got {text!r}")
+        return value
+
+    return convert
+
+
+def seed_number(text: str) -> int:
+    """Converter for a PRNG seed (an integer >= 0)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return value
+
+
 def positive_int(text: str) -> int:
     """Converter for a count (an integer >= 1): iterations, scenarios, devices."""
     return mode_count(text)
@@ -183,19 +207,107 @@ def warn_if_extrapolated(depth_m: float) -> None:
         )
 
 
-def checked_plot_path(path: str | None) -> str | None:
-    """Refuse a --plot target that cannot be a PNG in an existing folder, before computing."""
+def checked_output_path(path: str | None, flag: str, suffix: str) -> str | None:
+    """Refuse an output file that cannot be written (wrong suffix, no folder), before computing."""
     if path is None:
         return None
-    if not path.lower().endswith(".png"):
-        raise UsageError(f"argument --plot: expected a file name ending in .png, got {path!r}")
+    if not path.lower().endswith(suffix):
+        raise UsageError(f"argument {flag}: expected a file name ending in {suffix}, got {path!r}")
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
-        raise UsageError(f"argument --plot: folder {folder!r} does not exist (path {path!r})")
+        raise UsageError(f"argument {flag}: folder {folder!r} does not exist (path {path!r})")
     # The temp file of the atomic write is created in that folder, so it must be writable.
     if not os.access(folder, os.W_OK):
-        raise UsageError(f"argument --plot: folder {folder!r} is not writable (path {path!r})")
+        raise UsageError(f"argument {flag}: folder {folder!r} is not writable (path {path!r})")
     return path
+
+
+def checked_plot_path(path: str | None) -> str | None:
+    """Refuse a --plot target that cannot be a PNG in an existing folder, before computing."""
+    return checked_output_path(path, "--plot", ".png")
+
+
+# ----------------------------------------------------------------------------------------
+# Options shared by the closed-loop commands (simulate, sweep, reproduce)
+# ----------------------------------------------------------------------------------------
+
+SENSOR_OPTIONS: dict[str, tuple[str, str, str]] = {
+    # option -> (SensorParams field, unit, what it is)
+    "--pressure-noise-pa": ("noise_p_pa", "Pa", "std of the port-pressure sensor noise"),
+    "--pressure-step-pa": ("quant_p_pa", "Pa", "quantisation step of the pressure A/D"),
+    "--position-noise-m": ("noise_x_p_m", "m", "std of the displacement sensor noise"),
+    "--position-step-m": ("quant_x_p_m", "m", "quantisation step of the displacement A/D"),
+}
+
+
+def add_sensor_arguments(parser: argparse.ArgumentParser) -> None:
+    """Sensor noise / quantisation (``SensorParams``) and the noise seed."""
+    for flag, (_field, unit, what) in SENSOR_OPTIONS.items():
+        parser.add_argument(
+            flag,
+            type=nonnegative_number(unit),
+            default=0.0,
+            metavar="X",
+            help=f"{what}, {unit} (default 0: off)",
+        )
+    parser.add_argument(
+        "--seed",
+        type=seed_number,
+        default=0,
+        metavar="N",
+        help="seed of the sensor noise (default 0; the same noise sequence for every run)",
+    )
+
+
+def sensors_from_args(args: argparse.Namespace) -> Any:
+    """``SensorParams`` of the sensor options, or None when all are 0 (ideal sensors)."""
+    values = {
+        field: getattr(args, flag[2:].replace("-", "_"))
+        for flag, (field, _unit, _what) in SENSOR_OPTIONS.items()
+    }
+    if not any(values.values()):
+        return None
+    from hydrajax.control.sensors import SensorParams
+
+    return SensorParams(**values)
+
+
+def sensors_report(args: argparse.Namespace) -> dict[str, float]:
+    """The sensor options as SensorParams field -> value (JSON)."""
+    return {
+        field: getattr(args, flag[2:].replace("-", "_"))
+        for flag, (field, _unit, _what) in SENSOR_OPTIONS.items()
+    }
+
+
+def add_reference_arguments(parser: argparse.ArgumentParser) -> None:
+    """--amplitude-n and --frequency-hz of the SPEC 6 references (defaults: Tables 3-4)."""
+    parser.add_argument(
+        "--amplitude-n",
+        type=positive_number("N"),
+        default=4000.0,
+        metavar="A",
+        help="reference amplitude A, N (default 4000, Tables 3-4)",
+    )
+    parser.add_argument(
+        "--frequency-hz",
+        type=positive_number("Hz"),
+        default=0.05,
+        metavar="F",
+        help="reference frequency, Hz (default 0.05; below 50 Hz, the Nyquist frequency)",
+    )
+
+
+NYQUIST_HZ = 50.0  # of the rig's Ts = 0.01 s
+
+
+def checked_reference(args: argparse.Namespace) -> None:
+    """Refuse a reference frequency the 0.01 s sampling cannot represent."""
+    if args.frequency_hz >= NYQUIST_HZ:
+        raise UsageError(
+            f"argument --frequency-hz: {args.frequency_hz:g} Hz is not below the Nyquist "
+            f"frequency {NYQUIST_HZ:g} Hz of Ts = 0.01 s"
+        )
 
 
 def require_finite_results(report: dict[str, Any], inputs: str) -> None:

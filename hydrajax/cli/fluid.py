@@ -29,17 +29,50 @@ def add_fluid_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     p_fluid.set_defaults(handler=run_fluid)
 
 
+REPORT_KEYS = (
+    "p_amb_pa",
+    "nu_m2_per_s",
+    "beta_e_pa",
+    "rho_kg_per_m3",
+    "c_m_per_s",
+    "dissipation_number",
+)
+
+
+def _report_arrays(props: fluid.FluidProps) -> dict[str, Any]:
+    const = line.line_constants(props, line.LineGeometry())
+    values = (
+        props.p_amb_pa,
+        props.nu_m2_per_s,
+        props.beta_e_pa,
+        props.rho_kg_per_m3,
+        props.c_m_per_s,
+        const.dissipation_number,
+    )
+    return dict(zip(REPORT_KEYS, values, strict=True))
+
+
 def fluid_report(props: fluid.FluidProps) -> dict[str, float]:
     """Fluid properties and the default line's Dn, SI, with the JSON keys of ``fluid``."""
-    const = line.line_constants(props, line.LineGeometry())
-    return {
-        "p_amb_pa": float(props.p_amb_pa),
-        "nu_m2_per_s": float(props.nu_m2_per_s),
-        "beta_e_pa": float(props.beta_e_pa),
-        "rho_kg_per_m3": float(props.rho_kg_per_m3),
-        "c_m_per_s": float(props.c_m_per_s),
-        "dissipation_number": float(const.dissipation_number),
-    }
+    return {k: float(v) for k, v in _report_arrays(props).items()}
+
+
+def _depth_report(depth_m: Any, temperature_c: Any) -> dict[str, Any]:
+    return _report_arrays(fluid.fluid_at_depth(depth_m, temperature_c))
+
+
+def depth_report(depth_m: float, temperature_c: float) -> dict[str, float]:
+    """``fluid_report`` at a depth, as one compiled program.
+
+    The same arithmetic as the eager ``fluid_report(fluid_at_depth(...))``, but JAX
+    compiles one small program instead of one per operation: measured 2.6 s -> ~0.1 s
+    of a cold ``hydrajax fluid`` (``experiments/startup_time.py``).
+    """
+    import jax
+
+    values = jax.jit(_depth_report)(depth_m, temperature_c)
+    # jit returns the dict with sorted keys: keep the report's order (the JSON's).
+    return {k: float(values[k]) for k in REPORT_KEYS}
 
 
 def format_fluid(report: dict[str, float], header: str) -> str:
@@ -65,8 +98,7 @@ def run_fluid(args: argparse.Namespace) -> int:
     """``hydrajax fluid``: oil properties at a depth (SPEC 1)."""
     depth = checked_depth_m(args.depth_m, args.allow_extrapolation)
     warn_if_extrapolated(depth)
-    props = fluid.fluid_at_depth(depth, args.temperature_c)
-    report = fluid_report(props)
+    report = depth_report(depth, args.temperature_c)
     require_finite_results(report, f"--depth-m {depth:g} --temperature-c {args.temperature_c:g}")
     if args.json:
         print(to_json(report))

@@ -33,11 +33,17 @@ from hydrajax.cli.common import (
     warn_if_extrapolated,
 )
 from hydrajax.physics import fluid, line
+from hydrajax.physics.plant import DEFAULT_TRUTH_MODES
 
 # Dense grid used to locate the first resonance: the same 6001 points as tests/test_line.py,
 # so the reported peak does not depend on which frequencies the user asked for.
 PEAK_GRID_POINTS = 6001
 PEAK_GRID_START_HZ = 1.0
+# Defaults: the plant's own lines (plant.DEFAULT_TRUTH_MODES, PlantParams.modal_method) and a
+# table around the first resonance (~36-58 Hz at 0-11,000 m).
+DEFAULT_MODES = DEFAULT_TRUTH_MODES
+DEFAULT_METHOD = "jw"  # = PlantParams.modal_method (tests/test_cli.py)
+DEFAULT_FREQ_HZ = "1,10,50,100"
 # Bode plot: log grid from 0.5 Hz to a few times the first resonance.
 PLOT_START_HZ = 0.5
 PLOT_PEAK_MULTIPLE = 4.0
@@ -76,6 +82,19 @@ class FluidChoice:
         if self.depth_m > fluid.MAX_DEPTH_M:
             note += ", extrapolated"
         return f"depth {self.depth_m:g} m, {self.temperature_c:g} {degree_c}{note}"
+
+
+def frequency_range(text: str) -> tuple[float, float]:
+    """argparse type of ``--freq-range``: 'F1:F2' in Hz, 0 < F1 < F2, both finite."""
+    allowed = "F1:F2 in Hz with 0 < F1 < F2, e.g. 1:500"
+    parts = text.split(":")
+    try:
+        low, high = (float(x) for x in parts) if len(parts) == 2 else (math.nan, math.nan)
+    except ValueError:
+        low = high = math.nan
+    if not (math.isfinite(low) and math.isfinite(high) and 0.0 < low < high):
+        raise argparse.ArgumentTypeError(f"expected {allowed}, got {text!r}")
+    return low, high
 
 
 def line_fluid(args: argparse.Namespace) -> FluidChoice:
@@ -228,8 +247,14 @@ def format_line(report: dict[str, Any], summary: str, n_modes: int, method: str)
     return "\n".join(lines)
 
 
-def plot_grid_hz(report: dict[str, Any], const: line.LineConstants) -> np.ndarray:
+def plot_grid_hz(
+    report: dict[str, Any],
+    const: line.LineConstants,
+    freq_range: tuple[float, float] | None = None,
+) -> np.ndarray:
     """Log grid from 0.5 Hz to a few times the first resonance, covering every requested f.
+
+    ``freq_range`` (Hz, from ``--freq-range``) replaces those bounds.
 
     It has as many points as ``line_report`` evaluated (requested + peak grid): JAX compiles
     each eager operation once per shape, so the same length reuses those ~130 compilations
@@ -239,8 +264,11 @@ def plot_grid_hz(report: dict[str, Any], const: line.LineConstants) -> np.ndarra
     # Without a resonance, show up to c/l (twice the peak grid) instead.
     top = PLOT_PEAK_MULTIPLE * peak if peak is not None else float(const.c_m_per_s / const.length_m)
     freqs = report["freq_hz"]
-    start = min(PLOT_START_HZ, 0.8 * min(freqs))
-    stop = max(top, 1.25 * max(freqs))
+    if freq_range is not None:
+        start, stop = freq_range
+    else:
+        start = min(PLOT_START_HZ, 0.8 * min(freqs))
+        stop = max(top, 1.25 * max(freqs))
     return np.geomspace(start, stop, len(freqs) + PEAK_GRID_POINTS)
 
 
@@ -267,7 +295,8 @@ def plot_title(
 
 
 def _peak_label(name: str, shown: str, report: dict[str, Any]) -> str:
-    """Legend text with the first resonance, e.g. 'exact: first peak 57.88 Hz, 4.548'.
+    """Legend text with the first resonance in the axis' unit, e.g. 'exact: first peak
+    57.88 Hz, 13.16 dB (x4.548)'.
 
     Args:
         name: model key in the report ("exact" or "modal").
@@ -277,7 +306,7 @@ def _peak_label(name: str, shown: str, report: dict[str, Any]) -> str:
     freq, gain = report["first_peak_hz"][name], report["first_peak_gain"][name]
     if freq is None or gain is None:
         return f"{shown}: no resonance below c/(2 l)"
-    return f"{shown}: first peak {freq:.2f} Hz, {gain:.4g}"
+    return f"{shown}: first peak {freq:.2f} Hz, {20.0 * math.log10(gain):.2f} dB (x{gain:.4g})"
 
 
 def plot_line(
@@ -286,8 +315,10 @@ def plot_line(
     const: line.LineConstants,
     modal: line.ModalLine,
     title: str,
+    freq_range: tuple[float, float] | None = None,
 ) -> None:
-    """Bode magnitude of exact vs modal |P_d/P_u| (dB) and |Q_u/P_u| ((L/min)/MPa).
+    """Bode plot of exact vs modal P_d/P_u (magnitude in dB, phase in degrees) and
+    |Q_u/P_u| ((L/min)/MPa).
 
     Args:
         path: PNG file to write (atomically).
@@ -295,21 +326,24 @@ def plot_line(
         const: line constants.
         modal: the modal line of the report.
         title: figure title (see ``plot_title``).
+        freq_range: (low, high) Hz of the plot; None: 0.5 Hz to 4x the first resonance.
     """
-    grid = plot_grid_hz(report, const)
+    grid = plot_grid_hz(report, const, freq_range)
     curves = dict(zip(("exact", "modal"), transfer_pair(grid, const, modal), strict=True))
     asked = np.asarray(report["freq_hz"])
     # SI m^3/(s Pa) -> (L/min)/MPa: the Q/P gain of this line is then of order 1.
     q_scale = PA_PER_MPA / M3_PER_S_PER_L_PER_MIN
 
-    fig = plotting.figure((8.5, 7.0))
-    ax_p, ax_q = fig.subplots(2, 1, sharex=True)
+    fig = plotting.figure((8.5, 9.5))
+    ax_p, ax_ph, ax_q = fig.subplots(3, 1, sharex=True)
     styles = {"exact": ("black", "-", "o"), "modal": ("tab:orange", "--", "s")}
     for name, h in curves.items():
         color, dash, marker = styles[name]
         shown = name if name == "exact" else f"modal (n = {modal.n_modes})"
         label = _peak_label(name, shown, report)
         ax_p.semilogx(grid, 20 * np.log10(np.abs(h[:, 0, 0])), dash, color=color, label=label)
+        phase = np.degrees(np.unwrap(np.angle(h[:, 0, 0])))
+        ax_ph.semilogx(grid, phase, dash, color=color, label=shown)
         ax_q.loglog(grid, q_scale * np.abs(h[:, 1, 0]), dash, color=color, label=name)
         # Markers at the requested frequencies, taken from the report (the plot shows what
         # was printed); hollow so that both models stay visible where they agree.
@@ -317,22 +351,27 @@ def plot_line(
         qu_pu = np.array([complex(*v) for v in report[name]["qu_pu"]])
         marks = {"linestyle": "none", "marker": marker, "mfc": "none", "mec": color, "ms": 7}
         ax_p.semilogx(asked, 20 * np.log10(np.abs(pd_pu)), label=f"{name} at requested f", **marks)
+        # The requested points on the unwrapped curve: the curve's phase at those f.
+        ax_ph.semilogx(asked, np.interp(np.log(asked), np.log(grid), phase), **marks)
         ax_q.loglog(asked, q_scale * np.abs(qu_pu), **marks)
         peak = report["first_peak_hz"][name]
         if peak is not None:
-            for ax in (ax_p, ax_q):
+            for ax in (ax_p, ax_ph, ax_q):
                 ax.axvline(peak, color=color, lw=0.8, ls=":")
     ax_p.set_ylabel(r"$|P_d\,/\,P_u|$  (dB)")
+    ax_ph.set_ylabel(r"$\angle P_d\,/\,P_u$  (deg)")
+    ax_ph.set_title(r"phase of $P_d/P_u$ (unwrapped)", fontsize=10)
     ax_q.set_ylabel(r"$|Q_u\,/\,P_u|$  ((L/min)/MPa)")
     ax_q.set_xlabel("frequency  f  (Hz)")
     ax_p.set_title(r"blocked-end pressure ratio $P_d/P_u$ (eq. 1, $Q_d$ = 0)", fontsize=10)
     ax_q.set_title(r"inlet flow per inlet pressure $Q_u/P_u$ ($Q_d$ = 0)", fontsize=10)
-    for ax in (ax_p, ax_q):
+    for ax in (ax_p, ax_ph, ax_q):
         ax.grid(True, which="major", alpha=0.5)
         ax.grid(True, which="minor", alpha=0.15)
         ax.set_xlim(grid[0], grid[-1])
     # "best": a fixed corner hides the markers when the resonance is weak (high viscosity).
     ax_p.legend(loc="best", fontsize=9)
+    ax_ph.legend(loc="best", fontsize=9)
     ax_q.legend(loc="best", fontsize=9)
     fig.suptitle(title, fontsize=10)
     plotting.save(fig, path, dpi=120)
@@ -362,7 +401,7 @@ def run_line(args: argparse.Namespace) -> int:
     if plot_path is not None:
         title = plot_title(choice, const, geometry, args.method, args.modes)
         try:
-            plot_line(plot_path, report, const, modal, title)
+            plot_line(plot_path, report, const, modal, title, args.freq_range)
         except OSError as exc:  # disk full, folder removed meanwhile...: name the target
             raise OSError(f"argument --plot: cannot write {plot_path!r}: {exc}") from exc
         # Keep stdout pure JSON under --json; otherwise say where the figure went.
@@ -400,14 +439,33 @@ def add_line_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         help=f"inner diameter, m (default {float(geom.diameter_m):g})",
     )
     p_line.add_argument(
-        "--modes", type=mode_count, required=True, metavar="n", help="modal sections n >= 1"
+        "--modes",
+        type=mode_count,
+        default=DEFAULT_MODES,
+        metavar="n",
+        help=f"modal sections n >= 1 (default {DEFAULT_MODES}, the plant's)",
     )
     p_line.add_argument(
-        "--method", choices=line.MODAL_METHODS, required=True, help="alpha/beta method (SPEC 2)"
+        "--method",
+        choices=line.MODAL_METHODS,
+        default=DEFAULT_METHOD,
+        help=f"alpha/beta method (SPEC 2; default {DEFAULT_METHOD}, the plant's)",
     )
     p_line.add_argument(
-        "--freq-hz", type=frequency_list, required=True, metavar="F1,F2,...", help="frequencies, Hz"
+        "--freq-hz",
+        type=frequency_list,
+        default=frequency_list(DEFAULT_FREQ_HZ),
+        metavar="F1,F2,...",
+        help=f"frequencies of the table, Hz (default {DEFAULT_FREQ_HZ})",
+    )
+    p_line.add_argument(
+        "--freq-range",
+        type=frequency_range,
+        metavar="F1:F2",
+        help="frequency range of the plot, Hz (default 0.5 Hz to 4x the first resonance)",
     )
     p_line.add_argument("--json", action="store_true", help="print SI values as JSON")
-    p_line.add_argument("--plot", metavar="FILE.png", help="write a Bode magnitude plot")
+    p_line.add_argument(
+        "--plot", metavar="FILE.png", help="write a Bode plot (magnitude, phase, inlet flow)"
+    )
     p_line.set_defaults(handler=run_line)

@@ -1,33 +1,48 @@
 """``hydrajax simulate``: one closed-loop run at one depth, metrics as text or JSON, a plot.
 
-Registered by ``hydrajax.cli.build_parser``; shares its one-line error contract.
+Registered by ``hydrajax.cli.build_parser``; shares its one-line error contract.  The run
+itself is :func:`hydrajax.api.run`, so the Python API gives the same numbers.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from typing import Any
 
-import jax.numpy as jnp
-import numpy as np
-
 from hydrajax import faults as faults_mod
-from hydrajax import gains_io, metrics, plotting
+from hydrajax import health as health_mod
+from hydrajax import metrics
 from hydrajax.cli import common as _cli
-from hydrajax.closed_loop import Trajectory, divergence_time_s, simulate_closed_loop
-from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
-from hydrajax.physics.plant import plant_params_at_depth
-from hydrajax.references import AMPLITUDE_N, REFERENCES, make_reference
+from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.gains_io import PRESETS
+from hydrajax.references import REFERENCES
 
 MAX_DURATION_S = 600.0  # 60,000 samples; beyond that a single run is not what users want
+JUMP = health_mod.JUMP_FRACTION  # a reference step larger than this x A is an edge
+
+
+def _epilog() -> str:
+    """The indices and health criteria, one line each (``simulate --help``)."""
+    lines = ["indices (SPEC 6; A = --amplitude-n, F = force, r = reference):"]
+    lines += [f"  {k:<10} {v}" for k, v in metrics.DEFINITIONS.items()]
+    lines.append("health (healthy = none of these; a warning on stderr otherwise):")
+    lines += [f"  {k:<16} {v}" for k, v in health_mod.DEFINITIONS.items()]
+    return "\n".join(lines)
 
 
 def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     """Add the ``simulate`` subcommand to ``sub`` (an argparse subparsers action)."""
-    p = sub.add_parser("simulate", parents=parents, help="closed-loop run at one depth")
+    p = sub.add_parser(
+        "simulate",
+        parents=parents,
+        help="closed-loop run at one depth",
+        description="One closed-loop run at one depth: SPEC 6 indices on the true and the "
+        "estimated force, a health verdict, optionally a plot and a rig-log CSV.",
+        epilog=_epilog(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--controller", choices=CONTROLLER_KINDS, help="pi, eabc or efabc")
     p.add_argument(
         "--depth-m",
@@ -38,18 +53,18 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
     )
     p.add_argument("--allow-extrapolation", action="store_true", help="allow depth > 11,000 m")
     p.add_argument("--reference", choices=REFERENCES, required=True, help="square or sine")
+    _cli.add_reference_arguments(p)
     group = p.add_mutually_exclusive_group()
     group.add_argument("--gains", metavar="FILE", help="gains YAML (schema hydrajax.gains/v1)")
-    group.add_argument(
-        "--preset", choices=gains_io.PRESETS, help="shipped gain set (default: baseline)"
-    )
+    group.add_argument("--preset", choices=PRESETS, help="shipped gain set (default: baseline)")
     p.add_argument(
         "--duration-s",
         type=_cli.positive_number("s"),
         default=20.0,
         metavar="T",
-        help="horizon, s (default 20)",
+        help="horizon, s (default 20; at least 0.02: two samples)",
     )
+    _cli.add_sensor_arguments(p)
     p.add_argument(
         "--fault",
         action="append",
@@ -59,45 +74,38 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
         + "; ".join(faults_mod.FAULT_SYNTAX.values())
         + f"; CHANNEL is one of {', '.join(faults_mod.CHANNELS)}",
     )
-    p.add_argument("--plot", metavar="FILE.png", help="write force tracking / error / command")
+    p.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help="write force and error, pressures, command / spool, position, with the indices",
+    )
+    p.add_argument(
+        "--log-out",
+        metavar="FILE.csv",
+        help="write the run as a rig log: t_s,u_ma,x_p_m,p1s_pa,p2s_pa,force_n (the sensed "
+        "x_p, P_1s, P_2s with their noise, the applied command, the true force)",
+    )
     p.add_argument("--json", action="store_true", help="print SI metrics as JSON")
     p.set_defaults(handler=run_simulate)
 
 
-def _controller(args: argparse.Namespace) -> ControllerParams:
-    """Gains from --gains, else the preset for --controller (errors become usage errors)."""
-    if args.gains is not None:
-        try:
-            loaded = gains_io.load_gains(args.gains).params
-        except gains_io.GainsFileError as exc:
-            raise _cli.UsageError(f"argument --gains: {exc}") from exc
-        if args.controller is not None and args.controller != loaded.kind:
-            raise _cli.UsageError(
-                f"argument --controller: {args.controller!r} but {args.gains} holds "
-                f"{loaded.kind!r} gains"
-            )
-        return loaded
-    if args.controller is None:
-        raise _cli.UsageError("argument --controller is required unless --gains is given")
-    return gains_io.load_preset(args.preset or "baseline", args.controller)
+def _finite_or_none(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
-def _metrics_dict(tr: Trajectory, force: str, reference: str) -> dict[str, float | None]:
-    """Table 3 (square) or Table 4 (sine) indices; inf (never settled) becomes null in JSON.
-
-    A diverged run has no indices: every one is null (the report's ``diverged`` says why),
-    never the small number an exploded-and-clipped trajectory could give.
-    """
-    m = metrics.indices(tr, reference, force=force)
-    values = {k: float(m[k]) for k in metrics.INDEX_NAMES[reference]}
-    return {k: (v if math.isfinite(v) else None) for k, v in values.items()}
+def _indices(values: dict[str, float]) -> dict[str, float | None]:
+    """inf (never settled, or diverged: the report's ``diverged`` says which) -> null."""
+    return {k: _finite_or_none(v) for k, v in values.items()}
 
 
 def _text(report: dict[str, Any]) -> str:
     """Human-readable summary (SI, N and s; % where the paper uses %)."""
     lines = [
         f"{report['controller'].upper()} at {report['depth_m']:g} m, {report['reference']} "
-        f"reference, {report['duration_s']:g} s ({report['gains_source']})",
+        f"reference (A {report['amplitude_n']:g} N, f {report['frequency_hz']:g} Hz), "
+        f"{report['duration_s']:g} s ({report['gains_source']})",
         f"{'metric':<12}{'true force':>14}{'estimated':>14}",
     ]
     for key, value in report["metrics"].items():
@@ -105,6 +113,9 @@ def _text(report: dict[str, Any]) -> str:
         fmt = lambda v: "never" if v is None else f"{v:.4g}"  # noqa: E731
         lines.append(f"{key:<12}{fmt(value):>14}{fmt(est):>14}")
     lines.append(f"finite: {report['finite']}, saturated samples: {report['saturated_samples']}")
+    if any(report["sensors"].values()):
+        noise = ", ".join(f"{k} {v:g}" for k, v in report["sensors"].items() if v)
+        lines.append(f"sensors: {noise} (seed {report['seed']})")
     if report["diverged"]:
         lines.append(f"DIVERGED at t = {report['diverged_at_s']:g} s: the indices are undefined")
     if report["faults"]:
@@ -112,80 +123,271 @@ def _text(report: dict[str, Any]) -> str:
             f"faults: {', '.join(report['faults'])}; readings held (non-finite): "
             f"{report['measurement_held_samples']} samples"
         )
+    h = report["health"]
+    window = f"window [{h['window_start_s']:.2f}, {h['window_end_s']:.2f}) s"
+    if not h["window_settled"]:
+        window += ", in the start transient: divergence and saturation only"
+    verdict = (
+        "healthy" if report["healthy"] else "UNHEALTHY: " + "; ".join(report["health_reasons"])
+    )
+    lines.append(f"health: {verdict} ({window})")
     return "\n".join(lines)
 
 
-def _plot(tr: Trajectory, report: dict[str, Any], path: str) -> None:
+def settled_mask(t, r, amplitude_n: float):
+    """Samples at least ``health.GRACE_S`` after the start and after every reference jump.
+
+    The error there is what tracking looks like; before, it is the step response.
+    """
+    import numpy as np
+
+    jumps = np.concatenate([[0], 1 + np.flatnonzero(np.abs(np.diff(r)) > JUMP * amplitude_n)])
+    latest = jumps[np.searchsorted(jumps, np.arange(t.size), side="right") - 1]
+    return t - t[latest] >= health_mod.GRACE_S - 1e-9
+
+
+def error_limits(err, mask, pad: float = 0.25) -> tuple[float, float]:
+    """y-limits of the error axis: 0.5-99.5th percentile of the settled samples, padded.
+
+    A start-up transient or a square edge (thousands of N for 0.5 s) would otherwise
+    squash the settled error (a few N) into a line.  All samples when few are settled.
+    """
+    import numpy as np
+
+    x = err[mask & np.isfinite(err)] if np.count_nonzero(mask) >= 10 else err[np.isfinite(err)]
+    if x.size == 0:
+        return -1.0, 1.0
+    lo, hi = np.percentile(x, [0.5, 99.5])
+    lo, hi = min(lo, 0.0), max(hi, 0.0)
+    span = max(hi - lo, 1e-6)
+    return float(lo - pad * span), float(hi + pad * span)
+
+
+def _indices_text(report: dict[str, Any]) -> list[str]:
+    """Lines for the figure: the indices, then the verdict and one line per reason."""
+    units = {"t_s_s": "s", "e_s_pct": "%", "delta_pct": "%", "M_e_n": "N", "mu_n": "N"}
+    units["sigma_n"] = "N"
+    parts = []
+    for key, value in report["metrics"].items():
+        shown = "never" if value is None else f"{value:.4g} {units[key]}"
+        parts.append(f"{key} = {shown}")
+    lines = ["true force: " + ",  ".join(parts)]
+    if report["healthy"]:
+        return [*lines, "health: healthy"]
+    return [*lines, "health: UNHEALTHY", *report["health_reasons"]]
+
+
+def _plot(tr: Any, report: dict[str, Any], path: str) -> None:
+    """Six panels an engineer reads: force, error, port and chamber pressures, u and x_v, x_p."""
+    import textwrap
+
+    import numpy as np
+
+    from hydrajax import plotting
+
     t = np.asarray(tr.t_s)
-    fig = plotting.figure((7.5, 6.5), layout="tight")
-    axes = fig.subplots(3, 1, sharex=True)
-    axes[0].plot(t, np.asarray(tr.force_ref_n) / 1e3, "k--", lw=1, label="reference")
-    axes[0].plot(t, np.asarray(tr.force_n) / 1e3, lw=1.2, label="true force (load cell)")
-    axes[0].plot(t, np.asarray(tr.force_pipeline_n) / 1e3, lw=0.8, label="pipeline-model force")
-    axes[0].set_ylabel("force (kN)")
-    axes[0].legend(loc="best", fontsize=8)
-    axes[1].plot(t, np.asarray(tr.force_n - tr.force_ref_n), lw=1)
-    axes[1].set_ylabel("error F - r (N)")
-    axes[2].plot(t, np.asarray(tr.u_ma), lw=1)
-    axes[2].set_ylabel("command u (mA)")
-    axes[2].set_xlabel("time (s)")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.suptitle(
-        f"{report['controller'].upper()}, {report['depth_m']:g} m, {report['reference']} "
-        f"({report['gains_source']})",
-        fontsize=10,
+    arr = lambda x: np.asarray(x, dtype=float)  # noqa: E731
+    fig = plotting.figure((9.0, 12.5), layout="constrained")
+    ax_f, ax_e, ax_ps, ax_pc, ax_u, ax_x = fig.subplots(6, 1, sharex=True)
+    ax_f.plot(t, arr(tr.force_ref_n) / 1e3, "k--", lw=1.0, label="reference r")
+    ax_f.plot(t, arr(tr.force_n) / 1e3, color="tab:blue", lw=1.2, label="true F (load cell)")
+    ax_f.plot(
+        t, arr(tr.force_pipeline_n) / 1e3, color="tab:orange", lw=0.8, ls=":", label="estimated F"
     )
-    plotting.save(fig, path, dpi=120)
+    ax_f.set_ylabel("force (kN)")
+    ax_f.legend(loc="upper right", fontsize=8, ncol=3)
 
+    err = arr(tr.force_n) - arr(tr.force_ref_n)
+    err_est = arr(tr.force_pipeline_n) - arr(tr.force_ref_n)
+    ax_e.plot(t, err, color="tab:blue", lw=0.9, label="true F - r")
+    ax_e.plot(t, err_est, color="tab:orange", lw=0.7, ls=":", label="estimated F - r")
+    ax_e.axhline(0.0, color="k", lw=0.5)
+    mask = settled_mask(t, arr(tr.force_ref_n), report["amplitude_n"])
+    lo, hi = error_limits(err, mask)
+    ax_e.set_ylim(lo, hi)
+    title = f"tracking error (axis: samples >= {health_mod.GRACE_S:g} s after the start or an edge)"
+    if np.any(np.isfinite(err) & ((err < lo) | (err > hi))):
+        # The clipped transient, in full, in an inset.
+        inset = ax_e.inset_axes([0.72, 0.40, 0.27, 0.52])
+        inset.plot(t, err, color="tab:blue", lw=0.7)
+        inset.text(0.03, 0.95, "full scale (N)", transform=inset.transAxes, fontsize=7, va="top")
+        inset.tick_params(labelsize=6)
+        inset.grid(alpha=0.3)
+        title += f"; clipped: {np.nanmin(err):.4g} to {np.nanmax(err):.4g} N"
+    ax_e.set_ylabel("error (N)")
+    ax_e.set_title(title, fontsize=9)
+    ax_e.legend(loc="upper left", fontsize=8, ncol=2)
 
-def run_simulate(args: argparse.Namespace) -> int:
-    """``hydrajax simulate``: validate, run one closed loop, report."""
-    depth = _cli.checked_depth_m(args.depth_m, args.allow_extrapolation)
-    _cli.warn_if_extrapolated(depth)
-    plot_path = _cli.checked_plot_path(args.plot)
-    if args.duration_s > MAX_DURATION_S:
-        raise _cli.UsageError(
-            f"argument --duration-s: {args.duration_s:g} s exceeds {MAX_DURATION_S:g} s"
+    mpa = lambda x: arr(x) / 1e6  # noqa: E731
+    ax_ps.plot(t, mpa(tr.p1s_pa), color="tab:red", lw=1.0, label="$P_{1s}$ true")
+    ax_ps.plot(t, mpa(tr.p2s_pa), color="tab:purple", lw=1.0, label="$P_{2s}$ true")
+    if any(report["sensors"].values()) or report["faults"]:
+        ax_ps.plot(
+            t, mpa(tr.p1s_meas_pa), color="tab:red", lw=0.5, alpha=0.5, label="$P_{1s}$ sensed"
         )
+        ax_ps.plot(
+            t, mpa(tr.p2s_meas_pa), color="tab:purple", lw=0.5, alpha=0.5, label="$P_{2s}$ sensed"
+        )
+    ax_ps.set_ylabel("valve ports (MPa)")
+    ax_ps.legend(loc="best", fontsize=8, ncol=4)
+
+    ax_pc.plot(t, mpa(tr.p1c_pa), color="tab:red", lw=1.0, label="$P_{1c}$ true")
+    ax_pc.plot(t, mpa(tr.p1c_hat_pa), color="tab:red", lw=0.9, ls="--", label="$P_{1c}$ estimated")
+    ax_pc.plot(t, mpa(tr.p2c_pa), color="tab:purple", lw=1.0, label="$P_{2c}$ true")
+    ax_pc.plot(
+        t, mpa(tr.p2c_hat_pa), color="tab:purple", lw=0.9, ls="--", label="$P_{2c}$ estimated"
+    )
+    ax_pc.set_ylabel("chambers (MPa)")
+    ax_pc.legend(loc="best", fontsize=8, ncol=4)
+
+    ax_u.plot(t, arr(tr.u_ma), color="tab:green", lw=0.9, label="command u (mA)")
+    ax_u.set_ylabel("command u (mA)")
+    ax_v = ax_u.twinx()
+    ax_v.plot(t, arr(tr.x_v_m) * 1e6, color="tab:brown", lw=0.7, ls="--", label="spool $x_v$ (µm)")
+    ax_v.set_ylabel("spool $x_v$ (µm)")
+    handles = ax_u.get_legend_handles_labels()[0] + ax_v.get_legend_handles_labels()[0]
+    ax_u.legend(handles, [h.get_label() for h in handles], loc="upper right", fontsize=8, ncol=2)
+
+    ax_x.plot(t, arr(tr.x_p_m) * 1e6, color="tab:gray", lw=1.0, label="true")
+    if any(report["sensors"].values()):
+        ax_x.plot(t, arr(tr.x_p_meas_m) * 1e6, color="k", lw=0.4, alpha=0.5, label="sensed")
+        ax_x.legend(loc="upper right", fontsize=8, ncol=2)
+    ax_x.set_ylabel("piston $x_p$ (µm)")
+    ax_x.set_xlabel("time t (s)")
+    for ax in (ax_f, ax_e, ax_ps, ax_pc, ax_u, ax_x):
+        ax.grid(alpha=0.3)
+    title = (
+        f"{report['controller'].upper()}, {report['depth_m']:g} m, {report['reference']} "
+        f"A = {report['amplitude_n']:g} N, f = {report['frequency_hz']:g} Hz "
+        f"({report['gains_source']})"
+    )
+    body = "\n".join(w for line in _indices_text(report) for w in textwrap.wrap(line, 130))
+    fig.suptitle(f"{title}\n{body}", fontsize=9)
+    plotting.save(fig, path, dpi=110)
+
+
+def _scenario(specs: list[str]) -> Any:
+    if not specs:
+        return None
     scenario = None
-    for spec in args.fault:
+    for spec in specs:
         try:
             scenario = faults_mod.parse_fault(spec, scenario)
         except faults_mod.FaultSpecError as exc:
             raise _cli.UsageError(f"argument {exc}") from exc
-    ctrl = _controller(args)
-    reference = make_reference(args.reference, args.duration_s)
-    if args.reference == "square" and args.duration_s < 10.0:
+    return scenario
+
+
+def run_simulate(args: argparse.Namespace) -> int:
+    """``hydrajax simulate``: validate, run one closed loop, report."""
+    import numpy as np
+
+    from hydrajax import api, gains_io
+
+    depth = _cli.checked_depth_m(args.depth_m, args.allow_extrapolation)
+    _cli.warn_if_extrapolated(depth)
+    plot_path = _cli.checked_plot_path(args.plot)
+    log_path = _cli.checked_output_path(args.log_out, "--log-out", ".csv")
+    _cli.checked_reference(args)
+    if args.duration_s > MAX_DURATION_S:
+        raise _cli.UsageError(
+            f"argument --duration-s: {args.duration_s:g} s exceeds {MAX_DURATION_S:g} s"
+        )
+    n_samples = int(round(args.duration_s / 0.01))
+    if n_samples < api.MIN_SAMPLES:
+        raise _cli.UsageError(
+            f"argument --duration-s: {args.duration_s:g} s gives {n_samples} sample(s) at "
+            f"Ts = 0.01 s; a run needs at least {api.MIN_SAMPLES} (0.02 s)"
+        )
+    scenario = _scenario(args.fault)
+    if scenario is not None:
+        last = (n_samples - 1) * 0.01
+        for name, onset in faults_mod.fault_onsets_s(scenario):
+            if onset > last + 1e-9:
+                raise _cli.UsageError(
+                    f"argument --fault: {name} starts at {onset:g} s, after the last sample "
+                    f"({last:g} s) of the {args.duration_s:g} s run: it would never act"
+                )
+    if args.gains is None and args.controller is None:
+        raise _cli.UsageError("argument --controller is required unless --gains is given")
+    try:
+        ctrl = api.controller_params(
+            None if args.gains else args.controller, args.gains, args.preset
+        )
+    except gains_io.GainsFileError as exc:
+        raise _cli.UsageError(f"argument --gains: {exc}") from exc
+    if args.controller is not None and args.controller != ctrl.kind:
+        raise _cli.UsageError(
+            f"argument --controller: {args.controller!r} but {args.gains} holds {ctrl.kind!r} gains"
+        )
+    if args.reference == "square" and args.duration_s < 0.5 / args.frequency_hz:
         print(
-            f"{_cli.PROG}: warning: the square metrics use the first rising phase [0, 10 s); "
-            "it is cut short",
+            f"{_cli.PROG}: warning: the square metrics use the first rising phase "
+            f"[0, {0.5 / args.frequency_hz:g} s); it is cut short",
             file=sys.stderr,
         )
-    tr = simulate_closed_loop(
-        plant_params_at_depth(jnp.asarray(depth)), ctrl, reference, faults=scenario
+    result = api.run(
+        controller=None,
+        depth_m=depth,
+        reference=args.reference,
+        gains=ctrl,
+        sensors=_cli.sensors_from_args(args),
+        seed=args.seed,
+        amplitude_n=args.amplitude_n,
+        frequency_hz=args.frequency_hz,
+        duration_s=args.duration_s,
+        faults=scenario,
+        allow_extrapolation=args.allow_extrapolation,
     )
-    t_div = float(divergence_time_s(tr))
+    tr = result.trajectory
+    t_div = result.health.numbers["diverged_at_s"]
+    names = metrics.INDEX_NAMES[args.reference]
     report = {
         "controller": ctrl.kind,
         "depth_m": depth,
         "reference": args.reference,
-        "amplitude_n": AMPLITUDE_N,
+        "amplitude_n": args.amplitude_n,
+        "frequency_hz": args.frequency_hz,
         "duration_s": args.duration_s,
         "gains_source": args.gains or f"preset {args.preset or 'baseline'}",
-        "metrics": _metrics_dict(tr, "force_n", args.reference),
-        "metrics_estimated": _metrics_dict(tr, "force_pipeline_n", args.reference),
+        "sensors": _cli.sensors_report(args),
+        "seed": args.seed,
+        "metrics": _indices(result.metrics),
+        "metrics_estimated": _indices(result.metrics_estimated),
         "finite": bool(np.all(np.asarray(tr.finite))),
         "saturated_samples": int(np.sum(np.asarray(tr.saturated))),
         "diverged": math.isfinite(t_div),
         "diverged_at_s": t_div if math.isfinite(t_div) else None,
+        "healthy": result.health.healthy,
+        "health_reasons": list(result.health.reasons),
+        "health": {k: _finite_or_none(v) for k, v in result.health.numbers.items()},
         "faults": list(args.fault),
         "measurement_held_samples": int(np.sum(np.asarray(tr.measurement_held))),
+        "definitions": {
+            **{k: metrics.DEFINITIONS[k] for k in names},
+            **{f"health.{k}": v for k, v in health_mod.DEFINITIONS.items()},
+        },
     }
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        print(_text(report))
+    if not result.health.healthy:
+        print(
+            f"{_cli.PROG}: warning: unhealthy run: {health_mod.reasons_text(result.health)}",
+            file=sys.stderr,
+        )
+    print(_cli.to_json(report) if args.json else _text(report))
+    if log_path is not None:
+        from hydrajax import logs
+
+        log = logs.log_from_trajectory(tr)
+        logs.write_log(log_path, log)
+        bad = int(np.sum(~np.isfinite(np.stack([log.x_p_m, log.p1s_pa, log.p2s_pa]))))
+        if bad:
+            print(
+                f"{_cli.PROG}: warning: {log_path}: {bad} sensed values are NaN (sensor "
+                "dropout); hydrajax.logs.read_log refuses such rows, as it would a rig's",
+                file=sys.stderr,
+            )
+        if not args.json:
+            print(f"log written to {log_path}")
     if plot_path is not None:
         _plot(tr, report, plot_path)
         if not args.json:
