@@ -105,7 +105,7 @@ def recompute(gainfiles: dict) -> float:
         for key, rec in loaded.metrics.items():
             for ref, values in rec["after"].items():
                 for name, v in values.items():
-                    if isinstance(v, bool):
+                    if isinstance(v, bool | str):  # finite, healthy, health_reasons
                         continue
                     w = again[key][ref][name]
                     if math.isfinite(v) or math.isfinite(w):

@@ -464,7 +464,7 @@ def test_gain_file_metrics_are_reproducible(resumed):
             for ref, indices in fresh[key].items():
                 for name, value in indices.items():
                     rec = recorded[key][when][ref][name]
-                    if isinstance(value, bool) or math.isinf(value):
+                    if isinstance(value, bool | str) or math.isinf(value):
                         assert rec == value, (key, when, ref, name)
                     else:
                         # Acceptance: 1e-9 relative (the same inputs give the same bits).
@@ -533,3 +533,32 @@ def test_new_parameter_values_and_depths_reuse_the_compiled_gradient(xla_compile
         (_, aux), g = loss_mod.loss_and_grad(z, base, b, ones, key, spec=spec, settings=SETTINGS)
         assert np.all(np.isfinite(np.asarray(g)))
     assert len(xla_compiles) == before
+
+
+def test_a_gain_file_given_as_config_is_named_as_such(capsys, tmp_path):
+    gains = tmp_path / "gains.yaml"
+    gains_io.save_gains(gains, gains_io.load_preset("baseline", "efabc"))
+    from hydrajax import cli
+
+    code = cli.main(["tune", "--config", str(gains), "--out", str(tmp_path / "x.yaml")])
+    _, err = capsys.readouterr()
+    assert code == 2 and err.count("\n") == 1
+    assert "this is a gain file" in err and "not a tuning config" in err and "gains.yaml" in err
+
+
+def test_tune_lists_every_file_it_wrote(tmp_path):
+    from hydrajax.cli.tune import written_files
+
+    made = {n: tmp_path / n for n in ("t.yaml", "t.md", "t.csv", "a.png", "b.png", "c.png")}
+    for p in made.values():
+        p.write_text("x")
+    paths = {
+        "yaml": made["t.yaml"],
+        "markdown": made["t.md"],
+        "log": made["t.csv"],
+        "checkpoint": tmp_path / "t.ckpt.npz",  # not written by a short job
+        "plots": {"loss": made["a.png"], "square": made["b.png"], "sine": made["c.png"]},
+    }
+    assert written_files(paths) == [made[n] for n in ("t.yaml", "t.md", "t.csv")] + [
+        made[n] for n in ("a.png", "b.png", "c.png")
+    ]

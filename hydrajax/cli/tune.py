@@ -153,5 +153,20 @@ def run_tune(args: argparse.Namespace) -> int:
             raise
         print(f"{PROG}: error: {' '.join(str(e).split())}", file=sys.stderr)
         return EXIT_FAILURE
-    print(result.paths["yaml"])
+    for path in written_files(result.paths):
+        print(f"wrote {path}")
     return EXIT_OK
+
+
+def written_files(paths: dict) -> list[pathlib.Path]:
+    """Every file a tuning job wrote (``TuneResult.paths``, plots flattened), gain file first.
+
+    Only those that exist: the checkpoint, for one, is written every few iterations and
+    a job shorter than that has none.
+    """
+    flat: list[pathlib.Path] = []
+    for key in ("yaml", "markdown", "log", "checkpoint", "plots"):
+        value = paths.get(key)
+        values = value.values() if isinstance(value, dict) else [value]
+        flat += [pathlib.Path(v) for v in values if v is not None]
+    return [p for p in flat if p.is_file()]

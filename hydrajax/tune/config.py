@@ -37,6 +37,9 @@ DEFAULT_FREEZE: dict[str, tuple[str, ...]] = {
 }
 
 
+GAIN_SCHEMA_PREFIX = "hydrajax.gains/"  # gains_io.SCHEMA's family (a file of another kind)
+
+
 class ConfigError(ValueError):
     """An invalid tuning configuration; the message names the key."""
 
@@ -273,6 +276,13 @@ def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
             d = {}
         if not isinstance(d, Mapping):
             _fail(f"expected a mapping, got {type(d).__name__}", "(top level)")
+        if "schema" in d and str(d["schema"]).startswith(GAIN_SCHEMA_PREFIX):
+            _fail(
+                f"this is a gain file (schema {d['schema']}), not a tuning config; give it to "
+                "simulate / sweep / reproduce as --gains, or write a config with keys such as "
+                "controller, start, depths_m, stages (tuning/three_depths.yaml)",
+                "",
+            )
         kwargs: dict[str, Any] = {}
         for k, v in d.items():
             if k not in _FIELDS:

@@ -26,7 +26,7 @@ import numpy as np
 import optax
 
 import hydrajax
-from hydrajax import files, gains_io, metrics, plotting
+from hydrajax import files, gains_io, health, metrics, plotting
 from hydrajax.closed_loop import Trajectory
 from hydrajax.control.controller import ControllerParams
 from hydrajax.references import AMPLITUDE_N, DURATION_S, FREQUENCY_HZ
@@ -44,9 +44,14 @@ def depth_key(depth_m: float) -> str:
 
 
 def _metric_dict(traj: Trajectory, name: str, force: str) -> dict[str, Any]:
+    """Indices of one run; on the true force also its health verdict (``hydrajax.health``)."""
     m = metrics.indices(traj, name, force=force, amplitude_n=AMPLITUDE_N, frequency_hz=FREQUENCY_HZ)
     out: dict[str, Any] = {k: float(m[k]) for k in METRIC_KEYS[name]}
     out["finite"] = bool(m["finite"])
+    if force == "force_n":
+        verdict = health.health(traj, AMPLITUDE_N, FREQUENCY_HZ)
+        out["healthy"] = verdict.healthy
+        out["health_reasons"] = health.reasons_text(verdict)
     return out
 
 
@@ -177,11 +182,21 @@ def _num(x: Any, spec: str = ".4g") -> str:
     return format(x, spec)
 
 
+def _health_cell(square: dict[str, Any], sine: dict[str, Any]) -> str:
+    """'healthy', or which reference is not and why (older files have no verdict: '-')."""
+    if "healthy" not in square or "healthy" not in sine:
+        return "-"
+    sick = [(r, m) for r, m in (("square", square), ("sine", sine)) if not m["healthy"]]
+    if not sick:
+        return "healthy"
+    return "; ".join(f"{r}: {m['health_reasons']}" for r, m in sick)
+
+
 def metrics_table(depth_metrics_doc: dict[str, Any], depths_m: Sequence[float]) -> str:
     """Markdown before/after table of Table 3/4 indices per depth (true force)."""
     head = (
-        "| depth | | t_s (s) | e_s (%) | delta (%) | M_e (N) | mu (N) | sigma (N) |\n"
-        "|---|---|---|---|---|---|---|---|\n"
+        "| depth | | t_s (s) | e_s (%) | delta (%) | M_e (N) | mu (N) | sigma (N) | health |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
     )
     rows = []
     for depth in depths_m:
@@ -192,7 +207,8 @@ def metrics_table(depth_metrics_doc: dict[str, Any], depths_m: Sequence[float]) 
                 f"| {depth:g} m | {when} | {_num(sq['t_s_s'], '.2f')}"
                 f" | {_num(sq['e_s_pct'], '.3f')} | {_num(sq['delta_pct'], '.2f')}"
                 f" | {_num(si['M_e_n'], '.2f')}"
-                f" | {_num(si['mu_n'], '.3f')} | {_num(si['sigma_n'], '.3f')} |"
+                f" | {_num(si['mu_n'], '.3f')} | {_num(si['sigma_n'], '.3f')}"
+                f" | {_health_cell(sq, si)} |"
             )
     return head + "\n".join(rows) + "\n"
 
@@ -256,7 +272,9 @@ the start parameters, geometric mean over references, `{c.reduction}` over depth
 
 {metrics_table(doc_metrics, c.depths_m)}
 Square: first rising phase [0, 10 s); sine: whole 20 s.  Estimated-force indices are in
-the YAML (`square_estimated`, `sine_estimated`).
+the YAML (`square_estimated`, `sine_estimated`).  health: the `hydrajax.health` verdict of
+each 20 s run on the true force (error RMS, spectral peak, saturation, estimate departure over
+its last second; divergence), `healthy` and `health_reasons` in the YAML.
 
 ## Loss history
 
