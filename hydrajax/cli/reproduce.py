@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from typing import Any
 
 from hydrajax import gains_io
@@ -40,6 +41,8 @@ def add_reproduce_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> No
         metavar="T",
         help="horizon, s (default 20: one period of the 0.05 Hz references)",
     )
+    _cli.add_reference_arguments(p)
+    _cli.add_sensor_arguments(p)
     p.set_defaults(handler=run_reproduce)
 
 
@@ -56,12 +59,32 @@ def run_reproduce(args: argparse.Namespace) -> int:
             raise _cli.UsageError(f"argument --gains: two files for controller {params.kind!r}")
         gain_sets[params.kind] = params
         sources[params.kind] = os.path.basename(path)
+    _cli.checked_reference(args)
+    if int(round(args.duration_s / 0.01)) < 2:
+        raise _cli.UsageError(
+            f"argument --duration-s: {args.duration_s:g} s gives fewer than 2 samples at "
+            "Ts = 0.01 s (at least 0.02 s)"
+        )
     out = os.path.abspath(args.out)
     if os.path.exists(out) and not os.path.isdir(out):
         raise _cli.UsageError(f"argument --out: {args.out!r} exists and is not a folder")
-    result = reproduce.run_comparison(gain_sets, duration_s=args.duration_s)
+    result = reproduce.run_comparison(
+        gain_sets,
+        duration_s=args.duration_s,
+        sensors=_cli.sensors_from_args(args),
+        seed=args.seed,
+        amplitude_n=args.amplitude_n,
+        frequency_hz=args.frequency_hz,
+    )
     title = ", ".join(f"{k.upper()}: {v}" for k, v in sources.items())
     paths = reproduce.write_report(result, out, title, None)
     print(reproduce.summary_sentence(result))
+    sick = reproduce.unhealthy_runs(result)
+    if sick:
+        print(
+            f"{_cli.PROG}: warning: {len(sick)} unhealthy runs (diagnostics.md): "
+            + " | ".join(sick),
+            file=sys.stderr,
+        )
     print(f"wrote {len(paths)} files to {out}")
     return _cli.EXIT_OK

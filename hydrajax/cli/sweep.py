@@ -76,6 +76,8 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         help="depths (default 0:11000:250, 45 depths)",
     )
     p.add_argument("--reference", choices=("sine", "square", "both"), default="both")
+    _cli.add_reference_arguments(p)
+    _cli.add_sensor_arguments(p)
     p.add_argument(
         "--vary",
         type=vary_spec,
@@ -112,6 +114,8 @@ def run_sweep(args: argparse.Namespace) -> int:
     if n_points > MAX_POINTS:
         raise _cli.UsageError(f"argument --depths-m/--vary: {n_points} points exceed {MAX_POINTS}")
     refs = ("sine", "square") if args.reference == "both" else (args.reference,)
+    _cli.checked_reference(args)
+    sensors = _cli.sensors_from_args(args)
     import jax
 
     devices = args.devices or min(jax.local_device_count(), n_points)
@@ -122,15 +126,35 @@ def run_sweep(args: argparse.Namespace) -> int:
         for label, params in sets.items():
             for ref in refs:
                 t0 = time.perf_counter()
-                res = sweep.sweep(params, args.depths_m, (ref,), second, values, devices=devices)
+                res = sweep.sweep(
+                    params,
+                    args.depths_m,
+                    (ref,),
+                    second,
+                    values,
+                    devices=devices,
+                    sensors=sensors,
+                    seed=args.seed,
+                    amplitude_n=args.amplitude_n,
+                    frequency_hz=args.frequency_hz,
+                )
                 results.setdefault(label, {k: v for k, v in res.items() if k not in refs})
                 results[label][ref] = res[ref]
                 done.append(f"{label}: {ref}")
                 n_div = int(np.sum(res[ref]["diverged"]))
+                n_sick = int(np.sum(~np.asarray(res[ref]["health.healthy"], bool)))
+                notes = [f"{n_div} diverged"] if n_div else []
+                notes += [f"{n_sick} unhealthy, reasons in sweep.csv"] if n_sick else []
                 print(
                     f"{label}: {n_points} points, {ref}, in {time.perf_counter() - t0:.1f} s"
-                    + (f" ({n_div} diverged)" if n_div else "")
+                    + (f" ({'; '.join(notes)})" if notes else "")
                 )
+                if n_sick:
+                    print(
+                        f"{_cli.PROG}: warning: {label}, {ref}: {n_sick} of {n_points} runs "
+                        "unhealthy (sweep.csv: health_reasons)",
+                        file=sys.stderr,
+                    )
     except KeyboardInterrupt:
         # Keep what is complete: only gain sets with every reference done go to the CSV.
         complete = {k: v for k, v in results.items() if all(r in v for r in refs)}

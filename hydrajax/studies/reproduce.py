@@ -38,10 +38,12 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import files, plotting
+from hydrajax import health as health_mod
 from hydrajax import metrics as metrics_mod
 from hydrajax._pytree import broadcast_batch
 from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
+from hydrajax.control.sensors import SensorParams
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import (
     AMPLITUDE_N,
@@ -104,21 +106,50 @@ PNG_DPI = 100
 # ----------------------------------------------------------------------------------------
 
 
-def square_phase_s(duration_s: float) -> float:
+def _amplitude(result: Mapping[str, Any]) -> float:
+    return float(result.get("amplitude_n", AMPLITUDE_N))
+
+
+def _frequency(result: Mapping[str, Any]) -> float:
+    return float(result.get("frequency_hz", FREQUENCY_HZ))
+
+
+def _phase(result: Mapping[str, Any]) -> float:
+    return square_phase_s(result["duration_s"], _frequency(result))
+
+
+def square_phase_s(duration_s: float, frequency_hz: float = FREQUENCY_HZ) -> float:
     """Length of the first rising phase inside the horizon, s (10 s for the full run)."""
-    return min(0.5 / FREQUENCY_HZ, duration_s)
+    return min(0.5 / frequency_hz, duration_s)
 
 
-@functools.partial(jax.jit, static_argnames=("reference_names",))
-def _indices_of(traj: Trajectory, reference_names: tuple[str, ...]) -> dict:
-    """SPEC 6 indices [ref][on][name] -> (n_depth,) of a (n_ref, n_depth, K) trajectory."""
+@functools.partial(
+    jax.jit, static_argnames=("reference_names", "amplitude_n", "frequency_hz", "ts_s")
+)
+def _indices_of(
+    traj: Trajectory,
+    reference_names: tuple[str, ...],
+    amplitude_n: float = AMPLITUDE_N,
+    frequency_hz: float = FREQUENCY_HZ,
+    ts_s: float = 0.01,
+) -> dict:
+    """SPEC 6 indices [ref][on][name] -> (n_depth,) of a (n_ref, n_depth, K) trajectory.
+
+    Each [ref] also holds "health": the ``health.HealthArrays`` of every depth.
+    """
     mets = {}
+    kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz}
     for i, name in enumerate(reference_names):
         tr = jax.tree_util.tree_map(lambda x, i=i: x[i], traj)
         mets[name] = {
-            on: jax.vmap(functools.partial(metrics_mod.indices, reference=name, force=force))(tr)
+            on: jax.vmap(functools.partial(metrics_mod.indices, reference=name, force=force, **kw))(
+                tr
+            )
             for on, force in (("true", "force_n"), ("estimated", "force_pipeline_n"))
         }
+        mets[name]["health"] = jax.vmap(
+            lambda t: health_mod.health_arrays(t, amplitude_n, frequency_hz, ts_s)
+        )(tr)
     return mets
 
 
@@ -128,6 +159,10 @@ def _batched_kind(
     refs: Reference,
     config: SimConfig,
     reference_names: tuple[str, ...],
+    sensors: SensorParams | None = None,
+    seed: int = 0,
+    amplitude_n: float = AMPLITUDE_N,
+    frequency_hz: float = FREQUENCY_HZ,
 ) -> tuple[Trajectory, dict]:
     """All (reference, depth) runs of one controller, in one batch, and their indices.
 
@@ -137,6 +172,8 @@ def _batched_kind(
         refs: references stacked on a leading axis, leaves (n_ref, K).
         config: sampling settings.
         reference_names: names of the stacked references, in order (static).
+        sensors, seed: sensor noise of every run, and its seed (the same for every run).
+        amplitude_n, frequency_hz: the references' A and f (indices and health).
 
     Returns:
         (Trajectory with leaves (n_ref, n_depth, K), indices [ref][on][name] -> (n_depth,)).
@@ -148,11 +185,19 @@ def _batched_kind(
         lambda x: jnp.broadcast_to(x, (n_ref, *x.shape)).reshape(-1, *x.shape[1:]), plants
     )
     flat_refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n_depth, axis=0), refs)
+    n = n_ref * n_depth
     traj = simulate_closed_loop_batch(
-        flat_plants, broadcast_batch(ctrl, n_ref * n_depth), flat_refs, config
+        flat_plants,
+        broadcast_batch(ctrl, n),
+        flat_refs,
+        config,
+        sensors=sensors,
+        keys=broadcast_batch(jax.random.PRNGKey(seed), n),
     )
     traj = jax.tree_util.tree_map(lambda x: x.reshape(n_ref, n_depth, *x.shape[1:]), traj)
-    return traj, _indices_of(traj, reference_names)
+    return traj, _indices_of(
+        traj, reference_names, float(amplitude_n), float(frequency_hz), float(config.ts_s)
+    )
 
 
 def _diagnostics(traj: Trajectory, ts_s: float) -> dict[str, np.ndarray]:
@@ -183,6 +228,10 @@ def run_comparison(
     duration_s: float = 20.0,
     config: SimConfig = SimConfig(),
     progress: bool = True,
+    sensors: SensorParams | None = None,
+    seed: int = 0,
+    amplitude_n: float = AMPLITUDE_N,
+    frequency_hz: float = FREQUENCY_HZ,
 ) -> dict[str, Any]:
     """Every controller x depth x reference, one jitted batched call per controller.
 
@@ -193,10 +242,15 @@ def run_comparison(
         duration_s: horizon, s (the paper's: one 20 s period of the 0.05 Hz references).
         config: sampling period and RK4 substeps (SPEC 3-4 defaults).
         progress: print one line per batched call (name, seconds) to stderr.
+        sensors: sensor noise / quantisation of every run (None: ideal sensors).
+        seed: its seed, the same for every run (common random numbers).
+        amplitude_n, frequency_hz: the references' A and f.
 
     Returns:
         Dict described in the module docstring, plus "names", "depths_m", "references",
-        "duration_s", "ts_s", "wall_s" (seconds per batched call) and "gain_sets".
+        "duration_s", "ts_s", "amplitude_n", "frequency_hz", "wall_s" (seconds per
+        batched call), "gain_sets" and "health" ([name][reference]: a
+        ``health.Health`` per depth).
     """
     if not gain_sets:
         raise ValueError("gain_sets is empty")
@@ -209,7 +263,7 @@ def run_comparison(
     depths = np.asarray(depths_m, dtype=float).reshape(-1)
     ts_s = float(config.ts_s)
     plants = jax.vmap(plant_params_at_depth)(jnp.asarray(depths))
-    sampled = [make_reference(r, duration_s, ts_s) for r in references]
+    sampled = [make_reference(r, duration_s, ts_s, amplitude_n, frequency_hz) for r in references]
     refs = jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *sampled)
 
     result: dict[str, Any] = {
@@ -218,6 +272,9 @@ def run_comparison(
         "references": references,
         "duration_s": float(duration_s),
         "ts_s": ts_s,
+        "amplitude_n": float(amplitude_n),
+        "frequency_hz": float(frequency_hz),
+        "health": {},
         "gain_sets": dict(gain_sets),
         "trajectories": {},
         "metrics": {},
@@ -230,7 +287,17 @@ def run_comparison(
             raise TypeError(f"gain_sets[{name!r}] is {type(ctrl).__name__}, not ControllerParams")
         t0 = time.perf_counter()
         traj, mets = jax.block_until_ready(
-            _batched_kind(plants, ctrl, refs, config, reference_names=references)
+            _batched_kind(
+                plants,
+                ctrl,
+                refs,
+                config,
+                reference_names=references,
+                sensors=sensors,
+                seed=seed,
+                amplitude_n=amplitude_n,
+                frequency_hz=frequency_hz,
+            )
         )
         wall = time.perf_counter() - t0
         result["wall_s"][name] = wall
@@ -246,6 +313,7 @@ def run_comparison(
         result["metrics"][name] = {}
         result["finite"][name] = {}
         result["diagnostics"][name] = {}
+        result["health"][name] = {}
         for i, ref in enumerate(references):
             tr = jax.tree_util.tree_map(lambda x, i=i: x[i], traj_np)
             result["trajectories"][name][ref] = tr
@@ -255,6 +323,9 @@ def run_comparison(
             }
             result["finite"][name][ref] = {on: np.asarray(mets[ref][on]["finite"]) for on in ON}
             result["diagnostics"][name][ref] = _diagnostics(tr, ts_s)
+            result["health"][name][ref] = health_mod.verdicts(
+                mets[ref]["health"], amplitude_n, frequency_hz
+            )
     return result
 
 
@@ -324,7 +395,7 @@ def _markdown(header: list[str], rows: list[list[str]]) -> str:
 
 def _index_table(result: Mapping[str, Any], reference: str, indices: tuple[str, ...], on: str):
     depths = result["depths_m"]
-    phase = square_phase_s(result["duration_s"])
+    phase = _phase(result)
     header = ["controller"] + [f"{_HEADERS[i]} {depth_label(d)}" for d in depths for i in indices]
     rows = []
     for name in ordered_names(result):
@@ -377,20 +448,42 @@ def table4_markdown(result: Mapping[str, Any], on: str = "true") -> str:
     return _index_table(result, "sine", SINE_INDICES, on)
 
 
+def health_cell(verdict: health_mod.Health) -> str:
+    """'healthy', or 'UNHEALTHY: reason; reason' (a table cell, a CSV value)."""
+    return "healthy" if verdict.healthy else "UNHEALTHY: " + health_mod.reasons_text(verdict)
+
+
 def diagnostics_markdown(result: Mapping[str, Any], reference: str = "sine") -> str:
-    """Limit-cycle diagnostics of one reference: tail error std, dominant f, σ_u, saturation."""
+    """Limit-cycle diagnostics of one reference: tail error std, dominant f, σ_u, saturation,
+    and the health verdict (``hydrajax.health``)."""
     depths = result["depths_m"]
-    header = ["controller", "depth"] + [_HEADERS[k] for k in DIAGNOSTICS]
+    header = ["controller", "depth"] + [_HEADERS[k] for k in DIAGNOSTICS] + ["health"]
     rows = []
     for name in ordered_names(result):
         diag = result["diagnostics"][name][reference]
         fin = result["finite"][name][reference]["true"]
+        verdicts = result["health"][name][reference]
         for d, depth in enumerate(depths):
             rows.append(
                 [controller_label(name), depth_label(depth)]
                 + [format_value(k, diag[k][d], bool(fin[d])) for k in DIAGNOSTICS]
+                + [health_cell(verdicts[d])]
             )
     return _markdown(header, rows)
+
+
+def unhealthy_runs(result: Mapping[str, Any]) -> list[str]:
+    """'EFABC sine 11,000 m: reason; ...' for every run whose verdict is unhealthy."""
+    out = []
+    for name in ordered_names(result):
+        for ref in result["references"]:
+            for depth, verdict in zip(result["depths_m"], result["health"][name][ref], strict=True):
+                if not verdict.healthy:
+                    out.append(
+                        f"{controller_label(name)} {ref} {depth_label(depth)}: "
+                        + health_mod.reasons_text(verdict)
+                    )
+    return out
 
 
 def _report_markdown(
@@ -401,10 +494,11 @@ def _report_markdown(
     table = table3_markdown if square else table4_markdown
     what = (
         f"square reference (Table 3 analogue): first rising phase "
-        f"[0, {square_phase_s(result['duration_s']):g} s) of the ±{AMPLITUDE_N:g} N, "
-        f"{FREQUENCY_HZ:g} Hz square wave"
+        f"[0, {_phase(result):g} s) of the ±{_amplitude(result):g} N, "
+        f"{_frequency(result):g} Hz square wave"
         if square
-        else f"sine reference (Table 4 analogue): {AMPLITUDE_N:g} N, {FREQUENCY_HZ:g} Hz, "
+        else f"sine reference (Table 4 analogue): {_amplitude(result):g} N, "
+        f"{_frequency(result):g} Hz, "
         f"error F - r over [0, {result['duration_s']:g} s)"
     )
     out = [f"# {title}: {what}\n"]
@@ -454,7 +548,7 @@ def summary_sentence(result: Mapping[str, Any], on: str = "true") -> str:
 
     Example: "0 m: EFABC (125.8 N) < EABC (127.9 N) < PI (243.5 N) by sine M_e; ...".
     """
-    phase = square_phase_s(result["duration_s"])
+    phase = _phase(result)
     clauses = []
     for d, depth in enumerate(result["depths_m"]):
         parts = []
@@ -511,6 +605,18 @@ def metrics_rows(result: Mapping[str, Any]) -> list[dict[str, Any]]:
                                 "status": status,
                             }
                         )
+            for depth, verdict in zip(result["depths_m"], result["health"][name][ref], strict=True):
+                rows.append(
+                    {
+                        "controller": name,
+                        "depth_m": f"{depth:g}",
+                        "reference": ref,
+                        "metric": "healthy",
+                        "value": str(verdict.healthy),
+                        "on": "true",
+                        "status": "ok" if verdict.healthy else "unhealthy",
+                    }
+                )
     return rows
 
 
@@ -559,14 +665,16 @@ def _rms(x: np.ndarray) -> float:
 def plot_tracking(result: Mapping[str, Any], reference: str, title: str):
     """(a) rows = depths: r and F of every controller (kN), and the error F - r (N).
 
-    Controllers that oscillate (tail error std > ``OSCILLATION_SIGMA_N``) are drawn behind
+    Controllers that oscillate (tail error std > 5 % of A, ``OSCILLATION_SIGMA_N`` at the
+    paper's A) are drawn behind
     the others, translucent, and named so in the error panel's legend; the axes are capped at
     ``TRACKING_Y_CAP`` x A so that such a band does not flatten the other curves.
     """
     depths = result["depths_m"]
     fig, axes = _figure(depths.size, 2)
     names = ordered_names(result)
-    cap = TRACKING_Y_CAP * AMPLITUDE_N
+    cap = TRACKING_Y_CAP * _amplitude(result)
+    oscillating_n = metrics_mod.SETTLING_BAND * _amplitude(result)
     for d, depth in enumerate(depths):
         ax_f, ax_e = axes[d]
         tr0 = result["trajectories"][names[0]][reference]
@@ -577,7 +685,7 @@ def plot_tracking(result: Mapping[str, Any], reference: str, title: str):
         for z, name in enumerate(sorted(names, key=lambda n: -sigma[n])):
             tr = result["trajectories"][name][reference]
             fin = bool(result["finite"][name][reference]["true"][d])
-            osc = (not fin) or sigma[name] > OSCILLATION_SIGMA_N
+            osc = (not fin) or sigma[name] > oscillating_n
             lab = controller_label(name)
             if not fin:
                 lab += " (diverged)"
@@ -593,7 +701,7 @@ def plot_tracking(result: Mapping[str, Any], reference: str, title: str):
             ax_e.plot(t, tr.force_n[d] - tr.force_ref_n[d], lw=0.8, label=lab, **style)
         ax_e.axhline(0.0, color="k", lw=0.5)
         if reference == "square":
-            band = metrics_mod.SETTLING_BAND * AMPLITUDE_N
+            band = metrics_mod.SETTLING_BAND * _amplitude(result)
             for s in (band, -band):
                 ax_e.axhline(s, color="grey", lw=0.6, ls=":")
         errs = [result["trajectories"][n][reference].force_n[d] - tr0.force_ref_n[d] for n in names]
@@ -605,7 +713,7 @@ def plot_tracking(result: Mapping[str, Any], reference: str, title: str):
         ax_f.set_ylabel(f"{depth_label(depth)}\nforce (kN)")
         ax_e.set_ylabel("error F - r (N)")
         # Legend per row only where a controller oscillates (its label says so).
-        if any(sigma[n] > OSCILLATION_SIGMA_N for n in names):
+        if any(sigma[n] > oscillating_n for n in names):
             ax_e.legend(loc="upper right", fontsize=7, framealpha=0.9)
         for ax in (ax_f, ax_e):
             ax.grid(True, alpha=0.4)

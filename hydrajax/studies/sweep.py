@@ -15,13 +15,16 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from hydrajax import files, metrics, plotting
+from hydrajax import files, health, metrics, plotting
 from hydrajax._pytree import broadcast_batch, replace
 from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
+from hydrajax.control.sensors import SensorParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
-from hydrajax.references import make_reference
+from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, make_reference
 from hydrajax.sharding import check_devices
+
+TS_S = 0.01  # the rig's sampling period (SimConfig's default, which the batch uses)
 
 # Second swept parameter: name -> (description with unit, how it modifies the plant).
 SECOND_PARAMETERS: dict[str, str] = {
@@ -54,23 +57,49 @@ def _grid_plants(depths, values, *, name, nominal_fluid):
     return plants, ctrl_fluid
 
 
-def _indices_of(tr) -> dict[str, jnp.ndarray]:
-    """SPEC 6 indices of a batch of trajectories (``metrics.indices``: inf where diverged)."""
-    out: dict[str, jnp.ndarray] = {}
-    for reference in ("square", "sine"):
-        m = jax.vmap(functools.partial(metrics.indices, reference=reference))(tr)
-        out.update({k: m[k] for k in metrics.INDEX_NAMES[reference]})
-    out["finite"] = m["finite"]
-    out["diverged"] = m["diverged"]
-    out["diverged_at_s"] = divergence_time_s(tr)
-    return out
+@functools.cache
+def _summary(amplitude_n: float, frequency_hz: float, ts_s: float):
+    """The in-program reduction of a sweep batch: indices and health of every point.
+
+    Cached, so that the same (A, f, Ts) gives the same function object: the batch's
+    ``summary`` is static (a new function would compile the batch anew).
+    """
+
+    def indices_of(tr) -> dict[str, jnp.ndarray]:
+        """SPEC 6 indices (``metrics.indices``: inf where diverged) and health verdicts."""
+        out: dict[str, jnp.ndarray] = {}
+        kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz}
+        for reference in ("square", "sine"):
+            m = jax.vmap(functools.partial(metrics.indices, reference=reference, **kw))(tr)
+            out.update({k: m[k] for k in metrics.INDEX_NAMES[reference]})
+        out["finite"] = m["finite"]
+        out["diverged"] = m["diverged"]
+        out["diverged_at_s"] = divergence_time_s(tr)
+        verdict = jax.vmap(lambda t: health.health_arrays(t, amplitude_n, frequency_hz, ts_s))(tr)
+        out.update({f"health.{k}": v for k, v in verdict._asdict().items()})
+        return out
+
+    return indices_of
 
 
-def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fluid, devices):
+def _indices(
+    ctrl: ControllerParams,
+    depths,
+    name,
+    values,
+    reference,
+    nominal_fluid,
+    devices,
+    sensors,
+    seed,
+    summary,
+):
     """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop.
 
     Called at the top level, so the batch runs as ``simulate_closed_loop_batch``'s two
     programs and the result does not depend on ``devices`` (``hydrajax.closed_loop``).
+    Every point draws the same sensor noise (one seed: common random numbers, so depths
+    differ by the plant only).
     """
     n = depths.shape[0]
     plants, ctrl_fluid = _grid_plants(depths, values, name=name, nominal_fluid=nominal_fluid)
@@ -78,10 +107,21 @@ def _indices(ctrl: ControllerParams, depths, name, values, reference, nominal_fl
         plants,
         broadcast_batch(ctrl, n),
         broadcast_batch(reference, n),
+        sensors=sensors,
+        keys=broadcast_batch(jax.random.PRNGKey(seed), n),
         controller_fluid=ctrl_fluid,
         devices=devices,
-        summary=_indices_of,
+        summary=summary,
     )
+
+
+def health_of(result: dict[str, Any], reference: str, i: int, j: int) -> health.Health:
+    """The health verdict of grid point (depth i, second value j) of a ``sweep`` result."""
+    res = result[reference]
+    arrays = health.HealthArrays(
+        **{k: res[f"health.{k}"][i, j] for k in health.HealthArrays._fields}
+    )
+    return health.verdict(arrays, result["amplitude_n"], result["frequency_hz"])
 
 
 def sweep(
@@ -92,6 +132,10 @@ def sweep(
     second_values: Sequence[float] | None = None,
     duration_s: float = 20.0,
     devices: int = 1,
+    sensors: SensorParams | None = None,
+    seed: int = 0,
+    amplitude_n: float = AMPLITUDE_N,
+    frequency_hz: float = FREQUENCY_HZ,
 ) -> dict[str, Any]:
     """Run ``ctrl`` at every depth (x every second-parameter value), one vmap per reference.
 
@@ -105,9 +149,14 @@ def sweep(
         devices: shard the grid points over this many local devices
             (``hydrajax.sharding``; the grid is padded with copies of its last point to a
             multiple of ``devices``).
+        sensors: sensor noise / quantisation of every run (None: ideal sensors).
+        seed: noise seed, the same for every point (common random numbers).
+        amplitude_n, frequency_hz: the references' A and f.
 
     Returns:
-        {"depths_m", "second", "second_values", reference: {index: array (n_depth, n_second)}}.
+        {"depths_m", "second", "second_values", "amplitude_n", "frequency_hz",
+        reference: {index: array (n_depth, n_second)}}; the health verdict's arrays are
+        the ``health.<field>`` entries (:func:`health_of` gives one point's verdict).
     """
     depths = np.asarray(depths_m, dtype=float)
     if second is not None and second not in SECOND_PARAMETERS:
@@ -116,10 +165,17 @@ def sweep(
         )
     values = np.asarray([0.0] if second is None else second_values, dtype=float)
     grid_d, grid_v = (a.ravel() for a in np.meshgrid(depths, values, indexing="ij"))
-    out: dict[str, Any] = {"depths_m": depths, "second": second, "second_values": values}
+    out: dict[str, Any] = {
+        "depths_m": depths,
+        "second": second,
+        "second_values": values,
+        "amplitude_n": float(amplitude_n),
+        "frequency_hz": float(frequency_hz),
+    }
     check_devices(devices)
+    summary = _summary(float(amplitude_n), float(frequency_hz), TS_S)
     for ref_name in references:
-        ref = make_reference(ref_name, duration_s)
+        ref = make_reference(ref_name, duration_s, TS_S, amplitude_n, frequency_hz)
         res = jax.device_get(
             _indices(
                 ctrl,
@@ -129,6 +185,9 @@ def sweep(
                 ref,
                 second == "beta_scale",
                 devices,
+                sensors,
+                seed,
+                summary,
             )
         )
         out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
@@ -162,6 +221,7 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     header = ["gains", "depth_m"] + ([second] if second else [])
     header += [f"{r}_{k}" for r in refs for k in index_names[r]]
     header += ["finite"] + [f"{r}_diverged_at_s" for r in refs]
+    header += [f"{r}_{c}" for r in refs for c in ("healthy", "health_reasons")]
     w.writerow(header)
     for label, res in results.items():
         for i, z in enumerate(depths):
@@ -173,6 +233,9 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
                 for r in refs:
                     t_div = float(res[r]["diverged_at_s"][i, j])
                     row.append(repr(t_div) if np.isfinite(t_div) else "")
+                for r in refs:
+                    verdict = health_of(res, r, i, j)
+                    row += [str(verdict.healthy), health.reasons_text(verdict)]
                 w.writerow(row)
     paths = []
     csv_path = os.path.join(out_dir, "sweep.csv")
@@ -184,17 +247,23 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     labels = {"M_e_n": "sine M_e (N)", "sigma_n": "sine sigma (N)", "t_s_s": "square t_s (s)"}
     fig = plotting.figure((7.5, 2.4 * len(panels)), layout="tight")
     axes = np.atleast_1d(fig.subplots(len(panels), 1, sharex=True))
+    any_sick = False
     for ax, (r, k) in zip(axes, panels, strict=True):
         for label, res in results.items():
             for j, v in enumerate(values):
                 y = np.where(np.isfinite(res[r][k][:, j]), res[r][k][:, j], np.nan)
                 name = label if second is None else f"{label}, {second} = {v:g}"
                 ax.plot(depths, y, ".-", ms=3, lw=1, label=name)
+                sick = ~np.asarray(res[r]["health.healthy"][:, j], bool)
+                if np.any(sick):
+                    ax.plot(depths[sick], y[sick], "x", color="tab:red", ms=6, label="_")
+                    any_sick = True
         ax.set_ylabel(labels[k])
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("working depth (m)")
-    fig.suptitle("depth sweep (gaps: never settled or diverged)", fontsize=10)
+    note = "; red x: unhealthy (sweep.csv gives the reasons)" if any_sick else ""
+    fig.suptitle(f"depth sweep (gaps: never settled or diverged{note})", fontsize=10)
     png = os.path.join(out_dir, "sweep.png")
     plotting.save(fig, png, dpi=120)
     paths.append(png)
