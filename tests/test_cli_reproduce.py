@@ -8,8 +8,14 @@ def test_reproduce_writes_tables_and_figures(capsys, tmp_path):
     gains_io.save_gains(g, gains_io.load_preset("paper_literal", "eabc"))
     out = tmp_path / "report"
     code = cli.main(["reproduce", "--out", str(out), "--duration-s", "2", "--gains", str(g)])
-    stdout, _ = capsys.readouterr()
+    stdout, err = capsys.readouterr()
     assert code == 0 and "by sine M_e" in stdout
+    # The paper-literal EABC saturates all the time (README): unhealthy, said once on
+    # stderr and per run in diagnostics.md.
+    warnings = [line for line in err.splitlines() if line.startswith("hydrajax: warning:")]
+    assert len(warnings) == 1 and "EABC" in warnings[0] and "saturated" in warnings[0]
+    diagnostics = (out / "diagnostics.md").read_text()
+    assert "UNHEALTHY: error RMS" in diagnostics and "command saturated 100 %" in diagnostics
     for name in ("table3.md", "table4.md", "metrics.csv", "tracking_sine.png"):
         assert (out / name).stat().st_size > 0
     text = (out / "table4.md").read_text()

@@ -10,7 +10,7 @@ import re
 import numpy as np
 import pytest
 
-from hydrajax import metrics
+from hydrajax import health, metrics
 from hydrajax.closed_loop import simulate_closed_loop
 from hydrajax.control.controller import ControllerParams
 from hydrajax.physics.plant import plant_params_at_depth
@@ -123,11 +123,17 @@ def test_write_report_writes_files(result, tmp_path):
     assert not NAN.search(table3) and "a note" in table3
     with open(tmp_path / "out" / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
-    per_run = 2 * len(reproduce.SQUARE_INDICES) + len(reproduce.DIAGNOSTICS)
+    per_run = 2 * len(reproduce.SQUARE_INDICES) + len(reproduce.DIAGNOSTICS) + 1  # + healthy
     assert len(rows) == len(KINDS) * len(DEPTHS_M) * per_run
     assert {r["on"] for r in rows} == {"true", "estimated"}
     assert all(r["value"].lower() != "nan" for r in rows)
-    assert {r["status"] for r in rows} <= {"ok", "not_settled", "diverged", "undefined"}
+    assert {r["status"] for r in rows} <= {
+        "ok",
+        "not_settled",
+        "diverged",
+        "undefined",
+        "unhealthy",
+    }
 
 
 def test_rejects_unknown_reference():
@@ -135,14 +141,14 @@ def test_rejects_unknown_reference():
         reproduce.run_comparison({"pi": ControllerParams(kind="pi")}, references=("ramp",))
 
 
-def test_batched_call_is_one_compile_per_kind(result):
-    # A second comparison with other gain values of the same kinds must not retrace.
-    before = reproduce._batched_kind_jit._cache_size()
+def test_batched_call_is_one_compile_per_kind(result, xla_compiles):
+    # A second comparison with other gain values of the same kinds must not retrace
+    # (``_batched_kind_jit`` is gone since issue 13: count XLA compilations instead).
     sets = {k: ControllerParams(kind=k, w0_rad_per_s=31.0) for k in KINDS}
     reproduce.run_comparison(
         sets, depths_m=DEPTHS_M, references=(REFERENCE,), duration_s=DURATION_S, progress=False
     )
-    assert reproduce._batched_kind_jit._cache_size() == before
+    assert xla_compiles == []
 
 
 def test_diverged_run_is_reported_not_nan(result, tmp_path):
@@ -159,10 +165,15 @@ def test_diverged_run_is_reported_not_nan(result, tmp_path):
         m = bad["metrics"]["efabc"][REFERENCE][on]
         for k in m:
             m[k] = np.array([m[k][0], np.inf])
+    bad["health"]["efabc"][REFERENCE][1] = health.Health(False, ("diverged at t = 0.50 s",), {})
     text = reproduce.table3_markdown(bad) + reproduce.diagnostics_markdown(bad, REFERENCE)
     assert "diverged" in text and not NAN.search(text)
     assert "EFABC (diverged)" in reproduce.summary_sentence(bad)
     reproduce.write_report(bad, tmp_path, "diverged", None)
     with open(tmp_path / "metrics.csv") as f:
         rows = [r for r in csv.DictReader(f) if r["controller"] == "efabc"]
-    assert {r["status"] for r in rows if r["depth_m"] == "11000"} == {"diverged"}
+    at_11000 = [r for r in rows if r["depth_m"] == "11000"]
+    assert {r["status"] for r in at_11000 if r["metric"] != "healthy"} == {"diverged"}
+    assert [r["value"] for r in at_11000 if r["metric"] == "healthy"] == ["False"]
+    assert "UNHEALTHY: diverged at t = 0.50 s" in text
+    assert reproduce.unhealthy_runs(bad) == [f"EFABC {REFERENCE} 11,000 m: diverged at t = 0.50 s"]

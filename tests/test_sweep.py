@@ -1,5 +1,8 @@
 """Depth sweep: one batched call equals a loop; 2-D grid; CLI contract."""
 
+import csv
+import io
+
 import numpy as np
 
 from hydrajax import cli, gains_io, metrics
@@ -57,6 +60,23 @@ def test_sweep_cli_writes_csv_and_png(capsys, tmp_path):
     lines = (tmp_path / "sweep.csv").read_text().splitlines()
     assert len(lines) == 3 and "sine_M_e_n" in lines[0]
     assert (tmp_path / "sweep.png").stat().st_size > 1000
+    # The health verdict of every point: the baseline PI is healthy at both depths.
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "sweep.csv").read_text())))
+    assert [r["sine_healthy"] for r in rows] == ["True", "True"]
+    assert [r["sine_health_reasons"] for r in rows] == ["", ""]
+
+
+def test_sweep_with_sensor_noise_differs_and_reports_health():
+    from hydrajax.control.sensors import SensorParams
+    from hydrajax.studies import sweep as sweep_mod
+
+    depths = [0.0, 11000.0]
+    noisy = sweep(CTRL, depths, ("sine",), duration_s=2.0, sensors=SensorParams(noise_p_pa=1e4))
+    clean = sweep(CTRL, depths, ("sine",), duration_s=2.0, sensors=SensorParams())
+    # 10 kPa pressure noise on the baseline EFABC: a larger error at both depths.
+    assert np.all(noisy["sine"]["sigma_n"] > 1.5 * clean["sine"]["sigma_n"])
+    for i in range(len(depths)):
+        assert sweep_mod.health_of(clean, "sine", i, 0).healthy
 
 
 def test_sweep_cli_rejects_bad_ranges(capsys, tmp_path):
