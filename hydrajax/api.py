@@ -203,9 +203,10 @@ def run(
         depth = fluid.validate_depth(depth_m, allow_extrapolation=allow_extrapolation)
         plant = plant_params_at_depth(jnp.asarray(depth))
     ref = make_reference(reference, duration_s, ts_s, amplitude_n, frequency_hz)
-    traj = simulate_closed_loop(
-        plant, ctrl, ref, config, sensors=sensors, key=jax.random.PRNGKey(seed), faults=faults
-    )
+    # Ideal sensors draw no noise: no key then, which is also the call
+    # ``simulate_closed_loop(plant, ctrl, ref)`` makes (one compiled program for both).
+    key = None if sensors is None else jax.random.PRNGKey(seed)
+    traj = simulate_closed_loop(plant, ctrl, ref, config, sensors=sensors, key=key, faults=faults)
     kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz}
     on_true = metrics.indices(traj, reference, force="force_n", **kw)
     on_est = metrics.indices(traj, reference, force="force_pipeline_n", **kw)
