@@ -201,3 +201,150 @@ def test_modal_matrices_differentiable_in_viscosity():
     assert np.isfinite(g)
     # Smooth function of nu; central difference at h = 1e-6 nu: truncation ~1e-12, rounding ~1e-8.
     np.testing.assert_allclose(g, fd, rtol=1e-6)
+
+
+# ----------------------------------------------------------------------------------------
+# Method `fitted` (issue 18): exact poles, fitted residues, friction block
+# ----------------------------------------------------------------------------------------
+
+BAND_HZ = np.linspace(0.5, 200.0, 2000)  # the issue's band, 0.1 Hz spacing
+
+
+def np_transfer(s, m):
+    """sum_i (s I - A_i)^-1 B_i G in numpy (= line.modal_transfer, no per-shape compiles)."""
+    a, bg = np.asarray(m.a), np.asarray(m.bg)
+    return np.einsum("fnij,njk->fik", np.linalg.inv(s[:, None, None, None] * np.eye(2) - a), bg)
+
+
+def normalised_errors(nu, n, method="fitted", beta=7e8):
+    """max_f |H_modal - H_exact| / max_f |H_exact| per eq. (1) entry, shape (2, 2)."""
+    c = consts(nu, beta)
+    s = 2j * np.pi * BAND_HZ
+    exact = np.asarray(line.exact_transfer_eq1(s, c))
+    modal = np_transfer(s, line.modal_line_eq1(c, n, method))
+    return np.abs(modal - exact).max(axis=0) / np.abs(exact).max(axis=0)
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_fitted_converges_to_exact_line_in_all_four_entries(nu):
+    errs = {n: normalised_errors(nu, n) for n in (2, 4, 6, 8, 16)}
+    # Acceptance (issue 18): <= 2 % at n = 6 and <= 0.5 % at n = 16 on every entry
+    # (measured: <= 1.2 % and <= 0.06 %, experiments/results/line_fitted.md).
+    assert np.all(errs[6] <= 0.02), errs[6]
+    assert np.all(errs[16] <= 0.005), errs[16]
+    # ... and every entry's error falls monotonically n = 2 -> 4 -> 8 -> 16.
+    chain = np.stack([errs[n] for n in (2, 4, 8, 16)])
+    assert np.all(np.diff(chain, axis=0) < 0.0), chain
+
+
+@pytest.mark.parametrize(
+    ("nu", "beta"), [(60e-6, 7e8), (150e-6, 9e8), (220e-6, 1.1e9), (280e-6, 8e8)]
+)
+def test_fitted_meets_two_percent_between_the_tabulated_viscosities(nu, beta):
+    # Off the three reference points (and off the table's nodes): interpolation in Dn.
+    assert np.all(normalised_errors(nu, 6, beta=beta) <= 0.02)
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_fitted_first_peak_within_half_percent(nu):
+    f_exact, _ = exact_peak(nu)
+    for n in (6, 16):
+        f_modal, _ = modal_peak(nu, n, "fitted")
+        assert abs(f_modal / f_exact - 1.0) < 0.005  # acceptance: 0.5 %
+
+
+@pytest.mark.parametrize("nu", (44e-6, 71e-6, 298e-6))
+def test_fitted_dc_gain_exact_off_the_table_nodes(nu):
+    c = consts(nu)
+    r = float(c.resistance_pa_s_per_m3)
+    scale = np.array([[1.0, r], [1.0 / r, 1.0]])
+    expected = np.array([[1.0, -r], [0.0, 1.0]])
+    for n in (2, 3, 6, 16):
+        dc = np.asarray(line.modal_dc_gain(line.modal_line_eq1(c, n, "fitted")))
+        # The last block absorbs the interpolation's DC defect: rounding only.
+        np.testing.assert_allclose(dc / scale, expected / scale, atol=1e-12)
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_fitted_is_stable_and_passive(nu):
+    c = consts(nu)
+    r = float(c.resistance_pa_s_per_m3)
+    f = np.concatenate([np.linspace(1e-3, 5e3, 50001), np.logspace(np.log10(5e3), 5, 2000)])
+    for n in (2, 4, 6, 16):
+        m = line.modal_line_eq1(c, n, "fitted")
+        assert np.all(np.linalg.eigvals(np.asarray(m.a)).real < 0.0)
+        h = np_transfer(2j * np.pi * f, m)
+        # Impedance entries of eq. (1): P_d = -Z Q_d (Q_d leaves the line) and Q_u = Y P_u;
+        # Re Z >= 0, Re Y >= 0 on the j omega axis (the table keeps a 1 % margin).
+        assert np.min(-h[:, 0, 1].real) / r >= 0.0
+        assert np.min(h[:, 1, 0].real) * r >= 0.0
+        # eq. (2) is the mirror T H T (an exact sign flip): the same impedances.
+        h2 = np_transfer(2j * np.pi * f[::50], line.mirror_to_eq2(m))
+        np.testing.assert_allclose(h2[:, 0, 1], -h[::50, 0, 1], rtol=1e-12)
+
+
+def scipy_gamma_squared(lam, dn):
+    """Gamma^2 = lambda^2 I0/I2 (sqrt(lambda/Dn)) from scipy (independent of line.py)."""
+    z = np.sqrt(lam / dn)
+    return lam**2 * special.ive(0, z) / special.ive(2, z)
+
+
+@pytest.mark.parametrize("nu", (44e-6, 93e-6, 298e-6))
+def test_fitted_acoustic_poles_are_the_exact_poles(nu):
+    c = consts(nu)  # 93 cSt: Dn = 0.089 lies between two table nodes
+    dn = float(c.dissipation_number)
+    m = line.modal_line_eq1(c, 6, "fitted")
+    rate = float(c.c_m_per_s / c.length_m)
+    eig = np.linalg.eigvals(np.asarray(m.a[:5])) / rate  # 5 acoustic blocks, lambda units
+    lam = eig[np.arange(5), np.argmax(eig.imag, axis=1)]
+    w = (np.arange(1, 6) - 0.5) * np.pi
+    # Blocked-line poles: Gamma^2(p_i) = -w_i^2.  Cubic Hermite interpolation on the
+    # 0.09-wide log(Dn) grid leaves ~1e-6 at 44-93 cSt and 1.1e-5 at 298 cSt, where the first
+    # pole moves fastest (it reaches the real axis near Dn = 0.47).
+    np.testing.assert_allclose(scipy_gamma_squared(lam, dn), -(w**2), rtol=3e-5)
+    # The friction block: a real double pole at -Dn j21^2.
+    np.testing.assert_allclose(np.asarray(m.a[5]) / rate, -dn * 5.135622301840683**2 * np.eye(2))
+
+
+@pytest.mark.slow
+def test_fitted_acoustic_blocks_newton_converges():
+    # Compiling the Newton iteration (Bessel series under jvp) takes ~1 min: slow.
+    dn = 0.0890
+    a, p, k = line.fitted_acoustic_blocks(jnp.asarray(dn), 8)
+    w = (np.arange(1, 9) - 0.5) * np.pi
+    np.testing.assert_allclose(scipy_gamma_squared(np.asarray(p), dn), -(w**2), rtol=1e-11)
+    # Rank-one residues (det H = 1), and A_i has eigenvalues p_i, p_i*.
+    det = np.linalg.det(np.asarray(k))
+    assert np.all(np.abs(det) < 1e-12 * np.abs(np.asarray(k)).max(axis=(1, 2)) ** 2)
+    eig = np.sort(np.linalg.eigvals(np.asarray(a)).imag, axis=1)[:, 1]
+    np.testing.assert_allclose(eig, np.asarray(p).imag, rtol=1e-12)
+
+
+def test_fitted_matrices_differentiable_in_viscosity_and_bulk_modulus():
+    def flat(x):
+        nu, beta = x[0] * 1e-4, x[1] * 1e9  # O(1) arguments for the finite differences
+        c = consts(nu, beta)
+        m = line.modal_line_eq1(c, 6, "fitted")
+        rate = c.c_m_per_s / c.length_m
+        z0 = c.z0_pa_s_per_m3
+        unit = jnp.stack([jnp.stack([1.0 + 0.0 * z0, 1.0 / z0]), jnp.stack([z0, 1.0 + 0.0 * z0])])
+        # Dimensionless (P, Z0 Q) form: every entry O(1).
+        return jnp.concatenate([(m.a * unit[None]).ravel(), (m.bg * unit[None]).ravel()]) / rate
+
+    x0 = jnp.array([0.93, 0.7])
+    jac = np.asarray(jax.jacfwd(flat)(x0))
+    assert np.all(np.isfinite(jac))
+    h = 1e-6
+    for k in range(2):
+        e = np.zeros(2)
+        e[k] = h
+        fd = (np.asarray(flat(x0 + e)) - np.asarray(flat(x0 - e))) / (2 * h)
+        # Central difference: truncation ~h^2 = 1e-12, rounding ~1e-16/h = 1e-10.
+        np.testing.assert_allclose(jac[:, k], fd, rtol=1e-5, atol=1e-5 * np.abs(fd).max())
+
+
+def test_fitted_rejects_untabulated_mode_counts():
+    with pytest.raises(ValueError, match="tabulated"):
+        line.modal_line_eq1(consts(93e-6), line.FITTED_MAX_MODES + 1, "fitted")
+    with pytest.raises(ValueError, match="no alpha/beta"):
+        line.modal_factors(0.04, 4, "fitted")

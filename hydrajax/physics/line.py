@@ -10,7 +10,37 @@ Two causalities of the same line appear in hydrajax:
 The exact model (Bessel-function friction, used for validation) is evaluated in the
 frequency domain.  The modal model (Hullender/Yang type, eqs. 4-10) is a sum of n
 second-order modes with frequency-dependent correction factors alpha_i, beta_i and the
-input modifier G that makes the DC gain exact.
+input modifier G that makes the DC gain exact (methods ``jw``, ``linear``).
+
+Method ``fitted`` (issue 18) keeps the same realisation, n blocks x_i' = A_i x_i + B_i G u
+with outputs sum_i x_i (no feedthrough, so the plant stays explicit and the eq. (2) outputs
+stay states), but chooses A_i and B_i G so that all four entries of eq. (1) converge to the
+exact line.  In lambda = s l / c and (P, Z0 Q) units the exact matrix depends on Dn only:
+H = [[sech G, -sqrt(N) tanh G], [tanh G / sqrt(N), sech G]], G = lambda sqrt(N(lambda/Dn)).
+
+1. H is meromorphic in s (even in sqrt N); its acoustic poles are cosh G = 0, i.e.
+   G^2(p_i) = -((i - 1/2) pi)^2, and each residue is rank one, K_i = v_i u_i^T (det H = 1
+   forces det K_i = 0).  A 2-state block with C = I realises one such pair exactly:
+   A_i = V diag(p_i, p_i*) V^-1, V = [v_i, v_i*], B_i G = 2 Re K_i
+   (``fitted_acoustic_blocks``; Hsue and Hullender 1981 use the same exact poles).
+2. The acoustic partial-fraction sum does not converge to H: with 200 exact modes it
+   still misses up to 17 % of the off-diagonal entries at DC (44 cSt).  The remainder is
+   the non-modal part of frequency-dependent friction, centred on the singularities of N
+   (I2(sqrt s_bar) = 0, lambda = -Dn j_{2,k}^2) on the negative real axis.  For n >= 3 the
+   n-th block is therefore a friction block A = r I, r = -Dn j_{2,1}^2: one real pole with a
+   full 2x2 residue (``fitted_friction_pole``); n - 1 acoustic blocks remain.
+3. With the A_i fixed, the response is linear in the B_i G ("residue correction"): they
+   are the weighted least-squares fit of all four entries over theta = omega l / c <= 2 pi
+   (0.5-200 Hz at every depth, weight 1) and up to theta = n_a pi (weight 0.003), subject to
+   the exact DC gain D = [[1, -8 Dn], [0, 1]] (equality) and Re Z >= 0 on a dense grid for
+   the two impedance entries (-P_d/Q_d, Q_u/P_u), so that the line is passive.  The fit is
+   done once per Dn by ``experiments/fit_line_modes.py`` and committed as a table
+   (``line_fitted.npz``, 41 nodes, 0.01 <= Dn <= 0.4, n = 1..16); here it is interpolated
+   (cubic Hermite in log Dn, differentiable) and the last block absorbs the interpolation's
+   ~1e-7 DC defect, so the DC gain is exact to rounding at every Dn.
+   ``experiments/results/line_fitted.md`` has the measured errors: n = 6 within 1.2 % and
+   n = 16 within 0.06 % on all four entries at 44-298 cSt (``jw``: 17-24 %).  n = 1 is a
+   single acoustic block whose residues the DC gain fixes: exact DC, not passive.
 
 Conventions: ``s`` is the Laplace variable in rad/s (complex); ``s_bar = s r0^2 / nu`` is
 its dimensionless form.  Matrices act on column vectors [pressure (Pa), flow (m^3/s)].
@@ -18,15 +48,19 @@ its dimensionless form.  Matrices act on column vectors [pressure (Pa), flow (m^
 
 from __future__ import annotations
 
+import functools
+import pathlib
 from typing import Literal
 
+import jax
 import jax.numpy as jnp
+import numpy as np
 
 from hydrajax._pytree import pytree_dataclass, static_field
 from hydrajax.physics.fluid import FluidProps
 
-ModalMethod = Literal["jw", "linear"]
-MODAL_METHODS: tuple[str, ...] = ("jw", "linear")
+ModalMethod = Literal["jw", "linear", "fitted"]
+MODAL_METHODS: tuple[str, ...] = ("jw", "linear", "fitted")
 
 # |s_bar| above which the power series of I0/I2 hands over to the Hankel expansion.  At
 # 600 the series loses ~3 digits to cancellation (terms reach ~e^17 for imaginary s_bar)
@@ -210,6 +244,9 @@ def modal_factors(
     * ``jw``: match the exact friction at s = j w_i: alpha_i^2 = Re N(j w_i),
       8 alpha_i beta_i = -w_i Im N(j w_i).
     * ``linear``: alpha = beta = 1 (steady laminar friction, for contrast).
+
+    ``fitted`` has no alpha/beta (its blocks are built from exact poles and fitted residues,
+    see ``fitted_blocks_dimless``) and raises here.
     """
     i = jnp.arange(1, n_modes + 1)
     dn = jnp.asarray(dissipation_number)
@@ -222,6 +259,8 @@ def modal_factors(
         alpha = jnp.sqrt(jnp.real(n_jw))  # Re N > 1 on the imaginary axis: no sqrt at 0
         beta = -w * jnp.imag(n_jw) / (8.0 * alpha)
         return alpha, beta
+    if method == "fitted":
+        raise ValueError("modal method 'fitted' has no alpha/beta factors; use modal_line_eq1")
     raise ValueError(f"unknown modal method {method!r}; choose one of {MODAL_METHODS}")
 
 
@@ -242,11 +281,15 @@ def modal_line_eq1(
     Args:
         const: line constants.
         n_modes: number of modes n >= 1.
-        method: alpha/beta method, see ``modal_factors``.
+        method: alpha/beta method, see ``modal_factors``; or ``fitted`` (exact poles and
+            fitted residues, ``fitted_blocks_dimless``).
         use_g: apply the input modifier G (SPEC: not optional; False only to show why).
+            For ``fitted`` it is the final DC correction of the last block instead (G = I).
     """
     if n_modes < 1:
         raise ValueError(f"n_modes must be >= 1, got {n_modes}")
+    if method == "fitted":
+        return _fitted_line_eq1(const, n_modes, use_g=use_g)
     alpha, beta = modal_factors(const.dissipation_number, n_modes, method)
     omega = const.modal_frequency_rad_per_s(n_modes)
     i = jnp.arange(1, n_modes + 1)
@@ -280,6 +323,184 @@ def modal_line_eq1(
     else:
         g = jnp.eye(2, dtype=a.dtype)
     return ModalLine(a=a, b=b, g=g, bg=b @ g, causality="eq1")
+
+
+# ----------------------------------------------------------------------------------------
+# Fitted modal line (issue 18): exact poles, fitted residues, one friction block
+# ----------------------------------------------------------------------------------------
+
+FITTED_MAX_MODES = 16
+"""Largest block count the committed ``fitted`` table holds."""
+
+FITTED_TABLE_PATH = pathlib.Path(__file__).with_name("line_fitted.npz")
+"""Coefficient table written by ``experiments/fit_line_modes.py``."""
+
+_J21_SQUARED = 5.135622301840683**2  # first zero of J2: I2(sqrt s_bar) = 0 at s_bar = -j21^2
+_NEWTON_STEPS = 40  # from the lossless pole; converges quadratically within ~8 at Dn <= 0.4
+
+
+def fitted_acoustic_count(n_modes: int) -> int:
+    """Acoustic blocks of an n-block ``fitted`` line: n for n <= 2, else n - 1 (+ friction)."""
+    return n_modes if n_modes <= 2 else n_modes - 1
+
+
+def fitted_friction_pole(dissipation_number: jnp.ndarray) -> jnp.ndarray:
+    """Real pole of the friction block, lambda = s l / c = -Dn j_{2,1}^2 (dimensionless).
+
+    It sits at the first singularity of N = I0/I2 (I2(sqrt s_bar) = 0, s_bar = -j_{2,1}^2),
+    where the exact line's non-modal (frequency-dependent friction) part is centred.
+    """
+    return -jnp.asarray(dissipation_number) * _J21_SQUARED
+
+
+def fitted_acoustic_blocks(
+    dissipation_number: jnp.ndarray, n_blocks: int
+) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
+    """Exact poles of the blocked line and the matching 2x2 blocks (dimensionless).
+
+    In lambda = s l / c and (P, Z0 Q) units, Gamma^2 = lambda^2 N(lambda / Dn); the poles
+    of eq. (1) are the roots of cosh Gamma = 0, Gamma^2(p_i) = -w_i^2 with
+    w_i = (i - 1/2) pi, found by Newton from the lossless p_i = j w_i.  With
+    u(lambda) = Gamma^2, sinh Gamma = j sigma_i (sigma_i = (-1)^(i+1)) and
+    Gamma(p_i) = j w_i (so sqrt N = j w_i / p_i), the residue of H at p_i is
+
+        K_i = (2 / u'(p_i)) [[w_i sigma_i, w_i^2 / p_i], [p_i, w_i sigma_i]],
+
+    rank one (det = 0): K_i = v_i u_i^T with v_i = [w_i sigma_i, p_i].  A 2-state block
+    with outputs = states (eq. 3) realises exactly such a pole pair: A_i = V diag(p, p*)
+    V^-1 with V = [v_i, v_i*] is real, and B_i G = 2 Re K_i gives the exact residues.
+
+    Args:
+        dissipation_number: Dn (scalar).
+        n_blocks: number of poles m.
+
+    Returns:
+        (a (m, 2, 2) real, poles (m,) complex, residues K (m, 2, 2) complex).
+    """
+    dn = jnp.asarray(dissipation_number)
+    w = (jnp.arange(1, n_blocks + 1) - 0.5) * jnp.pi
+    sigma = jnp.where(jnp.arange(n_blocks) % 2 == 0, 1.0, -1.0)
+
+    def gamma_sq(lam):
+        return lam**2 * bessel_ratio(lam / dn)
+
+    def newton(lam, _):
+        val, slope = jax.jvp(gamma_sq, (lam,), (jnp.ones_like(lam),))
+        return lam - (val + w**2) / slope, None
+
+    p, _ = jax.lax.scan(newton, 1j * w + 0.0 * dn, None, length=_NEWTON_STEPS)
+    _, du = jax.jvp(gamma_sq, (p,), (jnp.ones_like(p),))
+    k = (2.0 / du)[:, None, None] * jnp.stack(
+        [jnp.stack([w * sigma, w**2 / p], -1), jnp.stack([p, w * sigma], -1)], -2
+    )
+    v = jnp.stack([w * sigma + 0.0j, p], -1)  # (m, 2) modal shapes
+    vv = jnp.stack([v, jnp.conj(v)], -1)  # (m, 2, 2), columns v, v*
+    diag = jnp.stack(
+        [jnp.stack([p, jnp.zeros_like(p)], -1), jnp.stack([jnp.zeros_like(p), jnp.conj(p)], -1)],
+        -2,
+    )
+    a = jnp.real(vv @ diag @ _inv2(vv))
+    return a, p, k
+
+
+@functools.lru_cache(maxsize=1)
+def _fitted_table() -> dict[str, np.ndarray]:
+    """The committed table plus Hermite slopes d(value)/d(log Dn) at every node (numpy)."""
+    if not FITTED_TABLE_PATH.exists():
+        raise FileNotFoundError(
+            f"{FITTED_TABLE_PATH} is missing: run experiments/fit_line_modes.py to build it"
+        )
+    with np.load(FITTED_TABLE_PATH) as data:
+        table = {key: np.asarray(data[key]) for key in data.files}
+    h = float(table["log_dn"][1] - table["log_dn"][0])  # uniform grid in log Dn
+    for key in list(table):
+        if key != "log_dn":
+            table[key + "_slope"] = np.gradient(table[key], h, axis=0, edge_order=2)
+    return table
+
+
+def clear_fitted_table_cache() -> None:
+    """Forget the loaded ``fitted`` table (after rebuilding it)."""
+    _fitted_table.cache_clear()
+
+
+def _hermite(log_dn: jnp.ndarray, key: str) -> jnp.ndarray:
+    """Cubic Hermite interpolation of table[key] in log Dn (C1, clamped to the table range).
+
+    Outside [Dn_min, Dn_max] the end values are used (the gradient in Dn is then zero; the
+    DC correction still follows Dn exactly).
+    """
+    table = _fitted_table()
+    grid = table["log_dn"]
+    h = float(grid[1] - grid[0])
+    t = (jnp.clip(log_dn, grid[0], grid[-1]) - grid[0]) / h
+    k = jnp.clip(jnp.floor(t), 0, grid.size - 2).astype(jnp.int32)
+    x = t - k
+    y, m = jnp.asarray(table[key]), jnp.asarray(table[key + "_slope"]) * h
+    h00 = (1.0 + 2.0 * x) * (1.0 - x) ** 2
+    h10 = x * (1.0 - x) ** 2
+    h01 = x**2 * (3.0 - 2.0 * x)
+    h11 = x**2 * (x - 1.0)
+    return h00 * y[k] + h10 * m[k] + h01 * y[k + 1] + h11 * m[k + 1]
+
+
+def fitted_blocks_dimless(
+    dissipation_number: jnp.ndarray, n_modes: int, *, dc_fix: bool = True
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Dimensionless ``fitted`` blocks (A_i, B_i G), each (n, 2, 2), in lambda = s l / c.
+
+    Acoustic blocks (``fitted_acoustic_blocks``) and, for n >= 3, the friction block
+    A = r I (``fitted_friction_pole``); B_i G from the committed least-squares table, all
+    interpolated in log Dn.  ``dc_fix`` then moves the last block's B G by
+    -A_n (D - D_modal) so that the DC gain -sum A_i^-1 B_i G equals D = [[1, -8 Dn], [0, 1]]
+    to rounding (the table meets it at its nodes; interpolation leaves ~1e-7).
+    """
+    # One compiled program per block count instead of ~40 op-by-op dispatches (inlined when
+    # called under an outer jit); the table enters as constants.
+    if not 1 <= n_modes <= FITTED_MAX_MODES:
+        raise ValueError(
+            f"modal method 'fitted' is tabulated for 1 <= n_modes <= {FITTED_MAX_MODES}, "
+            f"got {n_modes}"
+        )
+    return _fitted_blocks_jit(jnp.asarray(dissipation_number), n_modes, dc_fix)
+
+
+def _fitted_blocks(
+    dissipation_number: jnp.ndarray, n_modes: int, dc_fix: bool
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """Body of ``fitted_blocks_dimless`` (traced once per block count)."""
+    dn = jnp.asarray(dissipation_number)
+    log_dn = jnp.log(dn)
+    n_a = fitted_acoustic_count(n_modes)
+    a = _hermite(log_dn, "a_acoustic")[:n_a]
+    if n_a < n_modes:
+        a = jnp.concatenate([a, (fitted_friction_pole(dn) * jnp.eye(2))[None]], axis=0)
+    bg = _hermite(log_dn, f"bg_{n_modes}")
+    if dc_fix:
+        target = jnp.stack([jnp.stack([1.0, -8.0 * dn]), jnp.stack([0.0 * dn, 1.0 + 0.0 * dn])])
+        dc = -jnp.sum(_inv2(a) @ bg, axis=0)
+        bg = bg.at[-1].add(-a[-1] @ (target - dc))
+    return a, bg
+
+
+_fitted_blocks_jit = jax.jit(_fitted_blocks, static_argnums=(1, 2))
+
+
+def _fitted_line_eq1(const: LineConstants, n_modes: int, *, use_g: bool = True) -> ModalLine:
+    """Eq. (1) ``fitted`` line in SI units.
+
+    A = (c/l) S A~ S^-1 and B G = (c/l) S BG~ S^-1 with S = diag(1, 1/Z0): the states
+    become (P, Q) and the time scale seconds; G = I (the input modifier is folded in).
+    """
+    a, bg = fitted_blocks_dimless(const.dissipation_number, n_modes, dc_fix=use_g)
+    rate = const.c_m_per_s / const.length_m
+    z0 = const.z0_pa_s_per_m3
+    # S M S^-1 scales the (0, 1) entry by Z0 and the (1, 0) entry by 1/Z0.
+    unit = jnp.stack([jnp.stack([1.0 + 0.0 * z0, z0]), jnp.stack([1.0 / z0, 1.0 + 0.0 * z0])])
+    a_si = rate * a * unit[None]
+    bg_si = rate * bg * unit[None]
+    eye = jnp.eye(2, dtype=a_si.dtype)
+    return ModalLine(a=a_si, b=bg_si, g=eye, bg=bg_si, causality="eq1")
 
 
 def mirror_to_eq2(line: ModalLine) -> ModalLine:
