@@ -54,3 +54,66 @@ def xla_compiles():
         yield events
     finally:
         jax.monitoring.unregister_event_duration_listener(listener)
+
+
+# Checks moved to the second stage (``pytest -m slow``; .ci/run runs it after the default
+# suite) to keep the default suite under 8 minutes on 2 cores (issue 13).  Each entry is a
+# test id prefix and why it is long (seconds measured on 2 loaded cores, cold cache).  They
+# check the same things as before; nothing is skipped, only scheduled later.
+SLOW_TESTS: dict[str, str] = {
+    "test_interrupt.py::": "six `hydrajax tune` subprocesses with kills (300 s)",
+    "test_cli_reproduce.py::test_reproduce_writes_tables_and_figures": (
+        "the whole 3-controller comparison through the CLI (270 s); the library path is "
+        "covered by test_reproduce.py"
+    ),
+    "test_closed_loop_grad.py::test_gradient_finite_for_every_tunable": (
+        "a differentiated 1 s closed loop per controller kind (70-190 s each)"
+    ),
+    "test_adjoint.py::test_closed_loop_gradient_equals_autodiff": (
+        "JAX's own reverse mode of the closed loop, compiled for the comparison (150 s)"
+    ),
+    "test_adjoint.py::test_plant_parameter_gradient_falls_back_to_autodiff": (
+        "its fixture compiles plant-parameter gradients in both modes (63 s)"
+    ),
+    "test_adjoint.py::test_forward_mode_needs_autodiff": "forward-mode closed loop (62 s)",
+    "test_faults.py::test_numerical_blow_up_is_flagged_with_its_time_never_silent": (
+        "its own fault program (136 s)"
+    ),
+    "test_faults.py::test_supply_sag_law_and_its_effect_on_the_chambers": "(113 s)",
+    "test_faults.py::test_cavitation_clamp_keeps_chambers_at_or_above_vapour_pressure": (
+        "the projection path with JAX autodiff (96 s)"
+    ),
+    "test_faults.py::test_stuck_spool_blocks_the_force_until_it_frees": "(41 s)",
+    "test_float32.py::": "a fresh float32 interpreter compiling the plant (114 s)",
+    "test_tune.py::test_cli_quick_writes_a_loadable_gain_file": (
+        "a `hydrajax tune --quick` subprocess: imports, 2-device compiles, report (95 s)"
+    ),
+    "test_tune.py::test_staged_gradient_equals_one_program_autodiff": (
+        "compiles the one-program value-and-grad next to the staged one (38-180 s)"
+    ),
+    "test_closed_loop.py::test_changing_gain_values_does_not_recompile": (
+        "compiles every controller kind's closed loop once more (81 s)"
+    ),
+    "test_closed_loop.py::test_adaptation_helps_against_a_stiffer_oil": "(50 s)",
+    "test_closed_loop.py::test_batched_over_depths_equals_separate_calls[vmap]": (
+        "the vmap layout's own compile (57 s); the batch-last case stays"
+    ),
+    "test_estimator.py::test_pipeline_estimate_beats_valve_port_pressure": (
+        "an open-loop 5 Hz run per depth (56 s)"
+    ),
+    "test_plant.py::test_gradients_match_central_differences": (
+        "differentiated plant runs (44 s); the closed-loop gradients are checked by "
+        "test_tune.py and test_robust.py"
+    ),
+    "test_line.py::test_modal_matrices_differentiable_in_viscosity": "(58 s)",
+    "test_robust.py::test_robust_gradient_matches_central_differences": (
+        "the robust value-and-grad over rigs with noise and friction (2 min compile)"
+    ),
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        nodeid = item.nodeid.removeprefix("tests/")
+        if any(nodeid.startswith(prefix) for prefix in SLOW_TESTS):
+            item.add_marker(pytest.mark.slow)
