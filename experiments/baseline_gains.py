@@ -17,9 +17,11 @@ Run:  python experiments/baseline_gains.py
 from __future__ import annotations
 
 import csv
+import io
 import itertools
 import pathlib
 import time
+from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -27,7 +29,7 @@ import numpy as np
 
 jax.config.update("jax_enable_x64", True)
 
-from hydrajax import metrics  # noqa: E402
+from hydrajax import files, metrics  # noqa: E402
 from hydrajax._pytree import broadcast_batch, replace  # noqa: E402
 from hydrajax.closed_loop import simulate_closed_loop  # noqa: E402
 from hydrajax.control.controller import ControllerParams  # noqa: E402
@@ -49,6 +51,16 @@ GRIDS = {
         "lambda1": [1e-5, 1e-4, 1e-3],
     },
 }
+
+
+class _Run(NamedTuple):
+    """The leaves ``metrics.indices`` reads, for one run of this grid (no divergence
+    latch is kept here: a non-finite force alone marks a run as diverged)."""
+
+    t_s: np.ndarray
+    force_n: np.ndarray
+    force_ref_n: np.ndarray
+    diverged: bool = False
 
 
 def with_gains(base: ControllerParams, kind: str, values: dict) -> ControllerParams:
@@ -90,16 +102,16 @@ def evaluate(kind: str) -> list[dict]:
         row = dict(zip(names, combo, strict=True))
         worst_me, worst_ts, worst_std, ok = 0.0, 0.0, 0.0, True
         for d, depth in enumerate(DEPTHS_M):
-            sq = metrics.square_metrics(t[g, d], f_sq[g, d], r_sq[g, d])
-            si = metrics.sine_metrics(f_si[g, d], r_si[g, d])
+            sq = metrics.indices(_Run(t[g, d], f_sq[g, d], r_sq[g, d]), "square")
+            si = metrics.indices(_Run(t[g, d], f_si[g, d], r_si[g, d]), "sine")
             err = np.asarray(f_si[g, d] - r_si[g, d])
             tail_std = float(np.std(err[-500:])) if np.all(np.isfinite(err)) else np.inf
-            row[f"sine_M_e_n_{int(depth)}m"] = float(si.M_e_n)
-            row[f"square_t_s_s_{int(depth)}m"] = float(sq.t_s_s)
-            worst_me = max(worst_me, float(si.M_e_n))
-            worst_ts = max(worst_ts, float(sq.t_s_s))
+            row[f"sine_M_e_n_{int(depth)}m"] = float(si["M_e_n"])
+            row[f"square_t_s_s_{int(depth)}m"] = float(sq["t_s_s"])
+            worst_me = max(worst_me, float(si["M_e_n"]))
+            worst_ts = max(worst_ts, float(sq["t_s_s"]))
             worst_std = max(worst_std, tail_std)
-            ok &= bool(si.finite) and bool(sq.finite)
+            ok &= bool(si["finite"]) and bool(sq["finite"])
         row["worst_sine_M_e_n"] = worst_me
         row["worst_square_t_s_s"] = worst_ts
         row["admissible"] = ok and worst_std < 0.25 * 4000.0 and np.isfinite(worst_ts)
@@ -111,10 +123,11 @@ def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     for kind in GRIDS:
         rows = evaluate(kind)
-        with open(OUT / f"baseline_grid_{kind}.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        buf = io.StringIO(newline="")
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+        files.write_text(OUT / f"baseline_grid_{kind}.csv", buf.getvalue())
         good = [r for r in rows if r["admissible"]]
         print(f"{kind}: {len(good)} / {len(rows)} candidates admissible at all depths")
         if good:

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import math
 import pathlib
 import sys
@@ -225,10 +226,11 @@ def main(argv: list[str] | None = None) -> None:
             for n, v, w in zip(c["trajectories"], c["best_loss"], c["wall_s"], strict=True):
                 rows.append([kind, name, n, f"{v:.6g}", f"{w:.3f}"])
 
-    with open(args.out / "compare_optimizers.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["controller", "optimiser", "trajectories", "best_loss", "wall_s"])
-        w.writerows(rows)
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(["controller", "optimiser", "trajectories", "best_loss", "wall_s"])
+    w.writerows(rows)
+    files.write_text(args.out / "compare_optimizers.csv", buf.getvalue())
     _plot(curves, args.out / "compare_optimizers.png")
     text = _markdown(summary, args)
     files.write_text(args.out / "compare_optimizers.md", text)

@@ -51,6 +51,7 @@ jax.config.update("jax_enable_x64", True)
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from hydrajax import files, plotting  # noqa: E402
 from hydrajax.physics import line  # noqa: E402
 from hydrajax.physics.fluid import FluidProps  # noqa: E402
 
@@ -285,21 +286,17 @@ def report() -> None:
     for nu, method, n, z, pmax in checks:
         lines_md.append(f"| {nu * 1e6:.0f} cSt | {method} | {n} | {z:+.3e} | {pmax:.1f} |")
     out = RESULTS / "line_fitted.md"
-    out.write_text("\n".join(lines_md) + "\n")
+    files.write_text(out, "\n".join(lines_md) + "\n")
     print("\n".join(lines_md))
     print(f"wrote {out.relative_to(ROOT)}")
     figure()
 
 
 def figure() -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     f = np.linspace(0.5, 200.0, 800)
     s = 2j * np.pi * f
-    fig, axes = plt.subplots(3, 4, figsize=(13, 8), sharex=True)
+    fig = plotting.figure((13, 8), layout="tight")
+    axes = fig.subplots(3, 4, sharex=True)
     for row, nu in enumerate(NUS):
         c = consts(nu)
         h = np.asarray(line.exact_transfer_eq1(s, c))
@@ -318,9 +315,8 @@ def figure() -> None:
                 ax.set_xlabel("f, Hz")
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("Eq. (1) entries (SI), exact vs jw vs fitted, n = 6")
-    fig.tight_layout()
     out = RESULTS / "line_fitted.png"
-    fig.savefig(out, dpi=70)
+    plotting.save(fig, out, dpi=70)
     print(f"wrote {out.relative_to(ROOT)}")
 
 

@@ -22,6 +22,8 @@ import sys
 import tempfile
 import time
 
+from hydrajax import files
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 RESULT = ROOT / "experiments" / "results" / "startup_time.md"
 COMMAND = ["-m", "hydrajax", "fluid", "--depth-m", "0"]
@@ -104,7 +106,7 @@ def main() -> int:
     after_modules = probes["after (this tree)"]["hydrajax_modules"]
     lines += ["", f"hydrajax modules imported after: {', '.join(after_modules)}", ""]
     RESULT.parent.mkdir(parents=True, exist_ok=True)
-    RESULT.write_text("\n".join(lines), encoding="utf-8")
+    files.write_text(RESULT, "\n".join(lines))
     print("\n".join(lines))
     return 0
 

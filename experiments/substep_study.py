@@ -12,6 +12,7 @@ Run:  python experiments/substep_study.py
 from __future__ import annotations
 
 import csv
+import io
 import pathlib
 
 import jax
@@ -51,10 +52,11 @@ def main() -> None:
         print(
             f"n={n:4d} dt={0.01 / n * 1e3:.4f} ms  max|dF| = " + "  ".join(f"{e:.3e}" for e in errs)
         )
-    with open(OUT / "substep_study.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["n_substeps", "dt_ms", *[f"max_force_err_n_{int(z)}m" for z in DEPTHS_M]])
-        w.writerows(rows)
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(["n_substeps", "dt_ms", *[f"max_force_err_n_{int(z)}m" for z in DEPTHS_M]])
+    w.writerows(rows)
+    files.write_text(OUT / "substep_study.csv", buf.getvalue())
     lines = [
         "| substeps per 10 ms | dt (ms) | "
         + " | ".join(f"max dF vs 4x finer, {int(z)} m (N)" for z in DEPTHS_M)
