@@ -45,7 +45,7 @@ COMMAND_HELP: dict[str, str] = {
     "reproduce": "paper comparison, Tables 3-4",
     "sweep": "indices vs depth, one batched call",
     "tune": "gradient-tune a controller across depths (writes a gain YAML)",
-    "verify": "Monte-Carlo verification of gains on sampled rigs against specs",
+    "verify": "Monte-Carlo verification of a gain file against specs (exit 0 = specs hold)",
     "bench": "speed / memory benchmark of the closed loop and the tuning gradient",
 }
 """One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
