@@ -58,7 +58,8 @@ def xla_compiles():
 
 # Checks moved to the second stage (``pytest -m slow``; .ci/run runs it after the default
 # suite) to keep the default suite under 8 minutes on 2 cores (issue 13).  Each entry is a
-# test id prefix and why it is long (seconds measured on 2 loaded cores, cold cache).  They
+# test id prefix and why it is long (seconds on 2 cores, cold compilation cache, most of
+# them measured while other jobs shared the cores).  They
 # check the same things as before; nothing is skipped, only scheduled later.
 SLOW_TESTS: dict[str, str] = {
     "test_interrupt.py::": "six `hydrajax tune` subprocesses with kills (300 s)",
@@ -106,6 +107,13 @@ SLOW_TESTS: dict[str, str] = {
         "test_tune.py and test_robust.py"
     ),
     "test_line.py::test_modal_matrices_differentiable_in_viscosity": "(58 s)",
+    "test_sharding.py::test_sharded_": (
+        "one 4-device interpreter compiling the loss, a 128-batch and a sweep (110 s cold, "
+        "31 s warm)"
+    ),
+    "test_adjoint.py::test_period_adjoint_equals_autodiff": (
+        "JAX autodiff of a plant period next to the adjoint (50 s cold, 24 s warm)"
+    ),
     "test_robust.py::test_robust_gradient_matches_central_differences": (
         "the robust value-and-grad over rigs with noise and friction (2 min compile)"
     ),
