@@ -562,3 +562,47 @@ def test_tune_lists_every_file_it_wrote(tmp_path):
     assert written_files(paths) == [made[n] for n in ("t.yaml", "t.md", "t.csv")] + [
         made[n] for n in ("a.png", "b.png", "c.png")
     ]
+
+
+_REPORT_DEVICES = """
+import json, runpy, sys
+import jax
+import hydrajax.cli.tune as cli_tune
+
+def report(args):  # instead of tuning: what the job would run on
+    print(json.dumps({"local_devices": jax.local_device_count(), "devices": args.devices}))
+    return 0
+
+cli_tune.run_tune = report
+if sys.argv[1] == "script":
+    sys.argv = ["tuning/tune_efabc.py", "--quick"]
+    sys.path.insert(0, "tuning")  # what `python tuning/tune_efabc.py` puts first
+    runpy.run_path("tuning/tune_efabc.py", run_name="__main__")
+else:
+    from hydrajax.cli import main
+    raise SystemExit(main(["tune", "--quick"]))
+"""
+
+
+def test_tuning_script_uses_the_same_devices_as_the_cli():
+    # Issue 13: tuning/tune_efabc.py went through cli_tune.main, which skipped the CLI's
+    # one-host-device-per-core start, so it ran on one device where `hydrajax tune` used
+    # two.  Both now enter through hydrajax.cli.main; the job itself is replaced by a
+    # report of the devices it would get (no compile), in fresh interpreters (the device
+    # count is fixed when JAX starts).
+    env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
+    seen = {}
+    for entry in ("script", "cli"):
+        proc = subprocess.run(
+            [sys.executable, "-c", _REPORT_DEVICES, entry],
+            capture_output=True,
+            text=True,
+            timeout=300,
+            cwd=ROOT,
+            env=env,
+        )
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        seen[entry] = proc.stdout.strip().splitlines()[-1]
+    assert seen["script"] == seen["cli"], seen
+    cores = len(os.sched_getaffinity(0))
+    assert f'"local_devices": {cores}' in seen["cli"], seen
