@@ -55,7 +55,7 @@ from hydrajax.references import make_reference
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
 
 TS_S = SimConfig().ts_s  # the rig's sampling period; every run here uses the defaults
-REPO = pathlib.Path(__file__).resolve().parents[1]
+REPO = pathlib.Path(__file__).resolve().parents[2]  # hydrajax/studies/bench.py -> the checkout
 
 
 def _timed_interleaved(fns: list[Callable[[], Any]], repeats: int) -> list[tuple[float, float]]:
