@@ -490,7 +490,7 @@ def test_cli_quick_writes_a_loadable_gain_file(tmp_path):
         [*_tune_command(), "--quick", "--out", str(out)],
         capture_output=True,
         text=True,
-        timeout=170,
+        timeout=600,  # a hang guard, not a speed check: cold compiles on 2 cores take minutes
         env=env,
         cwd=tmp_path,
     )
