@@ -22,7 +22,7 @@ from hydrajax import gains_io  # noqa: E402
 from hydrajax.studies import sweep  # noqa: E402
 
 HERE = pathlib.Path(__file__).parent
-TUNED = HERE.parent / "tuning" / "results" / "tuned_efabc.yaml"
+TUNED = HERE.parent / "tuning" / "results" / "nominal" / "tuned_efabc.yaml"
 DEPTHS_M = np.arange(0.0, 11000.0 + 1.0, 250.0)
 
 

@@ -35,7 +35,7 @@ from hydrajax.physics.valve import ValveParams  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 OUT = ROOT / "experiments" / "results" / "health_thresholds.md"
-TUNED = {k: ROOT / f"tuning/results/tuned_{k}.yaml" for k in ("eabc", "efabc")}
+TUNED = {k: ROOT / f"tuning/results/nominal/tuned_{k}.yaml" for k in ("eabc", "efabc")}
 DEPTHS_M = (0.0, 4500.0, 11000.0)
 HORIZONS_S = (2.0, 3.0, 5.0, 10.0, 11.0, 12.0, 20.0)
 NUMBERS = ("error_rms_n", "peak_amplitude_n", "saturated_fraction", "estimate_rms_n")

@@ -19,7 +19,7 @@ from hydrajax import files, gains_io  # noqa: E402
 from hydrajax.studies import sweep  # noqa: E402
 
 HERE = pathlib.Path(__file__).parent
-RESULTS = HERE.parent / "tuning" / "results"
+RESULTS = HERE.parent / "tuning" / "results" / "nominal"
 DEPTHS_M = (0.0, 2000.0, 4500.0, 7000.0, 9500.0, 11000.0)
 HELD_OUT = (2000.0, 7000.0, 9500.0)
 

@@ -9,6 +9,7 @@ from (``provenance``) and how it performed (``metrics``)::
     options: {inflow_model: velocity_compression, include_line_volume: true, adapt: true}
     gains: {w0_rad_per_s: 30.0, k1_per_s: 10.0, ...}
     fuzzy: {firing: product, centres_e3: [-6.0, ...], ..., k2_max_per_s: 1500.0}  # efabc only
+    frontend: {dc_anchor_rad_per_s: 8.0, prefilter_tau_x_p_s: 0.002, ...}  # optional, 0 = off
     provenance: {hydrajax_version: 0.1.0, jax_version: 0.4.30, created_utc: '...', ...}
     metrics: {}                  # free-form: per depth, before/after Table 3/4 indices
 
@@ -49,7 +50,10 @@ SCHEMA = "hydrajax.gains/v1"
 PRESETS: tuple[str, ...] = ("paper_literal", "baseline")
 
 _TOP_REQUIRED = ("schema", "controller", "gains", "provenance", "metrics")
-_TOP_OPTIONAL = ("options", "partial", "fuzzy")
+_TOP_OPTIONAL = ("options", "partial", "fuzzy", "frontend")
+# Optional front-end terms (ControllerParams; 0 = off, the paper's front end).  Written only
+# when one is on, so files of gains without them are unchanged.
+_FRONTEND_KEYS = ("dc_anchor_rad_per_s", "prefilter_tau_x_p_s", "prefilter_tau_p_s")
 _OPTION_KEYS = ("inflow_model", "include_line_volume", "adapt")
 _PROVENANCE_REQUIRED = ("hydrajax_version", "jax_version", "created_utc")
 
@@ -187,6 +191,10 @@ _RANGES = {
     "ki_ma_per_n_s": _NONNEGATIVE,  # ki = 0 is a plain P controller
     "delta_k1_per_s": _NONNEGATIVE,  # Delta_k = 0 turns EFABC into EABC
     "delta_k2_per_s": _NONNEGATIVE,
+    # front end: 0 switches each term off
+    "dc_anchor_rad_per_s": _NONNEGATIVE,
+    "prefilter_tau_x_p_s": _NONNEGATIVE,
+    "prefilter_tau_p_s": _NONNEGATIVE,
 }
 
 
@@ -375,6 +383,13 @@ def _parse_document(d: Any) -> LoadedGains:
     elif "fuzzy" in d:
         raise GainsFileError(f"only allowed for controller efabc, not {kind}", "fuzzy")
 
+    if "frontend" in d:
+        fe = _mapping(d["frontend"], "frontend")
+        _check_keys(fe, "frontend", (), _FRONTEND_KEYS)
+        params = replace(
+            params, **{k: _arr(_gain(fe, "frontend", k)) for k in _FRONTEND_KEYS if k in fe}
+        )
+
     provenance = _parse_provenance(d["provenance"])
     metrics = _free(_mapping(d["metrics"], "metrics"), "metrics", allow_lists=False)
     return LoadedGains(params, provenance, metrics, partial)
@@ -498,6 +513,9 @@ def gains_to_dict(
     doc["gains"] = gains
     if kind == "efabc":
         doc["fuzzy"] = _fuzzy_dict(params.fuzzy, params.schedule)
+    frontend = {k: _scalar(getattr(params, k), f"frontend.{k}") for k in _FRONTEND_KEYS}
+    if any(v != 0.0 for v in frontend.values()):
+        doc["frontend"] = frontend
     doc["provenance"] = {**default_provenance(), **_plain(dict(provenance or {}), "provenance")}
     doc["metrics"] = _plain(dict(metrics or {}), "metrics")
     # Refuse to produce a document the loader would reject.

@@ -264,6 +264,9 @@ class Scenario(NamedTuple):
     key: jax.Array
 
 
+SCENARIO_FIELDS: tuple[str, ...] = Scenario._fields
+"""Every leaf of a :class:`Scenario`, in order (a checkpoint stores them by name)."""
+
 PLANT_COORDINATES: tuple[str, ...] = (
     "depth_m",
     "temperature_c",

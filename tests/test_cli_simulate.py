@@ -130,7 +130,7 @@ def test_simulate_malformed_and_mismatched_gains(capsys, tmp_path):
 NOISY = [
     "simulate",
     "--gains",
-    str(ROOT / "tuning/results/tuned_efabc.yaml"),
+    str(ROOT / "tuning/results/nominal/tuned_efabc.yaml"),
     "--depth-m",
     "4500",
     "--reference",
@@ -158,7 +158,7 @@ def noisy_run(tmp_path_factory):
     log = tmp_path_factory.mktemp("log") / "run.csv"
     code = cli.main([*NOISY, "--json", "--log-out", str(log)])
     assert code == 0
-    gains = ROOT / "tuning/results/tuned_efabc.yaml"
+    gains = ROOT / "tuning/results/nominal/tuned_efabc.yaml"
     kw = {"depth_m": 4500.0, "reference": "sine", "duration_s": 5.0, "gains": gains, "seed": 3}
     api = hydrajax.run(sensors=hydrajax.SensorParams(noise_p_pa=1e4, quant_x_p_m=1e-6), **kw)
     clean = hydrajax.run(sensors=hydrajax.SensorParams(), **kw)

@@ -196,7 +196,7 @@ def efabc_runs():
     names.append("issue rig sine")
     sets = [
         gains_io.load_preset("baseline", "efabc"),
-        gains_io.load_gains(ROOT / "tuning/results/tuned_efabc.yaml").params,
+        gains_io.load_gains(ROOT / "tuning/results/nominal/tuned_efabc.yaml").params,
     ]
     return _batch_runs(sets, plants, refs), names
 
@@ -235,7 +235,7 @@ def test_shipped_pi_and_eabc_gains_are_healthy_on_the_paper_rig(kind):
     plants, refs, names = _paper_cases()
     sets = [gains_io.load_preset("baseline", kind)]
     if kind == "eabc":
-        sets.append(gains_io.load_gains(ROOT / "tuning/results/tuned_eabc.yaml").params)
+        sets.append(gains_io.load_gains(ROOT / "tuning/results/nominal/tuned_eabc.yaml").params)
     traj = _batch_runs(sets, plants, refs)
     for i in range(len(sets) * len(names)):
         h = health.health(_row(traj, i))

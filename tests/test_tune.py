@@ -23,11 +23,13 @@ from hydrajax import gains_io
 from hydrajax._pytree import replace
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.control.fuzzy import U1_LIMIT, U2_LIMIT
+from hydrajax.specs import SPEC_NAMES, Specs
 from hydrajax.tune import Stage, TuneConfig, optimizer, report, tune
 from hydrajax.tune import config as cfg
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.params import (
     KAPPA_MARGIN,
+    FRONTEND_TUNABLES,
     from_unconstrained,
     make_spec,
     to_unconstrained,
@@ -142,14 +144,19 @@ def test_efabc_with_zero_delta_k_and_open_bounds_is_eabc():
 def test_freeze_keeps_values_and_rejects_unknown_names():
     base = gains_io.load_preset("baseline", "efabc")
     z, spec = to_unconstrained(base, freeze=("k1_per_s", "centres_u1"))
-    assert "k1_per_s" not in spec.names and spec.size == make_spec("efabc").size - 1 - 6
+    # The front-end terms are off (0) in the preset, so they are held as well.
+    full = make_spec("efabc", FRONTEND_TUNABLES).size
+    assert "k1_per_s" not in spec.names and spec.size == full - 1 - 6
+    assert not set(FRONTEND_TUNABLES) & set(spec.names)
     p = from_unconstrained(z + 0.3, spec, base)
     assert float(p.backstepping.k1_per_s) == float(base.backstepping.k1_per_s)
     np.testing.assert_array_equal(np.asarray(p.fuzzy.centres_u1), np.asarray(base.fuzzy.centres_u1))
     assert float(p.backstepping.k2_per_s) != float(base.backstepping.k2_per_s)
     with pytest.raises(ValueError, match="centres_e3"):
         make_spec("eabc", freeze=("centres_e3",))
-    assert set(tunable_names("pi")) == {"kp_ma_per_n", "ki_ma_per_n_s"}
+    assert set(tunable_names("pi")) == {"kp_ma_per_n", "ki_ma_per_n_s", "w0_rad_per_s"} | set(
+        FRONTEND_TUNABLES
+    )
 
 
 # --- loss -----------------------------------------------------------------------------
@@ -293,7 +300,34 @@ def test_reductions_bracket_the_mean_and_the_max():
 # --- config ---------------------------------------------------------------------------
 
 
+def test_robust_config_file_is_the_builtin_main_job():
+    # `hydrajax tune` without --config runs default_config(); tuning/robust.yaml is it.
+    assert cfg.load_config(ROOT / "tuning" / "robust.yaml") == cfg.default_config()
+    c = cfg.default_config("pi")
+    assert c.robust is not None and c.freeze == ()  # the robust job tunes PI's w0 too
+    assert cfg.config_from_dict(yaml.safe_load(cfg.dump_config(c))) == c
+
+
+@pytest.mark.parametrize(
+    ("doc", "key"),
+    [
+        ({"robust": {"scenaros": 8}}, "robust.scenaros"),
+        ({"robust": {"scenarios": 0}}, "robust.scenarios"),
+        ({"robust": {"risk": "max"}}, "robust.risk"),
+        ({"robust": {"cvar_alpha": 1.5}}, "robust.cvar_alpha"),
+        ({"robust": {"specs": {"overshot_pct": 5}}}, "robust.specs.overshot_pct"),
+        ({"robust": {"uncertainty": {"beta_scale": [1.3, 0.7]}}}, "robust.uncertainty.beta_scale"),
+        ({"robust": {"specs": {n: None for n in SPEC_NAMES}}}, "robust.specs"),
+    ],
+)
+def test_robust_config_errors_name_the_key(doc, key):
+    with pytest.raises(cfg.ConfigError) as e:
+        cfg.config_from_dict(doc)
+    assert key in str(e.value), str(e.value)
+
+
 def test_default_config_file_is_the_builtin_default():
+    # tuning/three_depths.yaml is the nominal job (the ideal rig, three depths).
     assert cfg.load_config(ROOT / "tuning" / "three_depths.yaml") == TuneConfig()
     text = cfg.dump_config(TuneConfig())
     assert cfg.config_from_dict(yaml.safe_load(text)) == TuneConfig()
@@ -498,7 +532,11 @@ def test_cli_quick_writes_a_loadable_gain_file(tmp_path):
     assert "nan" not in (proc.stdout + proc.stderr).lower()
     loaded = gains_io.load_gains(out)
     assert loaded.params.kind == "efabc" and not loaded.partial
-    assert set(loaded.metrics) == {report.depth_key(d) for d in DEPTHS}
+    # The robust main job: ideal-rig indices per depth plus each spec on validation rigs.
+    assert set(loaded.metrics) == {report.depth_key(d) for d in DEPTHS} | {"robust_validation"}
+    assert set(loaded.metrics["robust_validation"]["specs"]) == set(Specs().active)
+    # The front end was tuned: the DC anchor and the pre-filters are on in the file.
+    assert float(loaded.params.dc_anchor_rad_per_s) > 0
 
 
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path):

@@ -14,7 +14,7 @@ from hydrajax.specs import Specs, violation_bound
 from hydrajax.studies import verify as v
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-GAINS = str(ROOT / "tuning" / "results" / "tuned_efabc.yaml")
+GAINS = str(ROOT / "tuning" / "results" / "nominal" / "tuned_efabc.yaml")
 PI_BASELINE = str(ROOT / "hydrajax" / "presets" / "baseline_pi.yaml")
 
 

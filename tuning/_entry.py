@@ -13,10 +13,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 
 def run(controller: str) -> int:
-    """``hydrajax tune`` with tuning/three_depths.yaml for ``controller``; extra argv passed on."""
+    """``hydrajax tune`` (the robust main job, = tuning/robust.yaml) for ``controller``;
+    extra argv passed on (``--config tuning/three_depths.yaml`` for the nominal job)."""
     defaults = [
-        "--config",
-        str(HERE / "three_depths.yaml"),
         "--controller",
         controller,
         "--out",

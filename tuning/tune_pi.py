@@ -1,10 +1,12 @@
-"""Tune PI (with the pipeline-model force feedback) -- same job, same budget.
+"""Tune PI robustly (the main job, issue 14) -- same job, same budget for every controller.
 
-Gradient tuning through the whole closed loop at 0, 4500 and 11,000 m on the square and
-sine references of Tables 3-4, starting from the ``baseline`` preset, with the config in
-``tuning/three_depths.yaml`` (the built-in default of ``hydrajax tune``).  Writes
-``tuning/results/tuned_pi.yaml`` (gain file, schema hydrajax.gains/v1, with provenance
-and before/after metrics), ``tuned_pi.md`` (report), ``tuned_pi_*.png`` (plots),
+Robust gradient tuning through the whole closed loop against the default specs (square
+overshoot <= 5 %, t_s <= 0.3 s, sine M_e <= 60 N) over rigs drawn from the default
+uncertainty (depth 0-11,000 m, sensor noise, bulk-modulus / stiffness / valve / supply
+mismatch, friction; SPEC 9), starting from the ``baseline`` preset, with the config in
+``tuning/robust.yaml`` (the built-in default of ``hydrajax tune``).  Writes
+``tuning/results/tuned_pi.yaml`` (gain file with provenance, ideal-rig metrics and the
+validation rigs' spec table), ``tuned_pi.md`` (report), ``tuned_pi_*.png`` (plots),
 ``tuned_pi.csv`` (per-iteration log) and ``tuned_pi.ckpt.npz`` (checkpoint).
 
 Run from the repository root::
@@ -13,11 +15,11 @@ Run from the repository root::
     python tuning/tune_pi.py --resume     # continue an interrupted run
     python tuning/tune_pi.py --quick      # smoke test (a few iterations)
 
-Extra options are those of ``hydrajax tune`` (``--iterations N``, ``--out FILE``, ...);
-this script is the same as::
+Extra options are those of ``hydrajax tune`` (``--iterations N``, ``--out FILE``,
+``--config tuning/three_depths.yaml`` for the earlier nominal job); this script is the
+same as::
 
-    hydrajax tune --config tuning/three_depths.yaml --controller pi \\
-        --out tuning/results/tuned_pi.yaml
+    hydrajax tune --controller pi --out tuning/results/tuned_pi.yaml
 """
 
 from _entry import run

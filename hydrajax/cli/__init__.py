@@ -33,6 +33,7 @@ from hydrajax.cli.common import (
     UsageError,
     cpu_cores_as_devices,
     one_line,
+    persistent_compilation_cache,
     report_error,
     terminate_like_interrupt,
 )
@@ -106,6 +107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     # The edge chooses the precision (STYLE 5): float64 before any array is made.
     jax.config.update("jax_enable_x64", True)
+    persistent_compilation_cache()
     terminate_like_interrupt()
     try:
         words = sys.argv[1:] if argv is None else list(argv)

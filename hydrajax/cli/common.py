@@ -372,6 +372,32 @@ def report_error(message: str) -> int:
     return EXIT_USAGE
 
 
+def persistent_compilation_cache() -> str | None:
+    """Keep compiled programs on disk between runs (a second ``hydrajax tune`` loads its
+    programs instead of compiling them: issue 15).
+
+    ``HYDRAJAX_CACHE=off`` disables it, ``HYDRAJAX_CACHE=DIR`` moves it; JAX's own
+    ``JAX_COMPILATION_CACHE_DIR`` wins if set.  Default ``~/.cache/hydrajax/xla`` (or under
+    ``XDG_CACHE_HOME``), the folder the test suite uses too.  The key is XLA's (program,
+    flags, versions), so a changed program never loads a stale entry.  Returns the folder
+    (None: off).  Call after JAX is imported, before anything compiles.
+    """
+    import jax
+
+    choice = os.environ.get("HYDRAJAX_CACHE", "")
+    if choice == "off":
+        return None
+    folder = os.environ.get("JAX_COMPILATION_CACHE_DIR") or choice
+    if not folder:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        folder = os.path.join(base, "hydrajax", "xla")
+    jax.config.update("jax_compilation_cache_dir", folder)
+    # Programs that compile faster than they load are not worth keeping.
+    if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
+    return folder
+
+
 def cpu_cores_as_devices() -> None:
     """Let JAX's CPU backend start with one host device per usable core (the CLI's default).
 

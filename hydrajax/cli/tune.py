@@ -3,9 +3,12 @@
     hydrajax tune [--config FILE] [--controller pi|eabc|efabc] [--out FILE.yaml]
                   [--iterations N] [--resume] [--quick] [--devices N]
 
-Without options it tunes EFABC from the ``baseline`` preset at 0, 4500 and 11,000 m on
-square + sine (the built-in config, = ``tuning/three_depths.yaml``) and writes
-``tuning/results/tuned_<controller>.yaml`` with its report, plots, CSV log and checkpoint.
+Without options it runs the robust main job (issue 14): EFABC from the ``baseline``
+preset, tuned against the default specs (overshoot 5 %, t_s 0.3 s, sine M_e 60 N) over
+rigs drawn from the default uncertainty (the built-in config, = ``tuning/robust.yaml``),
+and writes ``tuning/results/tuned_<controller>.yaml`` with its report, plots, CSV log and
+checkpoint.  ``--config tuning/three_depths.yaml`` is the earlier nominal job (ideal rig,
+three depths).
 Bad input exits 2 with one line ``hydrajax: error: ...``; Ctrl-C writes a checkpoint and
 the best-so-far gains (``partial: true``) and exits 130.
 
@@ -16,6 +19,7 @@ the best-so-far gains (``partial: true``) and exits 130.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import pathlib
 import sys
 from collections.abc import Sequence
@@ -59,7 +63,8 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
     p.add_argument(
         "--quick",
         action="store_true",
-        help="tiny budget (one 0.5 s stage, 3 iterations) for smoke tests",
+        help="tiny budget (one 0.5 s stage, 3 iterations; robust jobs: 2 + 1 rigs, 4 "
+        "validation rigs over 1 s) for smoke tests",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument(
@@ -77,7 +82,10 @@ def build_config(args: argparse.Namespace):
     """The TuneConfig of the command line (raises ConfigError / ValueError)."""
     from hydrajax.tune import config as cfg
 
-    c = cfg.load_config(args.config) if args.config else cfg.TuneConfig()
+    if args.config:
+        c = cfg.load_config(args.config)
+    else:
+        c = cfg.default_config(args.controller or "efabc")
     if args.controller and args.controller != c.controller:
         from hydrajax.tune.params import tunable_names
 
@@ -95,12 +103,20 @@ def build_config(args: argparse.Namespace):
             c, controller=args.controller, freeze=tuple(n for n in c.freeze if n in names)
         )
     if args.quick:
+        quick: dict = {}
+        if c.robust is not None:
+            # A handful of rigs and a short validation: a smoke test of every piece.
+            quick["robust"] = dataclasses.replace(
+                c.robust, scenarios=2, validation_scenarios=4, worst_case=1, worst_case_steps=1
+            )
+            quick["validation_horizon_s"] = 1.0
         c = cfg.replace(
             c,
             stages=(cfg.Stage(0.5, 3),),
             checkpoint_every=1,
             validate_every=3,
             warmup_iterations=0,
+            **quick,
         )
     if args.iterations:
         if args.iterations < len(c.stages):

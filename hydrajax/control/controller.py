@@ -58,6 +58,15 @@ class ControllerParams:
         backstepping: EABC gains (used by ``eabc`` and ``efabc``).
         fuzzy: fuzzy self-tuner (used by ``efabc``).
         schedule: EFABC gain scheduling (used by ``efabc``).
+        dc_anchor_rad_per_s: corner of the DC anchor of the pipeline force, rad/s (0: off,
+            the paper's front end).  The control law uses F_hat + c with c a first-order
+            low-pass (this corner) of F_vp - F_hat, F_vp the valve-port force: at DC the
+            lines carry no flow, so F_vp is the exact chamber force, while the pipeline
+            model F_hat converges to it only as fast as the ESO's disturbance estimate
+            settles through the line resistance (seconds when the load stiffness differs
+            from the model's; README Findings).  Above the corner F_hat is used as is.
+        prefilter_tau_x_p_s, prefilter_tau_p_s: first-order low-pass on the measured
+            displacement and on both measured pressures before the front end, s (0: off).
         inflow_model: estimator chamber-inflow form (static), see ``estimator``.
         include_line_volume: add the line oil to V1, V2 in f1, f2 (static).
         adapt: run the adaptive laws (static; False freezes theta at its initial value).
@@ -69,6 +78,9 @@ class ControllerParams:
     backstepping: BacksteppingGains = BacksteppingGains()
     fuzzy: FuzzyParams = default_fuzzy_params()
     schedule: GainSchedule = GainSchedule()
+    dc_anchor_rad_per_s: jnp.ndarray = 0.0
+    prefilter_tau_x_p_s: jnp.ndarray = 0.0
+    prefilter_tau_p_s: jnp.ndarray = 0.0
     inflow_model: str = static_field(default="velocity_compression")
     include_line_volume: bool = static_field(default=True)
     adapt: bool = static_field(default=True)
@@ -95,6 +107,8 @@ class ControllerState(NamedTuple):
     first_sample: jnp.ndarray
     frontend_matrices: est_mod.FrontEndMatrices
     last_good: Measurement
+    prefiltered: Measurement
+    anchor_n: jnp.ndarray
 
 
 class ControllerDiagnostics(NamedTuple):
@@ -128,6 +142,27 @@ def _hold_bad_readings(
     return held, ~(ok[0] & ok[1] & ok[2])
 
 
+def _lowpass_weight(tau_s: jnp.ndarray, ts_s: jnp.ndarray) -> jnp.ndarray:
+    """a of y_k = y_{k-1} + a (m_k - y_{k-1}), the exact first-order hold-free discretisation
+    of a lag tau; 1 (no filter) at tau = 0.  The double ``where`` keeps the gradient finite
+    at tau = 0 (exp(-Ts / tau) would give 0 * inf there)."""
+    on = tau_s > 0
+    safe = jnp.where(on, tau_s, 1.0)
+    return jnp.where(on, -jnp.expm1(-ts_s / safe), 1.0)
+
+
+def _prefilter(
+    previous: Measurement, meas: Measurement, params: ControllerParams, ts_s: jnp.ndarray
+) -> Measurement:
+    """The optional measurement pre-filter (off: the reading itself, to the bit)."""
+    taus = (params.prefilter_tau_x_p_s, params.prefilter_tau_p_s, params.prefilter_tau_p_s)
+    out = []
+    for tau, y, m in zip(taus, previous, meas, strict=True):
+        a = _lowpass_weight(jnp.asarray(tau), ts_s)
+        out.append(jnp.where(jnp.asarray(tau) > 0, y + a * (m - y), m))
+    return Measurement(*out)
+
+
 def controller_init(
     params: ControllerParams, model: ControllerModel, meas: Measurement
 ) -> ControllerState:
@@ -142,6 +177,8 @@ def controller_init(
         first_sample=jnp.asarray(True),
         frontend_matrices=mats,
         last_good=meas,
+        prefiltered=meas,
+        anchor_n=zero,
     )
 
 
@@ -180,8 +217,18 @@ def controller_step(
         (new state, command u in mA saturated at +-u_max, diagnostics).
     """
     meas, measurement_held = _hold_bad_readings(meas, state.last_good)
+    raw = meas
+    meas = _prefilter(state.prefiltered, raw, params, model.ts_s)
     # Front end: pipeline estimator + ESO, one exactly discretised linear system.
     z, est = est_mod.frontend_step(state.frontend, meas, state.frontend_matrices, model)
+    # DC anchor (ControllerParams.dc_anchor_rad_per_s): c_k = c_{k-1} + a (F_vp - F_hat - c);
+    # with the anchor off a = 0 and c stays 0, so the force is F_hat to the bit.
+    anchor_rate = jnp.asarray(params.dc_anchor_rad_per_s)
+    a_anchor = -jnp.expm1(-anchor_rate * model.ts_s)
+    anchor = state.anchor_n + a_anchor * (
+        est_mod.valve_port_force_n(meas, model) - est.force_n - state.anchor_n
+    )
+    est = est._replace(force_n=est.force_n + anchor)
     p_l_hat = est.force_n / model.a1_m2
     v_hat = est.v_hat_m_per_s
 
@@ -235,7 +282,9 @@ def controller_step(
         e3_prev_pa=e3,
         first_sample=jnp.asarray(False),
         frontend_matrices=state.frontend_matrices,
-        last_good=meas,
+        last_good=raw,
+        prefiltered=meas,
+        anchor_n=anchor,
     )
     diag = ControllerDiagnostics(
         force_pipeline_n=est.force_n,

@@ -133,12 +133,12 @@ def tuning_loss(
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
     from hydrajax.tune.config import TuneConfig
-    from hydrajax.tune.params import to_unconstrained
+    from hydrajax.tune.params import off_frontend, to_unconstrained
 
     config = TuneConfig()
     settings = opt_mod.loss_settings(config, devices)
     base = loss_mod.canonical(opt_mod.start_params(config))
-    z0, spec = to_unconstrained(base, config.controller, config.freeze)
+    z0, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
     batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
     key = jax.random.PRNGKey(0)
     scales = jnp.ones((len(config.references), len(config.depths_m)))
@@ -224,11 +224,11 @@ def one_tuning_iteration(
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
     from hydrajax.tune.config import TuneConfig
-    from hydrajax.tune.params import to_unconstrained
+    from hydrajax.tune.params import off_frontend, to_unconstrained
 
     config = TuneConfig()
     base = loss_mod.canonical(opt_mod.start_params(config))
-    z0, spec = to_unconstrained(base, config.controller, config.freeze)
+    z0, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
     sim = SimConfig(adjoint=adjoint, checkpoint_period=checkpoint_period)
     batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
     scales = jnp.ones((len(config.references), len(config.depths_m)))

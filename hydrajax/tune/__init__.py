@@ -18,15 +18,24 @@ import time
 from typing import Any, NamedTuple, TextIO
 
 from hydrajax.control.controller import ControllerParams
-from hydrajax.tune.config import ConfigError, Stage, TuneConfig, load_config
+from hydrajax.tune.config import (
+    ConfigError,
+    RobustConfig,
+    Stage,
+    TuneConfig,
+    default_config,
+    load_config,
+)
 from hydrajax.tune.optimizer import OptimiseResult, optimise
 from hydrajax.tune.params import from_unconstrained, make_spec, to_unconstrained
 
 __all__ = [
     "ConfigError",
+    "RobustConfig",
     "Stage",
     "TuneConfig",
     "TuneResult",
+    "default_config",
     "from_unconstrained",
     "load_config",
     "make_spec",
@@ -71,7 +80,8 @@ def tune(
     """Run a tuning job and write its gain file, report and plots.
 
     Args:
-        config: the job (default: the built-in main job, ``TuneConfig()``).
+        config: the job (default: the built-in main job, :func:`default_config`: robust
+            EFABC).
         out_path: gain file to write; report, plots, CSV log and checkpoint go next to it.
         resume: continue from ``<out>.ckpt.npz`` (same config required).
         stop_after: stop after this many iterations (checkpointed; writes the best-so-far
@@ -88,7 +98,7 @@ def tune(
     from hydrajax.tune import report
 
     t0 = time.perf_counter()
-    config = TuneConfig() if config is None else config
+    config = default_config() if config is None else config
     out = pathlib.Path(out_path)
 
     def on_interrupt(partial: OptimiseResult) -> None:
@@ -102,8 +112,18 @@ def tune(
     if devices is None:
         import jax
 
-        devices = min(jax.local_device_count(), len(config.depths_m) * len(config.references))
-    res = optimise(config, out, resume, stop_after, progress, on_interrupt, devices)
+        runs = (
+            2 * (config.robust.scenarios + config.robust.worst_case)
+            if config.robust is not None
+            else len(config.depths_m) * len(config.references)
+        )
+        devices = min(jax.local_device_count(), runs)
+    if config.robust is not None:
+        from hydrajax.tune.robust_loop import optimise_robust
+
+        res = optimise_robust(config, out, resume, stop_after, progress, on_interrupt, devices)
+    else:
+        res = optimise(config, out, resume, stop_after, progress, on_interrupt, devices)
     paths: dict[str, Any] = {
         "log": opt_mod.log_path(out),
         "checkpoint": opt_mod.checkpoint_path(out),

@@ -24,15 +24,29 @@ import yaml
 from hydrajax import files
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.references import DURATION_S, REFERENCES
+from hydrajax.scenarios import UncertaintyRanges, uncertainty_from_dict, uncertainty_to_dict
+from hydrajax.schema import SchemaError
+from hydrajax.specs import Specs, specs_from_dict, specs_to_dict
 from hydrajax.tune.loss import REDUCTIONS
 
 SCHEDULES: tuple[str, ...] = ("cosine", "exponential", "constant")
 
 
 DEFAULT_FREEZE: dict[str, tuple[str, ...]] = {
+    # The nominal job keeps PI's w0 at its start value (the layout and results from before
+    # it was a PI tunable).  Front-end terms that are off in the start gains stay off in
+    # every job (``params.off_frontend``); the robust job switches them on.
+    "pi": ("w0_rad_per_s",),
     # eq. (36)'s upper clips stay at the preset's 60 / 1500 1/s: one main-job run with them
     # free ended at validation loss 0.042 against 0.022 with them fixed (issue 4 note; the
     # landscape is multi-modal).  ``freeze: []`` opens them.
+    "efabc": ("k1_max_per_s", "k2_max_per_s"),
+}
+
+
+# The robust job tunes the front end too (issue 14: under noise its bandwidth is part of
+# the trade-off): w0, the DC anchor and the measurement pre-filters are open.
+ROBUST_FREEZE: dict[str, tuple[str, ...]] = {
     "efabc": ("k1_max_per_s", "k2_max_per_s"),
 }
 
@@ -55,6 +69,95 @@ class Stage:
 
     horizon_s: float
     iterations: int
+
+
+RISKS: tuple[str, ...] = ("cvar", "soft_worst", "mean")  # tune.robust.RISKS
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustConfig:
+    """The robust job's part of a config (issue 14; YAML block ``robust:``).
+
+    With it, the loss is ``hydrajax.tune.robust``'s: specs as exact penalties over sampled
+    rigs, reduced by a risk measure; ``depths_m``, ``references`` and the nominal loss's
+    weights are not used.
+
+    Attributes:
+        specs: the limits the job tunes for (``hydrajax.specs.Specs``).
+        uncertainty: the rig's ranges (``hydrajax.scenarios.UncertaintyRanges``).
+        scenarios: fresh rigs per iteration (each on square and sine; depth stratified).
+        validation_scenarios: fixed rigs of the best-so-far choice (drawn with
+            ``validation_seed``, never trained on).
+        validation_seed: their seed (neither the job's ``seed`` nor ``verify``'s).
+        risk, cvar_alpha, risk_temperature: the risk measure over rigs.
+        spec_weight, performance_weight: w_c and w_p of the per-rig loss.
+        worst_case: rigs the worst-case search adds to every later iteration's batch.
+        worst_case_steps: signed-gradient ascent steps of that search per stage end.
+        worst_case_step: each step's size as a fraction of each coordinate's range.
+    """
+
+    specs: Specs = Specs()
+    uncertainty: UncertaintyRanges = UncertaintyRanges()
+    scenarios: int = 16
+    validation_scenarios: int = 32
+    validation_seed: int = 7001
+    risk: str = "cvar"
+    cvar_alpha: float = 0.25
+    risk_temperature: float = 0.1
+    spec_weight: float = 10.0
+    performance_weight: float = 1.0
+    worst_case: int = 4
+    worst_case_steps: int = 4
+    worst_case_step: float = 0.1
+
+    def __post_init__(self):
+        for name in ("scenarios", "validation_scenarios"):
+            _integer(getattr(self, name), f"robust.{name}", 1)
+        _integer(self.validation_seed, "robust.validation_seed", 0)
+        _choice(self.risk, "robust.risk", RISKS)
+        a = _real(self.cvar_alpha, "robust.cvar_alpha", 0.0)
+        if a > 1.0:
+            _fail(f"{a!r} is out of range: must be <= 1", "robust.cvar_alpha")
+        _real(self.risk_temperature, "robust.risk_temperature", 0.0)
+        _real(self.spec_weight, "robust.spec_weight", 0.0, strict=False)
+        _real(self.performance_weight, "robust.performance_weight", 0.0, strict=False)
+        _integer(self.worst_case, "robust.worst_case", 0)
+        _integer(self.worst_case_steps, "robust.worst_case_steps", 0)
+        st = _real(self.worst_case_step, "robust.worst_case_step", 0.0)
+        if st > 1.0:
+            _fail(f"{st!r} is out of range: must be <= 1", "robust.worst_case_step")
+        if not self.specs.active:
+            _fail("needs at least one active spec", "robust.specs")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        d["specs"] = specs_to_dict(self.specs)
+        d["uncertainty"] = uncertainty_to_dict(self.uncertainty)
+        return d
+
+
+def robust_from_dict(d: Any) -> RobustConfig:
+    """The ``robust:`` block (``{}`` or ``true``: every default)."""
+    if d is True or d is None:
+        d = {}
+    if not isinstance(d, Mapping):
+        _fail(f"expected a mapping, got {type(d).__name__}", "robust")
+    names = [f.name for f in dataclasses.fields(RobustConfig)]
+    kwargs: dict[str, Any] = {}
+    for k, v in d.items():
+        if k not in names:
+            close = difflib.get_close_matches(str(k), names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            _fail(f"unknown key{hint}", f"robust.{k}")
+        try:
+            if k == "specs":
+                v = specs_from_dict(v, "robust.specs")
+            elif k == "uncertainty":
+                v = uncertainty_from_dict(v, "robust.uncertainty")
+        except SchemaError as e:
+            _fail(e.problem, e.key)
+        kwargs[k] = v
+    return RobustConfig(**kwargs)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -94,6 +197,8 @@ class TuneConfig:
         checkpoint_every: iterations between checkpoints.
         validate_every: iterations between full-horizon validations (best-so-far).
         validation_horizon_s: validation (and report) horizon, s.
+        robust: the robust job (:class:`RobustConfig`); None: the nominal loss over
+            ``depths_m`` x ``references`` on the ideal rig.
     """
 
     controller: str = "efabc"
@@ -128,10 +233,12 @@ class TuneConfig:
     checkpoint_every: int = 10
     validate_every: int = 10
     validation_horizon_s: float = DURATION_S
+    robust: RobustConfig | None = None
 
     def __post_init__(self):
         if self.freeze is None:
-            object.__setattr__(self, "freeze", DEFAULT_FREEZE.get(self.controller, ()))
+            table = ROBUST_FREEZE if self.robust is not None else DEFAULT_FREEZE
+            object.__setattr__(self, "freeze", table.get(self.controller, ()))
         validate(self)
 
     @property
@@ -146,7 +253,31 @@ class TuneConfig:
             if isinstance(v, tuple):
                 d[k] = list(v)
         d["stages"] = [{"horizon_s": s.horizon_s, "iterations": s.iterations} for s in self.stages]
+        if self.robust is None:
+            del d["robust"]  # the nominal job's YAML (and checkpoint key) is unchanged
+        else:
+            d["robust"] = self.robust.to_dict()
         return d
+
+
+ROBUST_STAGES: tuple[Stage, ...] = (Stage(2.0, 100), Stage(4.0, 60))
+"""The robust main job's curriculum: the square's first step (overshoot, t_s <= 0.3 s) and
+the sine's steepest stretch fit in 2-4 s windows; the 20 s validation judges the whole run."""
+
+
+def default_config(controller: str = "efabc") -> TuneConfig:
+    """The built-in main job (issue 14): robust tuning of ``controller`` from the baseline
+    preset against the default specs over the default uncertain rig."""
+    return TuneConfig(
+        controller=controller,
+        robust=RobustConfig(),
+        stages=ROBUST_STAGES,
+        learning_rate=0.1,
+        warmup_iterations=5,
+        final_lr_fraction=0.1,
+        validate_every=10,
+        checkpoint_every=10,
+    )
 
 
 def replace(config: TuneConfig, **changes: Any) -> TuneConfig:
@@ -295,6 +426,8 @@ def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
                 v = tuple(v)
             elif k == "stages":
                 v = _stages(v)
+            elif k == "robust":
+                v = None if v is False else robust_from_dict(v)
             kwargs[k] = v
         return TuneConfig(**kwargs)
     except ConfigError as e:

@@ -40,7 +40,12 @@ from hydrajax import files, gains_io
 from hydrajax.control.controller import ControllerParams
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.config import TuneConfig
-from hydrajax.tune.params import ParamSpec, from_unconstrained, to_unconstrained
+from hydrajax.tune.params import (
+    ParamSpec,
+    from_unconstrained,
+    off_frontend,
+    to_unconstrained,
+)
 
 CHECKPOINT_VERSION = 1
 
@@ -62,6 +67,8 @@ class OptimiseResult(NamedTuple):
         n_rejected: rejected steps.
         timings: per stage: compile seconds, median seconds per iteration.
         wall_s: wall time of this call.
+        worst_case: robust jobs: the rigs each stage's worst-case search found
+            (``hydrajax.tune.robust_loop``); empty otherwise.
     """
 
     config: TuneConfig
@@ -79,6 +86,7 @@ class OptimiseResult(NamedTuple):
     n_rejected: int
     timings: list[dict[str, Any]]
     wall_s: float
+    worst_case: tuple[dict[str, Any], ...] = ()
 
 
 # --- setup helpers --------------------------------------------------------------------
@@ -188,12 +196,12 @@ def _config_json(config: TuneConfig) -> str:
     return json.dumps(config.to_dict(), sort_keys=True)
 
 
-def _text_array(text: str) -> np.ndarray:
+def text_array(text: str) -> np.ndarray:
     """Text as UTF-8 bytes (a numpy unicode array would take 4 bytes a character)."""
     return np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
 
 
-def _array_text(a: np.ndarray) -> str:
+def array_text(a: np.ndarray) -> str:
     return np.asarray(a, dtype=np.uint8).tobytes().decode("utf-8")
 
 
@@ -358,7 +366,7 @@ def state_to_arrays(state: LoopState, config: TuneConfig) -> dict[str, np.ndarra
     opt_leaves = jax.tree_util.tree_leaves(state.opt_state)
     out = {
         "version": np.asarray(CHECKPOINT_VERSION),
-        "config_json": _text_array(_config_json(config)),
+        "config_json": text_array(_config_json(config)),
         "iteration": np.asarray(state.iteration),
         "vector": np.asarray(state.x),
         "lr_mult": np.asarray(state.lr_mult),
@@ -370,8 +378,8 @@ def state_to_arrays(state: LoopState, config: TuneConfig) -> dict[str, np.ndarra
         "good_vector": np.asarray(state.x if state.good_x is None else state.good_x),
         "good_loss": np.asarray(state.good_loss),
         "n_rejected": np.asarray(state.n_rejected),
-        "history_json": _text_array(json.dumps(list(state.history))),
-        "validation_json": _text_array(json.dumps(list(state.validation))),
+        "history_json": text_array(json.dumps(list(state.history))),
+        "validation_json": text_array(json.dumps(list(state.validation))),
         "n_opt": np.asarray(len(opt_leaves)),
     }
     good_leaves = jax.tree_util.tree_leaves(
@@ -389,7 +397,7 @@ def state_from_arrays(d: Any, config: TuneConfig, opt_template: Any, source: str
     """Inverse of :func:`state_to_arrays`; refuses another version or another config."""
     if int(d["version"]) != CHECKPOINT_VERSION:
         raise ValueError(f"{source}: checkpoint version {int(d['version'])} is not supported")
-    saved = json.loads(_array_text(d["config_json"]))
+    saved = json.loads(array_text(d["config_json"]))
     if saved != json.loads(_config_json(config)):
         diff = sorted(k for k in saved if saved[k] != config.to_dict().get(k))
         raise ValueError(
@@ -419,8 +427,8 @@ def state_from_arrays(d: Any, config: TuneConfig, opt_template: Any, source: str
         good_opt=tree("good_opt") if has_good else None,
         good_loss=float(d["good_loss"]),
         n_rejected=int(d["n_rejected"]),
-        history=tuple(json.loads(_array_text(d["history_json"]))),
-        validation=tuple(json.loads(_array_text(d["validation_json"]))),
+        history=tuple(json.loads(array_text(d["history_json"]))),
+        validation=tuple(json.loads(array_text(d["validation_json"]))),
     )
 
 
@@ -438,14 +446,14 @@ def load_checkpoint(path: pathlib.Path, config: TuneConfig, opt_template: Any) -
 # --- progress and log -----------------------------------------------------------------
 
 
-def _fmt_time(s: float) -> str:
+def fmt_time(s: float) -> str:
     if not math.isfinite(s):
         return "?"
     s = int(round(s))
     return f"{s // 60}:{s % 60:02d}"
 
 
-def _fmt(x: float, spec: str) -> str:
+def fmt(x: float, spec: str) -> str:
     """A number for people; never 'nan'."""
     return format(x, spec) if math.isfinite(x) else "nonfinite"
 
@@ -511,7 +519,7 @@ def write_log(path: pathlib.Path, state: LoopState, config: TuneConfig) -> None:
     files.write_text(path, buf.getvalue())
 
 
-def _finite_or_none(x: float) -> float | None:
+def finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
@@ -552,7 +560,7 @@ def optimise(
     ckpt, log = checkpoint_path(out), log_path(out)
 
     base = start_params(config)
-    x0_j, spec = to_unconstrained(base, config.controller, config.freeze)
+    x0_j, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
     x0 = np.asarray(x0_j, dtype=np.float64)
     settings = loss_settings(config, devices)
     opt = make_optimizer(config)
@@ -701,14 +709,14 @@ def optimise(
                 "iteration": k,
                 "stage": s + 1,
                 "horizon_s": stage.horizon_s,
-                "loss": _finite_or_none(verdict.loss),
+                "loss": finite_or_none(verdict.loss),
                 **{
-                    f"loss_{d:g}m": _finite_or_none(float(v))
+                    f"loss_{d:g}m": finite_or_none(float(v))
                     for d, v in zip(config.depths_m, per_depth, strict=True)
                 },
                 "n_diverged": n_div,
                 "accepted": int(verdict.accepted),
-                "grad_norm": _finite_or_none(verdict.grad_norm),
+                "grad_norm": finite_or_none(verdict.grad_norm),
                 "lr": lr,
                 "val_loss": val_loss,
                 "seconds": dt,
@@ -718,9 +726,9 @@ def optimise(
             rejected = "loss jump" if verdict.blew_up else f"{n_div} diverged"
             bar.line(
                 f"it {k}/{total}  stage {s + 1} ({stage.horizon_s:g} s)  "
-                f"loss {_fmt(verdict.loss, '.4f')}  worst {config.depths_m[worst]:g} m  "
-                f"|g| {_fmt(verdict.grad_norm, '.2e')}  lr {lr:.3g}  {dt:.2f} s/it  "
-                f"best val {state.best_loss:.4f}  ETA {_fmt_time(eta(k))}"
+                f"loss {fmt(verdict.loss, '.4f')}  worst {config.depths_m[worst]:g} m  "
+                f"|g| {fmt(verdict.grad_norm, '.2e')}  lr {lr:.3g}  {dt:.2f} s/it  "
+                f"best val {state.best_loss:.4f}  ETA {fmt_time(eta(k))}"
                 + ("" if verdict.accepted else f"  REJECTED ({rejected})")
             )
             if k % config.checkpoint_every == 0 or k == total:

@@ -45,11 +45,31 @@ KAPPA_MARGIN = 1e-4  # distance kept from kappa's ends, where the logit is infin
 
 # Per controller: (name, group, field, transform).  group is the ControllerParams
 # attribute ("" for the top level); names are the gain-file keys (SPEC 8).
+# The optional front-end terms (ControllerParams: DC anchor, measurement pre-filters; 0 =
+# off).  Last in every layout, and frozen by the nominal job's defaults
+# (``tune.config.DEFAULT_FREEZE``), so vectors and checkpoints without them are unchanged.
+FRONTEND_TUNABLES: tuple[str, ...] = (
+    "dc_anchor_rad_per_s",
+    "prefilter_tau_x_p_s",
+    "prefilter_tau_p_s",
+)
+_FRONTEND = tuple((name, "", name, "log") for name in FRONTEND_TUNABLES)
+FRONTEND_START: dict[str, float] = {
+    "dc_anchor_rad_per_s": 10.0,  # a decade below the ESO's w0 = 30-100 rad/s
+    "prefilter_tau_x_p_s": 0.002,  # 80 Hz corner: below Nyquist (50 Hz) x 1.6, little lag
+    "prefilter_tau_p_s": 0.002,
+}
+"""Where a front-end term that is off (0) in the start gains starts when it is tuned: a log
+coordinate cannot start at 0."""
+
 _PI = (
     ("kp_ma_per_n", "pi", "kp_ma_per_n", "log"),
     ("ki_ma_per_n_s", "pi", "ki_ma_per_n_s", "log"),
+    # PI reads the front end's force too, so its bandwidth is a PI tunable (issue 14);
+    # after kp, ki so that the nominal layout (w0 frozen) is the old one.
+    ("w0_rad_per_s", "", "w0_rad_per_s", "log"),
 )
-_EABC = (
+_EABC_CORE = (
     ("k1_per_s", "backstepping", "k1_per_s", "log"),
     ("k2_per_s", "backstepping", "k2_per_s", "log"),
     ("w0_rad_per_s", "", "w0_rad_per_s", "log"),
@@ -59,7 +79,7 @@ _EABC = (
     ("gamma", "backstepping", "gamma", "log"),
     ("kappa", "backstepping", "kappa", "logit"),
 )
-_EFABC = _EABC + (
+_EFABC_CORE = _EABC_CORE + (
     ("scale_e3_per_pa", "fuzzy", "scale_e3_per_pa", "log"),
     ("scale_de3_s_per_pa", "fuzzy", "scale_de3_s_per_pa", "log"),
     ("centres_e3", "fuzzy", "centres_in[0]", "ordered"),
@@ -76,7 +96,7 @@ _EFABC = _EABC + (
     ("k1_max_per_s", "schedule", "k1_max_per_s", "above:k1_min_per_s"),
     ("k2_max_per_s", "schedule", "k2_max_per_s", "above:k2_min_per_s"),
 )
-_TABLE = {"pi": _PI, "eabc": _EABC, "efabc": _EFABC}
+_TABLE = {"pi": _PI + _FRONTEND, "eabc": _EABC_CORE + _FRONTEND, "efabc": _EFABC_CORE + _FRONTEND}
 _N_TERMS = 7
 
 
@@ -235,15 +255,26 @@ def _inverse(
 # --- public maps ---------------------------------------------------------------------
 
 
+def off_frontend(params: ControllerParams, freeze: Sequence[str] = ()) -> tuple[str, ...]:
+    """``freeze`` plus the front-end terms that are off (0) in ``params``: what a job holds
+    fixed (a log coordinate cannot hold 0; the robust job moves them to ``FRONTEND_START``
+    first)."""
+    off = [n for n in FRONTEND_TUNABLES if float(np.asarray(getattr(params, n))) == 0.0]
+    return (*freeze, *(n for n in off if n not in freeze))
+
+
 def to_unconstrained(
-    params: ControllerParams, kind: str | None = None, freeze: Sequence[str] = ()
+    params: ControllerParams, kind: str | None = None, freeze: Sequence[str] | None = None
 ) -> tuple[jnp.ndarray, ParamSpec]:
     """Flatten the tunables of ``params`` into an unconstrained vector.
 
     Args:
         params: one (unbatched) controller.
         kind: controller kind (default ``params.kind``; must agree with it).
-        freeze: names held at their value in ``params`` (not in the vector).
+        freeze: names held at their value in ``params`` (not in the vector).  The
+            front-end terms that are off (0) in ``params`` are always held too
+            (:func:`off_frontend`: a log coordinate cannot hold 0; ``FRONTEND_START`` is
+            where a tuned one starts).
 
     Returns:
         (vector z of shape (spec.size,), spec).
@@ -255,6 +286,7 @@ def to_unconstrained(
     kind = params.kind if kind is None else kind
     if kind != params.kind:
         raise ValueError(f"params are {params.kind!r}, asked to tune {kind!r}")
+    freeze = off_frontend(params, () if freeze is None else tuple(freeze))
     spec = make_spec(kind, freeze)
     parts = []
     for name in spec.names:

@@ -230,11 +230,14 @@ def _history_summary(result) -> str:
             f"{_num(t.get('compile_s', math.nan), '.1f') if 'compile_s' in t else '-'} | "
             f"{_num(t['step_s'], '.2f') if 'step_s' in t else '-'} |"
         )
+    columns = (
+        [f"{d:g} m" for d in result.config.depths_m]
+        if result.config.robust is None
+        else [f"pass {n}" for n in result.config.robust.specs.active]
+    )
     val = [
-        "| iteration | validation loss | "
-        + " | ".join(f"{d:g} m" for d in result.config.depths_m)
-        + " |",
-        "|---|---|" + "---|" * len(result.config.depths_m),
+        "| iteration | validation loss | " + " | ".join(columns) + " |",
+        "|---|---|" + "---|" * len(columns),
     ]
     for v in result.validation:
         val.append(
@@ -245,6 +248,69 @@ def _history_summary(result) -> str:
     return "\n".join(lines) + "\n\n" + "\n".join(val) + "\n"
 
 
+def _yaml_safe(x: Any) -> Any:
+    """-inf (a diverged rig's margin) as null: the gain file's free sections take +inf only."""
+    if isinstance(x, dict):
+        return {k: _yaml_safe(v) for k, v in x.items()}
+    if isinstance(x, float) and x == -math.inf:
+        return None
+    return x
+
+
+def robust_markdown(summary: dict[str, Any], result) -> str:
+    """The robust job's sections: each spec on the validation rigs, the worst rigs found."""
+    c = result.config
+    rc = c.robust
+    lines = [
+        f"## Specs on the {summary['rigs']} validation rigs "
+        f"(seed {summary['seed']}, {summary['horizon_s']:g} s, never trained on)",
+        "",
+        "| spec | run | limit | met on | median | worst | worst margin | worst rig |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, d in summary["specs"].items():
+        rig = d["worst_rig"]
+        where = (
+            f"{rig['depth_m']:.0f} m, beta x{rig['beta_scale']:.2f}, "
+            f"k x{rig['stiffness_scale']:.2f}, F_c {rig['coulomb_n']:.0f} N"
+        )
+        lines.append(
+            f"| {name} | {d['run']} | {d['limit']:g} {d['unit']} | "
+            f"{100 * d['pass_rate']:.0f} % | {_num(d['median_value'])} | "
+            f"{_num(d['worst_value'])} | {_num(d['worst_margin'])} | {where} |"
+        )
+    lines += [
+        "",
+        f"All specs met on {100 * summary['pass_all']:.0f} % of the validation rigs; "
+        f"{summary['diverged']} diverged.  `hydrajax verify --gains` gives the statement "
+        "on fresh rigs.",
+        "",
+    ]
+    if result.worst_case:
+        lines += [
+            "## Worst-case search",
+            "",
+            f"After each stage: {rc.worst_case} worst validation rigs, {rc.worst_case_steps} "
+            f"signed-gradient steps of {rc.worst_case_step:g} x range on the rig coordinates; "
+            "the rigs found join every later batch.",
+            "",
+            "| stage | from rig | loss before | loss found | depth | beta x | k x | kq x | "
+            "p_s (MPa) | T (C) | F_c (N) | damping x |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for w in result.worst_case:
+            r = w["rig"]
+            lines.append(
+                f"| {w['stage']} | {w['from_validation_rig']} | {_num(w['loss_start'])} | "
+                f"{_num(w['loss_found'])} | {r['depth_m']:.0f} | {r['beta_scale']:.3f} | "
+                f"{r['stiffness_scale']:.3f} | {r['kq_scale']:.3f} | "
+                f"{r['p_supply_pa'] / 1e6:.2f} | {r['temperature_c']:.1f} | "
+                f"{r['coulomb_n']:.0f} | {r['damping_scale']:.3f} |"
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
 def write_markdown(
     path: pathlib.Path,
     result,
@@ -252,23 +318,47 @@ def write_markdown(
     yaml_path: pathlib.Path,
     wall_s: float,
     plots: dict[str, pathlib.Path],
+    robust_summary: dict[str, Any] | None = None,
 ) -> None:
     c = result.config
     n_div = sum(h["n_diverged"] for h in result.history)
-    text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
-
-Gradient tuning of `{c.controller}` from `{c.start}` at {", ".join(f"{d:g}" for d in c.depths_m)} m
+    if c.robust is None:
+        loss_text = f"""Gradient tuning of `{c.controller}` from `{c.start}` at {", ".join(f"{d:g}" for d in c.depths_m)} m
 on {", ".join(c.references)} (hydrajax {hydrajax.__version__}, jax {jax.__version__}, optax
 {optax.__version__}).  Loss: per (depth, reference) ISE of the true force / A^2, normalised by
 the start parameters, geometric mean over references, `{c.reduction}` over depths
-(temperature {c.temperature:g} on the log-loss).  1.0 = the start parameters.
+(temperature {c.temperature:g} on the log-loss).  1.0 = the start parameters."""
+        robust_text = ""
+        metrics_title = "Table 3/4 indices before / after (true force, 20 s, Ts = 0.01 s)"
+    else:
+        rc = c.robust
+        specs = ", ".join(
+            f"{n} <= {getattr(rc.specs, n):g}" for n in rc.specs.active
+        )
+        loss_text = f"""Robust gradient tuning of `{c.controller}` from `{c.start}` (hydrajax {hydrajax.__version__},
+jax {jax.__version__}, optax {optax.__version__}) against the specs {specs}, over rigs drawn
+from the uncertainty in the configuration below (sensor noise, model mismatch, friction, the
+whole depth range; the controller knows only its depth): {rc.scenarios} fresh rigs per
+iteration + {rc.worst_case} worst-case rigs, each on square and sine.  Loss: `{rc.risk}`
+(alpha {rc.cvar_alpha:g}) over rigs of w_p x normalised ISE + {rc.spec_weight:g} x spec
+violations (`hydrajax.tune.robust`); the best point is chosen on {rc.validation_scenarios}
+fixed validation rigs (seed {rc.validation_seed})."""
+        robust_text = robust_markdown(robust_summary, result) if robust_summary else ""
+        metrics_title = (
+            "Ideal rig (no noise, no mismatch): Table 3/4 indices before / after "
+            "(true force, 20 s, Ts = 0.01 s)"
+        )
+    text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
+
+{loss_text}
 
 - best validation loss: **{result.best_loss:.4f}** ({c.validation_horizon_s:g} s horizon) at
   iteration {result.best_iteration} of {result.iterations_done}
 - rejected steps: {result.n_rejected}; diverged runs seen: {n_div}
 - wall time of the job: {wall_s:.0f} s (tuning loop {result.wall_s:.0f} s)
 
-## Table 3/4 indices before / after (true force, 20 s, Ts = 0.01 s)
+{robust_text}
+## {metrics_title}
 
 {metrics_table(doc_metrics, c.depths_m)}
 Square: first rising phase [0, 10 s); sine: whole 20 s.  Estimated-force indices are in
@@ -372,7 +462,19 @@ def write_report(result, out_path: str | os.PathLike[str], t_job_s: float) -> di
         f"{', '.join(f'{d:g}' for d in c.depths_m)} m, references {', '.join(c.references)}.\n"
         f"Report: {out.stem}.md.  metrics: Table 3/4 indices per depth, before/after, 20 s."
     )
+    summary = None
+    if c.robust is not None:
+        from hydrajax.tune.robust_loop import robust_summary
+
+        summary = robust_summary(after, c, jax.local_device_count())
+        doc_metrics = {**doc_metrics, "robust_validation": _yaml_safe(summary)}
+        header = (
+            f"Robust-tuned {c.controller} gains (hydrajax tune): start {c.start}, specs "
+            f"{', '.join(c.robust.specs.active)} over the uncertain rig.\n"
+            f"Report: {out.stem}.md.  metrics: ideal-rig Table 3/4 indices per depth "
+            "before/after, and robust_validation (each spec on the validation rigs)."
+        )
     gains_io.save_gains(out, after, prov, doc_metrics, header=header)
     md = out.with_suffix(".md")
-    write_markdown(md, result, doc_metrics, out, wall, plots)
+    write_markdown(md, result, doc_metrics, out, wall, plots, summary)
     return {"yaml": out, "markdown": md, "plots": plots, "metrics": doc_metrics, "params": after}

@@ -1,0 +1,550 @@
+"""The robust tuning loop (issue 14): fresh rigs each iteration, held-out validation rigs,
+and a worst-case search after every curriculum stage.
+
+Per iteration i (stage s, horizon H_s):
+
+1. draw ``robust.scenarios`` fresh rigs from key fold_in(key, i) (depth stratified; both
+   references of a rig share it: common random numbers), append the worst-case set W;
+2. one jitted value-and-grad of J = log risk (``hydrajax.tune.robust``) over those rigs
+   on H_s windows; the Adam step, the NaN-safe reject / roll-back and the learning-rate
+   schedule are the nominal loop's (``hydrajax.tune.optimizer``: same pure pieces);
+3. every ``validate_every`` iterations: J on the fixed validation rigs (``validation_seed``,
+   never trained on) over the full validation horizon; the best validated point is the
+   result (a noisy training loss cannot pick it).
+
+After each stage (the last included): the worst-case search.  From the ``worst_case``
+validation rigs with the largest per-rig loss at the best point, climb the per-rig loss
+l_s by ``worst_case_steps`` signed-gradient steps in the continuous rig coordinates
+(``scenarios.PLANT_COORDINATES``: depth, oil temperature, mismatch scales, supply, friction),
+each step ``worst_case_step`` of the coordinate's range, projected back into the ranges
+(``clip_scenario``), on the first stage's windows.  The rigs found replace W (the systune loop: tune, find the worst
+plant, add it, retune); the report lists them.  Signed steps, because the coordinates'
+gradients differ by orders of magnitude (a pascal of supply against a stiffness ratio).
+
+Checkpoint: the nominal loop's arrays plus W, so ``--resume`` continues bit for bit.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import io
+import json
+import math
+import os
+import pathlib
+import sys
+import time
+from collections.abc import Callable
+from typing import Any, TextIO
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from hydrajax import files
+from hydrajax._pytree import replace
+from hydrajax.control.controller import ControllerParams
+from hydrajax.scenarios import (
+    PLANT_COORDINATES,
+    SCENARIO_FIELDS,
+    Scenario,
+    clip_scenario,
+    sample_scenarios,
+    scenario_at,
+)
+from hydrajax.specs import SPEC_NAMES
+from hydrajax.tune import optimizer as opt_mod
+from hydrajax.tune import robust as rb
+from hydrajax.tune.config import TuneConfig
+from hydrajax.tune.params import (
+    FRONTEND_START,
+    from_unconstrained,
+    off_frontend,
+    to_unconstrained,
+)
+
+_WORST_INIT_STREAM = 0x57  # fold_in stream of W's first draw (before any search)
+
+
+def robust_settings(config: TuneConfig, devices: int = 1) -> rb.RobustSettings:
+    """The static loss settings of a robust job."""
+    rc = config.robust
+    return rb.RobustSettings(
+        specs=rc.specs,
+        risk=rc.risk,
+        cvar_alpha=float(rc.cvar_alpha),
+        temperature=float(rc.risk_temperature),
+        spec_weight=float(rc.spec_weight),
+        performance_weight=float(rc.performance_weight),
+        divergence_force_n=float(config.divergence_force_n),
+        devices=devices,
+    )
+
+
+def robust_start_params(config: TuneConfig) -> ControllerParams:
+    """The start gains, with every tuned front-end term that is off moved to
+    ``FRONTEND_START`` (a log coordinate cannot start at 0)."""
+    base = opt_mod.start_params(config)
+    changes = {
+        name: value
+        for name, value in FRONTEND_START.items()
+        if name not in config.freeze and float(np.asarray(getattr(base, name))) == 0.0
+    }
+    return replace(base, **changes) if changes else base
+
+
+def validation_scenarios(config: TuneConfig) -> Scenario:
+    """The fixed validation rigs of a robust job."""
+    rc = config.robust
+    return sample_scenarios(
+        jax.random.PRNGKey(rc.validation_seed), rc.validation_scenarios, rc.uncertainty
+    )
+
+
+def _concat(a: Scenario, b: Scenario) -> Scenario:
+    return jax.tree_util.tree_map(lambda x, y: jnp.concatenate([x, y]), a, b)
+
+
+def _take(s: Scenario, idx: np.ndarray) -> Scenario:
+    return jax.tree_util.tree_map(lambda x: x[jnp.asarray(idx)], s)
+
+
+def _spans(config: TuneConfig) -> dict[str, float]:
+    r = config.robust.uncertainty
+    return {name: float(getattr(r, name)[1] - getattr(r, name)[0]) for name in PLANT_COORDINATES}
+
+
+@functools.partial(jax.jit, static_argnames=("settings",))
+def _per_rig_loss_grad(params, batch, scales, *, settings):
+    """d(sum_s l_s)/d(rig coordinates): each rig's loss depends on its own coordinates
+    only, so this is every rig's own gradient (one reverse pass for all)."""
+
+    def total(coords):
+        scen = batch.scenarios._replace(**coords)
+        traj = rb.simulate_robust(params, batch._replace(scenarios=scen), settings.devices)
+        _, aux = rb.robust_terms(traj, scales, settings)
+        return jnp.sum(aux.per_scenario), aux.per_scenario
+
+    coords = {name: getattr(batch.scenarios, name) for name in PLANT_COORDINATES}
+    (_, per), g = jax.value_and_grad(total, has_aux=True)(coords)
+    return per, g
+
+
+def worst_case_search(
+    params: ControllerParams,
+    start: Scenario,
+    config: TuneConfig,
+    horizon_s: float,
+    scales: jnp.ndarray,
+    settings: rb.RobustSettings,
+) -> tuple[Scenario, np.ndarray, np.ndarray]:
+    """Climb the per-rig loss from ``start`` (module docstring).
+
+    Returns:
+        (the rigs found, their loss at the start, their loss at the end).
+    """
+    rc = config.robust
+    spans = _spans(config)
+    scen = start
+    first = None
+    per = None
+    for step in range(rc.worst_case_steps + 1):
+        batch = rb.make_robust_batch(scen, horizon_s)
+        per, g = _per_rig_loss_grad(params, batch, scales, settings=settings)
+        per = np.asarray(per)
+        if first is None:
+            first = per
+        if step == rc.worst_case_steps:
+            break
+        moved = {}
+        for name in PLANT_COORDINATES:
+            gi = jnp.nan_to_num(g[name])  # a diverged rig's zeroed or NaN cotangent: stay
+            moved[name] = getattr(scen, name) + rc.worst_case_step * spans[name] * jnp.sign(gi)
+        scen = clip_scenario(scen._replace(**moved), rc.uncertainty)
+    return scen, first, per
+
+
+def _stage_end(config: TuneConfig, i: int) -> bool:
+    """Iteration index i (0-based) is the last of its stage."""
+    ends = np.cumsum([s.iterations for s in config.stages]) - 1
+    return int(i) in set(int(e) for e in ends)
+
+
+def _csv_fields(config: TuneConfig) -> list[str]:
+    specs = [f"pass_{n}" for n in SPEC_NAMES if n in config.robust.specs.active]
+    return [
+        "iteration",
+        "stage",
+        "horizon_s",
+        "loss",
+        "pass_all",
+        *specs,
+        "n_diverged",
+        "accepted",
+        "grad_norm",
+        "lr",
+        "val_loss",
+        "val_pass_all",
+        "seconds",
+    ]
+
+
+def write_log(path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig) -> None:
+    """(Re)write the CSV log from the history (atomic)."""
+    fields = _csv_fields(config)
+    buf = io.StringIO(newline="")
+    w = csv.DictWriter(buf, fieldnames=fields)
+    w.writeheader()
+    for row in state.history:
+        w.writerow({k: ("" if row.get(k) is None else row[k]) for k in fields})
+    files.write_text(path, buf.getvalue())
+
+
+def _save(path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig, worst: Scenario,
+          worst_found: list[dict[str, Any]]) -> None:
+    arrays = opt_mod.state_to_arrays(state, config)
+    for name, leaf in zip(SCENARIO_FIELDS, worst, strict=True):
+        arrays[f"worst_{name}"] = np.asarray(leaf)
+    arrays["worst_found_json"] = opt_mod.text_array(json.dumps(worst_found))
+    files.write_npz(path, arrays)
+
+
+def _load(path: pathlib.Path, config: TuneConfig, opt_template: Any):
+    with np.load(path, allow_pickle=False) as d:
+        state = opt_mod.state_from_arrays(d, config, opt_template, str(path))
+        if "worst_depth_m" not in d:
+            raise ValueError(f"{path}: not a robust job's checkpoint; remove it or drop --resume")
+        worst = Scenario(*(jnp.asarray(d[f"worst_{n}"]) for n in SCENARIO_FIELDS))
+        found = json.loads(opt_mod.array_text(d["worst_found_json"]))
+    return state, worst, found
+
+
+def _prefix(traj, k: int):
+    """The first k samples of every run."""
+    return jax.tree_util.tree_map(lambda x: x[..., :k], traj)
+
+
+def _scales(traj, settings: rb.RobustSettings) -> jnp.ndarray:
+    """(2,) mean raw ISE of square and sine over the rigs that did not diverge."""
+    _, performance, diverged = rb.spec_violations(traj, settings)
+    keep = ~diverged
+    total = jnp.sum(jnp.where(keep[None, :], performance, 0.0), axis=-1)
+    return total / jnp.maximum(jnp.sum(keep), 1)
+
+
+def _pass_rates(violations: np.ndarray, diverged: np.ndarray) -> tuple[float, np.ndarray]:
+    ok = (violations <= 0.0) & ~diverged[:, None]
+    return float(np.mean(np.all(ok, axis=1))), np.mean(ok, axis=0)
+
+
+def optimise_robust(
+    config: TuneConfig,
+    out_path: str | os.PathLike[str],
+    resume: bool = False,
+    stop_after: int | None = None,
+    progress: TextIO | None = sys.stderr,
+    on_interrupt: Callable[[opt_mod.OptimiseResult], None] | None = None,
+    devices: int = 1,
+) -> opt_mod.OptimiseResult:
+    """Run (or continue) a robust tuning job (``config.robust`` set); arguments as
+    :func:`hydrajax.tune.optimizer.optimise`.  ``validation`` entries hold the validation
+    rigs' pass rates (``per_depth`` is kept for the report: per-spec pass rates), and
+    ``timings`` gains a ``worst_case`` list (the rigs the search found, per stage)."""
+    if config.robust is None:
+        raise ValueError("optimise_robust needs a config with a robust: block")
+    t_call = time.perf_counter()
+    rc = config.robust
+    out = pathlib.Path(out_path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    ckpt, log = opt_mod.checkpoint_path(out), opt_mod.log_path(out)
+
+    base = robust_start_params(config)
+    x0_j, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
+    x0 = np.asarray(x0_j, dtype=np.float64)
+    settings = robust_settings(config, devices)
+    opt = opt_mod.make_optimizer(config)
+    total = config.total_iterations
+    update = jax.jit(opt.update)
+    schedule = opt_mod.make_schedule(config)
+
+    val_scen = validation_scenarios(config)
+    val_batch = rb.make_robust_batch(val_scen, config.validation_horizon_s)
+    # One compiled program runs the validation rigs over the full horizon (start, every
+    # validation, the report).  The start's mean ISE on them normalises the performance
+    # term; the stage horizons take the prefix of the same runs (the loop is causal).
+    traj0 = _simulate_jit(base, val_batch, devices)
+    val_scales = _scales(traj0, settings)
+    stage_scales = [
+        _scales(_prefix(traj0, opt_mod.n_samples(s.horizon_s)), settings) for s in config.stages
+    ]
+    if not np.all(np.isfinite(np.asarray(val_scales)) & (np.asarray(val_scales) > 0)):
+        raise ValueError("the start parameters diverge on every validation rig")
+
+    def validate_point(x: np.ndarray) -> tuple[float, np.ndarray, rb.RobustAux]:
+        params = from_unconstrained(jnp.asarray(x), spec, base)
+        traj = _simulate_jit(params, val_batch, devices)
+        _, aux = rb.robust_terms(traj, val_scales, settings)
+        v = np.asarray(aux.violations)
+        _, per_spec = _pass_rates(v, np.asarray(aux.diverged))
+        return float(aux.risk), per_spec, aux
+
+    worst_found: list[dict[str, Any]] = []
+    if resume and ckpt.exists():
+        state, worst, worst_found = _load(ckpt, config, opt.init(jnp.asarray(x0)))
+        if progress is not None:
+            print(f"resuming from {ckpt} at iteration {state.iteration}/{total}", file=progress)
+    else:
+        if resume and progress is not None:
+            print(f"no checkpoint at {ckpt}: starting afresh", file=progress)
+        key0 = jax.random.PRNGKey(config.seed)
+        state = opt_mod.initial_state(x0, opt.init(jnp.asarray(x0)), np.asarray(key0))
+        # Before any search W holds extra fresh rigs (a fixed batch size: one compile).
+        worst = sample_scenarios(
+            jax.random.fold_in(key0, _WORST_INIT_STREAM), max(rc.worst_case, 1), rc.uncertainty
+        )
+    n_worst = rc.worst_case
+
+    bar = opt_mod.Progress(progress, total)
+    timings: list[dict[str, Any]] = [
+        {"stage": s + 1, "horizon_s": st.horizon_s, "iterations": st.iterations}
+        for s, st in enumerate(config.stages)
+    ]
+    step_times: dict[int, list[float]] = {}
+
+    def result(completed: bool) -> opt_mod.OptimiseResult:
+        return opt_mod.OptimiseResult(
+            config=config,
+            spec=spec,
+            base=base,
+            start_vector=x0,
+            best_vector=state.best_x,
+            final_vector=state.x,
+            best_loss=state.best_loss,
+            best_iteration=state.best_iteration,
+            iterations_done=state.iteration,
+            completed=completed,
+            history=list(state.history),
+            validation=list(state.validation),
+            n_rejected=state.n_rejected,
+            timings=timings,
+            wall_s=time.perf_counter() - t_call,
+            worst_case=tuple(worst_found),
+        )
+
+    def eta(i_next: int) -> float:
+        left = 0.0
+        for i in range(i_next, total):
+            s = opt_mod.stage_of(config, i)
+            v = step_times.get(s)
+            if v:
+                left += float(np.median(v))
+            else:
+                known = [np.median(t) / config.stages[k].horizon_s for k, t in step_times.items() if t]
+                left += float(np.median(known)) * config.stages[s].horizon_s if known else math.nan
+        return left
+
+    def checkpoint() -> None:
+        _save(ckpt, state, config, worst, worst_found)
+        write_log(log, state, config)
+
+    def batch_for(i: int, horizon_s: float) -> rb.RobustBatch:
+        key = jax.random.fold_in(jnp.asarray(state.key), i)
+        fresh = sample_scenarios(key, rc.scenarios, rc.uncertainty)
+        rigs = _concat(fresh, worst) if n_worst else fresh
+        return rb.make_robust_batch(rigs, horizon_s)
+
+    current_stage = -1
+    try:
+        if state.iteration == 0 and not state.validation:
+            loss0, per_spec0, _ = validate_point(state.x)
+            state = opt_mod.with_validation(state, 0, loss0, per_spec0)
+            bar.message(
+                f"start: validation risk {loss0:.4g} on {rc.validation_scenarios} rigs, "
+                f"pass rate per spec {np.round(per_spec0, 2).tolist()}"
+            )
+        while state.iteration < total:
+            i = state.iteration
+            s = opt_mod.stage_of(config, i)
+            stage = config.stages[s]
+            nxt = state
+            if s != current_stage:
+                current_stage = s
+                scales = stage_scales[s]
+                if i == sum(st.iterations for st in config.stages[:s]):
+                    nxt = opt_mod.start_stage(nxt)
+                bar.message(
+                    f"stage {s + 1}/{len(config.stages)}: {stage.horizon_s:g} s windows, "
+                    f"{rc.scenarios} + {n_worst} rigs x (square, sine), "
+                    f"{stage.iterations} iterations (compiling...)"
+                )
+            t0 = time.perf_counter()
+            batch = batch_for(i, stage.horizon_s)
+            (j, aux), g = rb.robust_loss_and_grad(
+                jnp.asarray(nxt.x), base, batch, scales, spec=spec, settings=settings
+            )
+            j, g = float(j), np.asarray(g)
+            n_div = int(aux.n_diverged)
+            pass_all, per_spec = _pass_rates(np.asarray(aux.violations), np.asarray(aux.diverged))
+            dt = time.perf_counter() - t0
+            if s not in step_times:
+                step_times[s] = []
+                timings[s]["first_call_s"] = dt
+            else:
+                if not step_times[s]:
+                    timings[s]["compile_s"] = max(timings[s]["first_call_s"] - dt, 0.0)
+                step_times[s].append(dt)
+            # A diverged rig is part of the robust problem (its penalty is in J), not a
+            # reason to reject, and each iteration's rigs are new, so a loss above the last
+            # batch's is no evidence of a bad step either: only a non-finite J or gradient
+            # rejects.  ``max_loss_increase`` guards the fixed validation rigs instead.
+            verdict = opt_mod.judge_step(j, g, 0, nxt.good_loss, math.inf)
+            lr = float(schedule(i)) * nxt.lr_mult
+            nxt = opt_mod.apply_step(nxt, verdict, g, lr, update, config.lr_recovery)
+            k = i + 1
+            nxt = nxt._replace(iteration=k)
+            val_loss = val_pass = None
+            if k % config.validate_every == 0 or k == total or _stage_end(config, i):
+                val_loss, v_spec, v_aux = validate_point(nxt.x)
+                val_pass, _ = _pass_rates(
+                    np.asarray(v_aux.violations), np.asarray(v_aux.diverged)
+                )
+                nxt = opt_mod.with_validation(nxt, k, val_loss, v_spec)
+                if val_loss > config.max_loss_increase * nxt.best_loss:
+                    nxt = opt_mod.rollback_to_best(nxt)
+                    bar.message(
+                        f"it {k}: validation risk {val_loss:.4g} > {config.max_loss_increase:g}"
+                        f" x best {nxt.best_loss:.4g}: back to iteration {nxt.best_iteration}"
+                    )
+            row = {
+                "iteration": k,
+                "stage": s + 1,
+                "horizon_s": stage.horizon_s,
+                "loss": opt_mod.finite_or_none(verdict.loss),
+                "pass_all": pass_all,
+                **{
+                    f"pass_{n}": float(p)
+                    for n, p in zip(rc.specs.active, per_spec, strict=True)
+                },
+                "n_diverged": n_div,
+                "accepted": int(verdict.accepted),
+                "grad_norm": opt_mod.finite_or_none(verdict.grad_norm),
+                "lr": lr,
+                "val_loss": val_loss,
+                "val_pass_all": val_pass,
+                "seconds": dt,
+            }
+            state = nxt._replace(history=(*nxt.history, row))
+            bar.line(
+                f"it {k}/{total}  stage {s + 1} ({stage.horizon_s:g} s)  "
+                f"risk {opt_mod.fmt(verdict.loss, '.4g')}  pass {pass_all:.2f}  "
+                f"div {n_div}  |g| {opt_mod.fmt(verdict.grad_norm, '.2e')}  lr {lr:.3g}  "
+                f"{dt:.2f} s/it  best val {state.best_loss:.4g}  "
+                f"ETA {opt_mod.fmt_time(eta(k))}"
+                + ("" if verdict.accepted else "  REJECTED")
+                + ("" if val_pass is None else f"  val pass {val_pass:.2f}")
+            )
+            if _stage_end(config, i) and n_worst and rc.worst_case_steps >= 0:
+                best = from_unconstrained(jnp.asarray(state.best_x), spec, base)
+                _, _, v_aux = validate_point(state.best_x)
+                order = np.argsort(-np.asarray(v_aux.per_scenario))[:n_worst]
+                # The first stage's windows for every search: one compiled program, and the
+                # square's step and the sine's steep start are in them.
+                found, l_start, l_end = worst_case_search(
+                    best,
+                    _take(val_scen, order),
+                    config,
+                    config.stages[0].horizon_s,
+                    stage_scales[0],
+                    settings,
+                )
+                worst = found
+                for r in range(n_worst):
+                    worst_found.append(
+                        {
+                            "stage": s + 1,
+                            "from_validation_rig": int(order[r]),
+                            "loss_start": float(l_start[r]),
+                            "loss_found": float(l_end[r]),
+                            "rig": scenario_at(found, r),
+                        }
+                    )
+                bar.message(
+                    f"stage {s + 1} worst-case search: {n_worst} rigs, per-rig loss "
+                    f"{np.round(l_start, 3).tolist()} -> {np.round(l_end, 3).tolist()}"
+                )
+            if k % config.checkpoint_every == 0 or k == total:
+                checkpoint()
+            if stop_after is not None and k >= stop_after and k < total:
+                checkpoint()
+                bar.close()
+                return result(completed=False)
+        bar.close()
+        for s, v in step_times.items():
+            if v:
+                timings[s]["step_s"] = float(np.median(v))
+        checkpoint()
+    except KeyboardInterrupt:
+        checkpoint()
+        bar.close()
+        if on_interrupt is not None:
+            on_interrupt(result(completed=False))
+        raise
+    return result(completed=True)
+
+
+def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 1) -> dict:
+    """Spec by spec on the validation rigs, full horizon (systune's report of each goal):
+    limit, pass rate, worst value and its rig, worst margin (limit - value, in the spec's
+    unit; negative = violated)."""
+    from hydrajax import metrics
+    from hydrajax.specs import SPEC_INDEX, SPEC_REFERENCE, SPEC_UNITS, spec_margins
+
+    rc = config.robust
+    scen = validation_scenarios(config)
+    batch = rb.make_robust_batch(scen, config.validation_horizon_s)
+    traj = _simulate_jit(params, batch, devices)
+    # the same rigs and program as the loop's validation
+    sq = jax.vmap(lambda t: metrics.indices(t, "square"))(
+        jax.tree_util.tree_map(lambda x: x[0], traj)
+    )
+    si = jax.vmap(lambda t: metrics.indices(t, "sine"))(
+        jax.tree_util.tree_map(lambda x: x[1], traj)
+    )
+    u = np.asarray(traj.u_ma)
+    rms = np.sqrt(np.mean(u**2, axis=-1)).max(axis=0)
+    n = int(scen.depth_m.shape[0])
+    values = []
+    for r in range(n):
+        v = {k: float(np.asarray(x)[r]) for k, x in {**si, **sq}.items() if k != "finite"}
+        v["u_rms_ma"] = float(rms[r])
+        v["diverged"] = bool(np.asarray(sq["diverged"])[r] or np.asarray(si["diverged"])[r])
+        values.append(v)
+    margins = [spec_margins(v, rc.specs) for v in values]
+    out: dict[str, Any] = {
+        "rigs": n,
+        "seed": rc.validation_seed,
+        "horizon_s": float(config.validation_horizon_s),
+        "specs": {},
+    }
+    for name in rc.specs.active:
+        m = np.array([mg[name] for mg in margins])
+        worst = int(np.argmin(m))
+        out["specs"][name] = {
+            "limit": float(getattr(rc.specs, name)),
+            "unit": SPEC_UNITS[name],
+            "run": SPEC_REFERENCE[name] or "both",
+            "pass_rate": float(np.mean(m >= 0.0)),
+            "worst_value": values[worst][SPEC_INDEX[name]],
+            "worst_margin": float(m[worst]),
+            "median_value": float(np.median([v[SPEC_INDEX[name]] for v in values])),
+            "worst_rig": scenario_at(scen, worst),
+        }
+    out["pass_all"] = float(np.mean([all(x >= 0 for x in mg.values()) for mg in margins]))
+    out["diverged"] = int(sum(v["diverged"] for v in values))
+    return out
+
+
+@functools.partial(jax.jit, static_argnames=("devices",))
+def _simulate_jit(params, batch, devices):
+    return rb.simulate_robust(params, batch, devices)
