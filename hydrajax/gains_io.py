@@ -47,7 +47,7 @@ from hydrajax.control.fuzzy import FIRING, U1_LIMIT, U2_LIMIT, FuzzyParams, defa
 from hydrajax.control.pi import PIGains
 
 SCHEMA = "hydrajax.gains/v1"
-PRESETS: tuple[str, ...] = ("paper_literal", "baseline")
+PRESETS: tuple[str, ...] = ("paper_literal", "baseline", "robust_start")
 
 _TOP_REQUIRED = ("schema", "controller", "gains", "provenance", "metrics")
 _TOP_OPTIONAL = ("options", "partial", "fuzzy", "frontend")
@@ -684,6 +684,12 @@ _PRESET_HEADERS = {
         "Baseline {kind} gains: the hydrajax dataclass defaults, chosen by the vectorised\n"
         "grid of experiments/baseline_gains.py (0 / 4500 / 11,000 m, square and sine)."
     ),
+    "robust_start": (
+        "Robust-start {kind} gains: the baseline with a fast ESO (w0 = 300 rad/s), the DC\n"
+        "anchor on (30 rad/s), 2 ms measurement pre-filters and (EABC / EFABC) kappa = 0.05:\n"
+        "where the robust main job starts, since from the baseline the rigs with a\n"
+        "load-stiffness mismatch run into the valve stops (experiments/robust_start.md)."
+    ),
 }
 _PAPER_EFABC_NOTE = (
     "The paper prints no Delta_k or k_min/k_max: the schedule is the GainSchedule default,\n"
@@ -701,6 +707,26 @@ def preset_params(name: str, kind: str) -> ControllerParams:
     base = ControllerParams(kind=kind, fuzzy=default_fuzzy_params())
     if name == "baseline":
         return base
+    if name == "robust_start":
+        # Where the robust job starts (issue 14; experiments/robust_start.md): from the
+        # baseline every EABC / EFABC rig with a load-stiffness mismatch runs into the
+        # valve's stops (overshoot ~500 %), so the robust loss is flat there.  The cause is
+        # the ESO fused with the line estimator: the line resistance R ~ 2e5 N s/m on the
+        # estimated piston leaves a pole near m w0^2 / (3 R) (0.027 1/s at w0 = 30), so
+        # the disturbance estimate of a stiffness error settles in tens of seconds and the
+        # velocity estimate is biased meanwhile; eq. (28)'s velocity term (kappa) turns
+        # that bias into valve opening.  A faster ESO, kappa = 0.05 and the DC anchor
+        # keep every sampled rig off the stops.
+        fast = replace(
+            base,
+            w0_rad_per_s=300.0,
+            dc_anchor_rad_per_s=30.0,
+            prefilter_tau_x_p_s=0.002,
+            prefilter_tau_p_s=0.002,
+        )
+        if kind == "pi":
+            return fast
+        return replace(fast, backstepping=replace(base.backstepping, kappa=0.05))
     # Paper section 5.4: the PI gains; EABC k1, k2, w0; EFABC "the same as EABC".  Only
     # the sections a file of this kind holds are changed, so the file reproduces it.
     if kind == "pi":

@@ -2,7 +2,7 @@
 # (tests/test_tune.py keeps them equal).  --controller pi|eabc switches the controller
 # (the freeze list is the controller's default: tune.config.ROBUST_FREEZE).
 controller: efabc
-start: baseline
+start: robust_start
 depths_m: [0.0, 4500.0, 11000.0]
 references: [square, sine]
 reference_weights: [1.0, 1.0]

@@ -266,10 +266,11 @@ the sine's steepest stretch fit in 2-4 s windows; the 20 s validation judges the
 
 
 def default_config(controller: str = "efabc") -> TuneConfig:
-    """The built-in main job (issue 14): robust tuning of ``controller`` from the baseline
-    preset against the default specs over the default uncertain rig."""
+    """The built-in main job (issue 14): robust tuning of ``controller`` from the
+    ``robust_start`` preset against the default specs over the default uncertain rig."""
     return TuneConfig(
         controller=controller,
+        start="robust_start",
         robust=RobustConfig(),
         stages=ROBUST_STAGES,
         learning_rate=0.1,
