@@ -58,3 +58,4 @@ robust:
   worst_case: 4
   worst_case_steps: 4
   worst_case_step: 0.1
+  falling_sine: true

@@ -94,6 +94,10 @@ class RobustConfig:
         worst_case: rigs the worst-case search adds to every later iteration's batch.
         worst_case_steps: signed-gradient ascent steps of that search per stage end.
         worst_case_step: each step's size as a fraction of each coordinate's range.
+        falling_sine: train on the sign-flipped sine too (``tune.robust.FALLING_SINE``):
+            the short windows then see the fall through zero where the 20 s sine's M_e
+            peaks (measured on the first robust run: 24 of 32 validation rigs peaked at
+            8-12 s).  Validation and verification use the 20 s sine itself.
     """
 
     specs: Specs = Specs()
@@ -109,6 +113,7 @@ class RobustConfig:
     worst_case: int = 4
     worst_case_steps: int = 4
     worst_case_step: float = 0.1
+    falling_sine: bool = True
 
     def __post_init__(self):
         for name in ("scenarios", "validation_scenarios"):
@@ -128,6 +133,8 @@ class RobustConfig:
             _fail(f"{st!r} is out of range: must be <= 1", "robust.worst_case_step")
         if not self.specs.active:
             _fail("needs at least one active spec", "robust.specs")
+        if not isinstance(self.falling_sine, bool):
+            _fail(f"expected true or false, got {self.falling_sine!r}", "robust.falling_sine")
 
     def to_dict(self) -> dict[str, Any]:
         d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}

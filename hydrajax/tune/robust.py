@@ -58,6 +58,11 @@ from hydrajax.tune.params import ParamSpec, from_unconstrained
 
 RISKS: tuple[str, ...] = ("cvar", "soft_worst", "mean")
 ROBUST_REFERENCES: tuple[str, ...] = ("square", "sine")
+FALLING_SINE = "falling_sine"
+"""The optional third training run: the sine with its sign flipped, -A sin(2 pi f t).  Its
+start is the full sine's stretch around t = 1/(2f) = 10 s (force through zero, steepest
+fall), where the sine's M_e peaks on most rigs; a window from t = 0 of the sine itself
+never reaches it (``make_robust_batch(..., falling_sine=True)``)."""
 DIVERGED_VIOLATION = 10.0
 """Violation of every spec on a diverged rig: ten times "twice the limit"."""
 
@@ -121,7 +126,7 @@ class RobustAux(NamedTuple):
         risk: the risk measure of the per-rig losses (exp(J)).
         per_scenario: (n,) l_s.
         violations: (n, S) v_j,s of the active specs (``Specs.active`` order).
-        performance: (2, n) raw ISE of the square and the sine run.
+        performance: (R, n) raw ISE of each run (square, sine[, falling sine]).
         diverged: (n,) either run of the rig diverged.
         n_diverged: their count.
     """
@@ -135,26 +140,34 @@ class RobustAux(NamedTuple):
 
 
 def make_robust_batch(
-    scenarios: Scenario, horizon_s: float, sim: SimConfig | None = None
+    scenarios: Scenario,
+    horizon_s: float,
+    sim: SimConfig | None = None,
+    falling_sine: bool = False,
 ) -> RobustBatch:
-    """The square and the sine of ``horizon_s`` for every rig of ``scenarios``."""
+    """The square and the sine of ``horizon_s`` for every rig of ``scenarios`` (and the
+    falling sine, :data:`FALLING_SINE`, if asked: refs (3, K))."""
     sim = SimConfig() if sim is None else sim
     refs = [make_reference(name, horizon_s, float(sim.ts_s)) for name in ROBUST_REFERENCES]
+    if falling_sine:
+        refs.append(make_reference("sine", horizon_s, float(sim.ts_s), amplitude_n=-AMPLITUDE_N))
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
     return RobustBatch(scenarios=scenarios, refs=stacked, sim=sim)
 
 
 def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int = 1) -> Trajectory:
-    """The 2n closed loops of a batch (truth rigs, nominal controller models, sensors);
-    leaves (2, n, K): [0] square, [1] sine.  Common random numbers: both references of a
-    rig see the same rig and the same sensor-noise key."""
+    """The R n closed loops of a batch (truth rigs, nominal controller models, sensors);
+    leaves (R, n, K): [0] square, [1] sine, [2] the falling sine if the batch has it.
+    Common random numbers: every reference of a rig sees the same rig and the same
+    sensor-noise key."""
     n = batch.scenarios.depth_m.shape[0]
-    both = jax.tree_util.tree_map(lambda x: jnp.concatenate([x, x]), batch.scenarios)
+    n_refs = batch.refs.force_n.shape[0]
+    both = jax.tree_util.tree_map(lambda x: jnp.concatenate([x] * n_refs), batch.scenarios)
     truth, nominal = scenario_plants(both)
     refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n, axis=0), batch.refs)
     # One guarded copy of the parameters per run: a diverged run's NaN cotangent is zeroed
     # alone, the others still count.
-    ctrl = jax.vmap(gradient_guard)(broadcast_batch(params, 2 * n))
+    ctrl = jax.vmap(gradient_guard)(broadcast_batch(params, n_refs * n))
     traj = simulate_closed_loop_batch(
         truth,
         ctrl,
@@ -165,7 +178,7 @@ def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int =
         devices=devices,
         controller_plant=nominal,
     )
-    return jax.tree_util.tree_map(lambda x: x.reshape((2, n) + x.shape[1:]), traj)
+    return jax.tree_util.tree_map(lambda x: x.reshape((n_refs, n) + x.shape[1:]), traj)
 
 
 def _ok(traj: Trajectory, settings: RobustSettings) -> jnp.ndarray:
@@ -179,15 +192,16 @@ def _ok(traj: Trajectory, settings: RobustSettings) -> jnp.ndarray:
 def spec_violations(
     traj: Trajectory, settings: RobustSettings
 ) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
-    """Violations, raw ISE and divergence of a (2, n, K) robust trajectory.
+    """Violations, raw ISE and divergence of an (R, n, K) robust trajectory ([0] square,
+    [1:] sine runs: the sine spec takes the worst of them).
 
     Returns:
-        (violations (n, S) in ``settings.specs.active`` order, performance (2, n),
+        (violations (n, S) in ``settings.specs.active`` order, performance (R, n),
         diverged (n,)).
     """
     a = settings.amplitude_n
     specs = settings.specs
-    ok2 = _ok(traj, settings)  # (2, n)
+    ok2 = _ok(traj, settings)  # (R, n)
     okk = ok2[..., None]
     # Double where: a diverged run's samples are replaced before any arithmetic.
     force = jnp.where(okk, traj.force_n, 0.0)
@@ -196,7 +210,7 @@ def spec_violations(
     performance = jnp.where(ok2, jnp.mean(err**2, axis=-1), (settings.divergence_force_n / a) ** 2)
     t = traj.t_s[0]  # (n, K), the same for both references
     phase = t < 0.5 / settings.frequency_hz - 1e-9  # first rising phase of the square
-    sq_force, sq_err, si_err = force[0], err[0], err[1]
+    sq_force, sq_err, si_err = force[0], err[0], err[1:]
     out = []
     for name in specs.active:
         limit = getattr(specs, name)
@@ -209,7 +223,8 @@ def spec_violations(
             count = jnp.maximum(jnp.sum(after, axis=-1), 1)
             v = jnp.sum(jnp.where(after, excess, 0.0), axis=-1) / count
         elif name == "sine_max_error_n":
-            v = jnp.maximum(jnp.max(jnp.abs(si_err), axis=-1) * a - limit, 0.0) / limit
+            worst = jnp.max(jnp.max(jnp.abs(si_err), axis=-1), axis=0)  # over samples, runs
+            v = jnp.maximum(worst * a - limit, 0.0) / limit
         else:  # command_rms_ma, both runs
             u = jnp.where(okk, traj.u_ma, 0.0)
             rms = jnp.sqrt(jnp.mean(u**2, axis=-1) + 1e-30)  # + tiny: finite gradient at 0
@@ -241,7 +256,7 @@ def robust_terms(
 
     Args:
         traj: :func:`simulate_robust`'s trajectories.
-        scales: (2,) raw ISE of the start parameters for the square and the sine
+        scales: (R,) raw ISE of the start parameters for each reference
             (e.g. their mean over the validation rigs).
         settings: loss settings.
     """

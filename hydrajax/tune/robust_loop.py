@@ -150,7 +150,7 @@ def worst_case_search(
     first = None
     per = None
     for step in range(rc.worst_case_steps + 1):
-        batch = rb.make_robust_batch(scen, horizon_s)
+        batch = rb.make_robust_batch(scen, horizon_s, falling_sine=rc.falling_sine)
         per, g = _per_rig_loss_grad(params, batch, scales, settings=settings)
         per = np.asarray(per)
         if first is None:
@@ -233,6 +233,12 @@ def _scales(traj, settings: rb.RobustSettings) -> jnp.ndarray:
     return total / jnp.maximum(jnp.sum(keep), 1)
 
 
+def _training_scales(scales: jnp.ndarray, rc) -> jnp.ndarray:
+    """The validation runs' (square, sine) scales for the training references: the falling
+    sine takes the sine's (the same signal, sign flipped)."""
+    return jnp.concatenate([scales, scales[1:2]]) if rc.falling_sine else scales
+
+
 def _pass_rates(violations: np.ndarray, diverged: np.ndarray) -> tuple[float, np.ndarray]:
     ok = (violations <= 0.0) & ~diverged[:, None]
     return float(np.mean(np.all(ok, axis=1))), np.mean(ok, axis=0)
@@ -276,7 +282,8 @@ def optimise_robust(
     traj0 = _simulate_jit(base, val_batch, devices)
     val_scales = _scales(traj0, settings)
     stage_scales = [
-        _scales(_prefix(traj0, opt_mod.n_samples(s.horizon_s)), settings) for s in config.stages
+        _training_scales(_scales(_prefix(traj0, opt_mod.n_samples(s.horizon_s)), settings), rc)
+        for s in config.stages
     ]
     if not np.all(np.isfinite(np.asarray(val_scales)) & (np.asarray(val_scales) > 0)):
         raise ValueError("the start parameters diverge on every validation rig")
@@ -352,7 +359,7 @@ def optimise_robust(
         key = jax.random.fold_in(jnp.asarray(state.key), i)
         fresh = sample_scenarios(key, rc.scenarios, rc.uncertainty)
         rigs = _concat(fresh, worst) if n_worst else fresh
-        return rb.make_robust_batch(rigs, horizon_s)
+        return rb.make_robust_batch(rigs, horizon_s, falling_sine=rc.falling_sine)
 
     current_stage = -1
     try:
@@ -375,7 +382,8 @@ def optimise_robust(
                     nxt = opt_mod.start_stage(nxt)
                 bar.message(
                     f"stage {s + 1}/{len(config.stages)}: {stage.horizon_s:g} s windows, "
-                    f"{rc.scenarios} + {n_worst} rigs x (square, sine), "
+                    f"{rc.scenarios} + {n_worst} rigs x (square, sine"
+                    f"{', falling sine' if rc.falling_sine else ''}), "
                     f"{stage.iterations} iterations (compiling...)"
                 )
             t0 = time.perf_counter()
