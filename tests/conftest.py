@@ -117,6 +117,14 @@ SLOW_TESTS: dict[str, str] = {
     "test_robust.py::test_robust_gradient_matches_central_differences": (
         "the robust value-and-grad over rigs with noise and friction (2 min compile)"
     ),
+    "test_robust_loop.py::test_resume_": (
+        "three tiny robust jobs: value-and-grad, validation and worst-case programs (3 min)"
+    ),
+    "test_robust_loop.py::test_worst_case_": "the rig-coordinate gradient's compile (60 s)",
+    "test_robust_loop.py::test_front_end_terms_": "shares the three tiny jobs above",
+    "test_robust_loop.py::test_tune_writes_the_robust_report": (
+        "a tiny robust job plus its report programs (2 min)"
+    ),
 }
 
 

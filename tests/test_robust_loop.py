@@ -81,9 +81,7 @@ def test_worst_case_search_climbs_and_stays_inside_the_ranges():
     # Signed-gradient ascent on the rig coordinates: the per-rig loss of the rigs found
     # is at least that of their start (the step is small against the loss's curvature
     # here, and each coordinate moves by a tenth of its range), all inside the ranges.
-    config = dataclasses.replace(
-        TINY, robust=dataclasses.replace(TINY.robust, worst_case_steps=2)
-    )
+    config = dataclasses.replace(TINY, robust=dataclasses.replace(TINY.robust, worst_case_steps=2))
     params = rl.robust_start_params(config)
     start = rl.validation_scenarios(config)
     settings = rl.robust_settings(config)
@@ -100,7 +98,9 @@ def test_worst_case_search_climbs_and_stays_inside_the_ranges():
 def test_all_off_ranges_leave_nothing_to_search():
     # With every uncertainty off but the depth, only the depth can move.
     off = UncertaintyRanges.off()
-    spans = rl._spans(dataclasses.replace(TINY, robust=dataclasses.replace(TINY.robust, uncertainty=off)))
+    spans = rl._spans(
+        dataclasses.replace(TINY, robust=dataclasses.replace(TINY.robust, uncertainty=off))
+    )
     assert spans["depth_m"] > 0 and all(v == 0.0 for k, v in spans.items() if k != "depth_m")
 
 

@@ -28,8 +28,8 @@ from hydrajax.tune import Stage, TuneConfig, optimizer, report, tune
 from hydrajax.tune import config as cfg
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.params import (
-    KAPPA_MARGIN,
     FRONTEND_TUNABLES,
+    KAPPA_MARGIN,
     from_unconstrained,
     make_spec,
     to_unconstrained,

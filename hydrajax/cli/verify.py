@@ -209,7 +209,12 @@ def _uncertainty(path: str | None):
     except yaml.YAMLError as exc:
         raise _cli.UsageError(f"{flag}: invalid YAML ({' '.join(str(exc).split())})") from None
     try:
-        if isinstance(doc, dict) and "uncertainty" in doc:
+        if isinstance(doc, dict) and isinstance(doc.get("robust"), dict):
+            # a robust tuning config: its robust: block holds both (tuning/robust.yaml)
+            block = doc["robust"]
+            ranges = sc.uncertainty_from_dict(block.get("uncertainty"), "robust.uncertainty")
+            specs = sp.specs_from_dict(block["specs"], "robust.specs") if "specs" in block else None
+        elif isinstance(doc, dict) and "uncertainty" in doc:
             ranges = sc.uncertainty_from_dict(doc["uncertainty"], "uncertainty")
             specs = sp.specs_from_dict(doc["specs"], "specs") if "specs" in doc else None
         else:

@@ -323,7 +323,8 @@ def write_markdown(
     c = result.config
     n_div = sum(h["n_diverged"] for h in result.history)
     if c.robust is None:
-        loss_text = f"""Gradient tuning of `{c.controller}` from `{c.start}` at {", ".join(f"{d:g}" for d in c.depths_m)} m
+        depths = ", ".join(f"{d:g}" for d in c.depths_m)
+        loss_text = f"""Gradient tuning of `{c.controller}` from `{c.start}` at {depths} m
 on {", ".join(c.references)} (hydrajax {hydrajax.__version__}, jax {jax.__version__}, optax
 {optax.__version__}).  Loss: per (depth, reference) ISE of the true force / A^2, normalised by
 the start parameters, geometric mean over references, `{c.reduction}` over depths
@@ -332,10 +333,9 @@ the start parameters, geometric mean over references, `{c.reduction}` over depth
         metrics_title = "Table 3/4 indices before / after (true force, 20 s, Ts = 0.01 s)"
     else:
         rc = c.robust
-        specs = ", ".join(
-            f"{n} <= {getattr(rc.specs, n):g}" for n in rc.specs.active
-        )
-        loss_text = f"""Robust gradient tuning of `{c.controller}` from `{c.start}` (hydrajax {hydrajax.__version__},
+        specs = ", ".join(f"{n} <= {getattr(rc.specs, n):g}" for n in rc.specs.active)
+        v = hydrajax.__version__
+        loss_text = f"""Robust gradient tuning of `{c.controller}` from `{c.start}` (hydrajax {v},
 jax {jax.__version__}, optax {optax.__version__}) against the specs {specs}, over rigs drawn
 from the uncertainty in the configuration below (sensor noise, model mismatch, friction, the
 whole depth range; the controller knows only its depth): {rc.scenarios} fresh rigs per

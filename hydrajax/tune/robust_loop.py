@@ -17,9 +17,10 @@ validation rigs with the largest per-rig loss at the best point, climb the per-r
 l_s by ``worst_case_steps`` signed-gradient steps in the continuous rig coordinates
 (``scenarios.PLANT_COORDINATES``: depth, oil temperature, mismatch scales, supply, friction),
 each step ``worst_case_step`` of the coordinate's range, projected back into the ranges
-(``clip_scenario``), on the first stage's windows.  The rigs found replace W (the systune loop: tune, find the worst
-plant, add it, retune); the report lists them.  Signed steps, because the coordinates'
-gradients differ by orders of magnitude (a pascal of supply against a stiffness ratio).
+(``clip_scenario``), on the first stage's windows.  The rigs found replace W (the systune
+loop: tune, find the worst plant, add it, retune); the report lists them.  Signed steps,
+because the coordinates' gradients differ by orders of magnitude (a pascal of supply
+against a stiffness ratio).
 
 Checkpoint: the nominal loop's arrays plus W, so ``--resume`` continues bit for bit.
 """
@@ -201,8 +202,13 @@ def write_log(path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig) 
     files.write_text(path, buf.getvalue())
 
 
-def _save(path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig, worst: Scenario,
-          worst_found: list[dict[str, Any]]) -> None:
+def _save(
+    path: pathlib.Path,
+    state: opt_mod.LoopState,
+    config: TuneConfig,
+    worst: Scenario,
+    worst_found: list[dict[str, Any]],
+) -> None:
     arrays = opt_mod.state_to_arrays(state, config)
     for name, leaf in zip(SCENARIO_FIELDS, worst, strict=True):
         arrays[f"worst_{name}"] = np.asarray(leaf)
@@ -347,7 +353,9 @@ def optimise_robust(
             if v:
                 left += float(np.median(v))
             else:
-                known = [np.median(t) / config.stages[k].horizon_s for k, t in step_times.items() if t]
+                known = [
+                    np.median(t) / config.stages[k].horizon_s for k, t in step_times.items() if t
+                ]
                 left += float(np.median(known)) * config.stages[s].horizon_s if known else math.nan
         return left
 
@@ -414,9 +422,7 @@ def optimise_robust(
             val_loss = val_pass = None
             if k % config.validate_every == 0 or k == total or _stage_end(config, i):
                 val_loss, v_spec, v_aux = validate_point(nxt.x)
-                val_pass, _ = _pass_rates(
-                    np.asarray(v_aux.violations), np.asarray(v_aux.diverged)
-                )
+                val_pass, _ = _pass_rates(np.asarray(v_aux.violations), np.asarray(v_aux.diverged))
                 nxt = opt_mod.with_validation(nxt, k, val_loss, v_spec)
                 if val_loss > config.max_loss_increase * nxt.best_loss:
                     nxt = opt_mod.rollback_to_best(nxt)
@@ -430,10 +436,7 @@ def optimise_robust(
                 "horizon_s": stage.horizon_s,
                 "loss": opt_mod.finite_or_none(verdict.loss),
                 "pass_all": pass_all,
-                **{
-                    f"pass_{n}": float(p)
-                    for n, p in zip(rc.specs.active, per_spec, strict=True)
-                },
+                **{f"pass_{n}": float(p) for n, p in zip(rc.specs.active, per_spec, strict=True)},
                 "n_diverged": n_div,
                 "accepted": int(verdict.accepted),
                 "grad_norm": opt_mod.finite_or_none(verdict.grad_norm),
