@@ -85,7 +85,7 @@ def test_worst_case_search_climbs_and_stays_inside_the_ranges():
     params = rl.robust_start_params(config)
     start = rl.validation_scenarios(config)
     settings = rl.robust_settings(config)
-    scales = jnp.ones(2)
+    scales = jnp.ones(3 if config.robust.falling_sine else 2)  # one per training reference
     found, l0, l1 = rl.worst_case_search(params, start, config, HORIZON_S, scales, settings)
     assert np.all(l1 >= l0 * (1 - 1e-9))
     clipped = jax.tree_util.tree_map(np.asarray, found)
