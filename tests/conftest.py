@@ -125,6 +125,56 @@ SLOW_TESTS: dict[str, str] = {
     "test_robust_loop.py::test_tune_writes_the_robust_report": (
         "a tiny robust job plus its report programs (2 min)"
     ),
+    # --- moved in session 3 (cold default suite 17 min 36 s on 2 cores; each entry's cold
+    # cost from that run's --durations).  Every area keeps a check in the default suite:
+    # the tuner (round trips, config errors, devices), the closed loop (baseline stability
+    # at all depths, front end, all-off = nominal), the plant (RK4 order, substeps, the
+    # scipy reference at 0 m), the CLI (simulate, sweep, verify, line).
+    "test_tune.py::test_resume_": "a tiny tuning job run whole and resumed (81 s)",
+    "test_tune.py::test_same_config_and_seed_give_bit_identical_results": "shares it (4 s)",
+    "test_tune.py::test_interrupt_": "two interrupted copies of that job (19 s)",
+    "test_tune.py::test_resume_refuses_a_checkpoint_of_another_config": "shares it",
+    "test_tune.py::test_gain_file_metrics_are_reproducible": "shares it (4 s)",
+    "test_tune.py::test_loss_gradient_matches_central_differences": (
+        "the default loss's value-and-grad plus finite differences (61 s); the closed "
+        "loop's gradient against central differences stays (test_closed_loop_grad.py [k1])"
+    ),
+    "test_tune.py::test_divergence_gives_a_large_finite_loss": "shares that loss",
+    "test_tune.py::test_new_parameter_values_and_depths_reuse_the_compiled_gradient": (
+        "compiles the loss gradient at two depth counts (34 s)"
+    ),
+    "test_properties.py::test_random_valid_parameters_give_finite_runs_and_gradients": (
+        "hypothesis draws of closed-loop runs and gradients (28 s)"
+    ),
+    "test_reproduce.py::test_batched_equals_separate_runs": "the separate runs (25 s)",
+    "test_sweep.py::test_sweep_with_sensor_noise_differs_and_reports_health": "(27 s)",
+    "test_sweep.py::test_second_parameter_grid_shape_and_effect": "(25 s)",
+    "test_sweep.py::test_sweep_cli_writes_csv_and_png": "(9 s); the library sweep stays",
+    "test_cli_simulate.py::test_simulate_json_matches_library": "a CLI subprocess (26 s)",
+    "test_cli_simulate.py::test_noise_options_change_the_metrics": (
+        "a noisy CLI run shared with the next (15 s)"
+    ),
+    "test_cli_simulate.py::test_log_out_round_trips_through_the_log_reader": "shares it",
+    "test_closed_loop.py::test_batched_over_depths_equals_separate_calls": (
+        "(27 s); batched against a loop stays for the sweep (test_sweep.py)"
+    ),
+    "test_closed_loop.py::test_nan_measurement_is_held_not_propagated": "(12 s)",
+    "test_reference.py::test_jax_plant_matches_scipy_dop853[4500.0]": "(8 s); 0 m stays",
+    "test_reference.py::test_jax_plant_matches_scipy_dop853[11000.0]": "(7 s)",
+    "test_faults.py::test_simulate_cli_reports_faults_and_rejects_bad_ones": "(15 s)",
+    "test_faults.py::test_default_scenario_is_the_healthy_rig_bit_for_bit": (
+        "(11 s); all-off = nominal bit for bit stays (test_scenarios.py)"
+    ),
+    "test_health.py::test_issue_limit_cycle_is_unhealthy": "20 s EFABC runs (25 s)",
+    "test_health.py::test_shipped_efabc_gains_are_healthy_on_the_paper_rig": "shares them",
+    "test_health.py::test_health_arrays_vmap_equals_single_runs": "(9 s)",
+    "test_plant.py::test_vmap_over_depth_equals_loop": "(13 s)",
+    "test_plant.py::test_gradient_through_spool_zero_crossing_is_finite": "(13 s)",
+    "test_observer.py::test_front_end_gradient_in_w0_finite": "(11 s)",
+    "test_rig.py::test_sweep_with_the_template_rig": "three 2-point sweep batches (30 s)",
+    "test_linear_plant.py::": (
+        "linearised plants with 6-mode lines and the exact-line chain, 4000 frequencies (40 s)"
+    ),
 }
 
 
