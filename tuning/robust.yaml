@@ -30,7 +30,10 @@ checkpoint_every: 10
 validate_every: 10
 validation_horizon_s: 20.0
 robust:
-  specs: {overshoot_pct: 5.0, settling_time_s: 0.3, sine_max_error_n: 60.0, command_rms_ma: null}
+  # Training targets (tune.config.TRAINING_SPECS): the stated overshoot spec is 5 %; the job
+  # aims at 3 % for margin on rigs it never drew.  `hydrajax verify` judges 5 % by default;
+  # `verify --uncertainty tuning/robust.yaml` judges these targets.
+  specs: {overshoot_pct: 3.0, settling_time_s: 0.3, sine_max_error_n: 60.0, command_rms_ma: null}
   uncertainty:
     depth_m: [0.0, 11000.0]
     temperature_c: [0.0, 20.0]

@@ -272,13 +272,22 @@ ROBUST_STAGES: tuple[Stage, ...] = (Stage(2.0, 100), Stage(4.0, 60))
 the sine's steepest stretch fit in 2-4 s windows; the 20 s validation judges the whole run."""
 
 
+TRAINING_SPECS = Specs(overshoot_pct=3.0)
+"""The limits the main job tunes for: the stated specs (``Specs()``: overshoot 5 %, t_s 0.3 s,
+sine M_e 60 N), with the overshoot aimed at 3 % so that rigs the training draws never
+sampled keep a margin.  Measured (README, verify seed 914014 / 271828): gains tuned for 5 %
+met it on 95.3 % / 91.6 % of fresh rigs, every violation in the shallow, stiff corner.  The
+M_e target (60 N) is already below the 80 N that verification asks for.  ``hydrajax verify``
+judges the stated specs, not these."""
+
+
 def default_config(controller: str = "efabc") -> TuneConfig:
     """The built-in main job (issue 14): robust tuning of ``controller`` from the
-    ``robust_start`` preset against the default specs over the default uncertain rig."""
+    ``robust_start`` preset against :data:`TRAINING_SPECS` over the default uncertain rig."""
     return TuneConfig(
         controller=controller,
         start="robust_start",
-        robust=RobustConfig(),
+        robust=RobustConfig(specs=TRAINING_SPECS),
         stages=ROBUST_STAGES,
         learning_rate=0.1,
         warmup_iterations=5,

@@ -8,14 +8,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2116.803237164629
-  k1_per_s: 84.22645358768912
-  k2_per_s: 426.4179773720907
-  lambda1: 0.0003065689523824528
-  lambda2: 0.19166831494177236
-  tau_s: 0.0006781759910330147
-  kappa: 0.008851870825820214
-  gamma: 8.338289906845318e-23
+  w0_rad_per_s: 1557.9288794673826
+  k1_per_s: 61.57267633317274
+  k2_per_s: 616.426473465506
+  lambda1: 0.00036824147515969853
+  lambda2: 0.19656147801613993
+  tau_s: 0.0008085377035927685
+  kappa: 0.010091092468764771
+  gamma: 1.4295271066267122e-22
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,40 +24,40 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 8.305500234328396e-07
-  scale_de3_s_per_pa: 3.9203439078523865e-07
-  centres_e3: [-5.648849616239526, -3.2899622953032437, -0.12733445184866943, 2.9745507284778068, 5.878554123249774,
-    8.432260119603898, 10.96011507525174]
-  widths_e3: [0.9162541412251363, 0.39008108936808056, 4.028383854621077, 0.7034158332481051, 0.3035691574550603,
-    0.4328138965566289, 0.4703208529638325]
-  centres_de3: [-5.134455755857656, -2.3647013762419395, 0.3091910593209164, 2.7884464637412787, 4.541193389078943,
-    5.8967569992576365, 7.184627533906817]
-  widths_de3: [1.3943500422956545, 2.9646316845892535, 2.019257379537006, 0.274876874979824, 0.19187771907840995,
-    0.878390782414403, 1.294857869495656]
-  centres_u1: [-3.0, -1.7034444637090815, -0.38164752529525536, 1.5800913838174608, 2.4803045687610643,
-    2.868631703034475, 3.0]
-  centres_u2: [-1.0, -0.8945976436621718, -0.806286333219468, -0.05007049438158617, 0.8333343265636022,
-    0.9186307467562009, 1.0]
-  delta_k1_per_s: 12.86002911880582
-  delta_k2_per_s: 776.3332815749412
+  scale_e3_per_pa: 1.2357840339689151e-06
+  scale_de3_s_per_pa: 5.308976954451883e-07
+  centres_e3: [-5.358466338133538, -2.486751958329791, 0.707694348793813, 3.887964619371341, 6.813681502114026,
+    9.360922927277201, 11.884936510283767]
+  widths_e3: [0.7859910324715469, 0.3108599819964759, 4.072701848175273, 0.7279275051278347, 0.3246920078783361,
+    0.4410690976994974, 0.4741514885820093]
+  centres_de3: [-5.153679540751439, -2.4241884506907234, 0.22978904895177443, 2.8122314925240848, 4.744439777801537,
+    5.863526015661515, 7.137332129628842]
+  widths_de3: [3.306817934756653, 2.683268741449568, 1.623451484491479, 0.37072842212451074, 0.4078363874680055,
+    1.7709132045647937, 1.493788133602531]
+  centres_u1: [-3.0, -1.5123797946366926, 0.030768040520493756, 1.4987473138678729, 2.343353613166772,
+    2.8263542540243503, 3.0]
+  centres_u2: [-1.0, -0.8274540339811473, -0.6823016089324128, 0.579696364673342, 0.8655717552741942,
+    0.9333286313716955, 1.0]
+  delta_k1_per_s: 6.5612589744469965
+  delta_k2_per_s: 1000.7892882283757
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 223.05236776485617
-  prefilter_tau_x_p_s: 0.0008800827707584682
-  prefilter_tau_p_s: 0.01796956187326568
+  dc_anchor_rad_per_s: 244.44917315351236
+  prefilter_tau_x_p_s: 0.0010857373216368873
+  prefilter_tau_p_s: 0.013242125624704459
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T15:59:46Z'
+  created_utc: '2026-12-17T18:52:44Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.6675279764361101
+  loss_value: 1.4454203314769583
   iterations: 160
   best_iteration: 120
   seed: 0
@@ -91,7 +91,7 @@ provenance:
     validation_horizon_s: 20.0
     robust:
       specs:
-        overshoot_pct: 5.0
+        overshoot_pct: 3.0
         settling_time_s: 0.3
         sine_max_error_n: 60.0
         command_rms_ma: null
@@ -123,7 +123,7 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 883.6710614739986
+  wall_s: 946.4710027959991
 metrics:
   depth_0_m:
     before:
@@ -154,27 +154,27 @@ metrics:
     after:
       square:
         t_s_s: 0.06
-        e_s_pct: 1.2323653209023178e-13
-        delta_pct: 0.5359512985593937
+        e_s_pct: 3.6834535421803595e-14
+        delta_pct: 0.2743379997453417
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.07
-        e_s_pct: 1.1982592695858328e-13
-        delta_pct: 5.684341886080802e-14
+        t_s_s: 0.06
+        e_s_pct: 4.024514055345208e-14
+        delta_pct: 0.47279506083864364
         finite: true
       sine:
-        M_e_n: 18.694465444315327
-        mu_n: 0.20757801711825494
-        sigma_n: 2.257919668074213
+        M_e_n: 18.698488782915476
+        mu_n: 0.17017322678290503
+        sigma_n: 1.0387264280403667
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 24.953472374666802
-        mu_n: 0.2148929375778923
-        sigma_n: 4.267689973825937
+        M_e_n: 22.11419729278363
+        mu_n: 0.17146124824233244
+        sigma_n: 2.9695953869848366
         finite: true
   depth_4500_m:
     before:
@@ -204,28 +204,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.08
-        e_s_pct: 3.2332536648027597e-13
-        delta_pct: -2.2737367544323207e-14
+        t_s_s: 0.09
+        e_s_pct: 1.348325895378366e-13
+        delta_pct: 0.3040682501132437
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.08
-        e_s_pct: 1.5688783605583013e-13
-        delta_pct: -5.684341886080802e-14
+        e_s_pct: 5.900346877751872e-14
+        delta_pct: 0.4173834041084433
         finite: true
       sine:
-        M_e_n: 20.19117588066407
-        mu_n: 0.19196514462937025
-        sigma_n: 4.289971219318705
+        M_e_n: 20.545609196530872
+        mu_n: 0.1585321497239597
+        sigma_n: 7.101467366014185
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.85883798678741
-        mu_n: 0.1911860906450346
-        sigma_n: 3.892860546661994
+        M_e_n: 17.762772702529702
+        mu_n: 0.15041803179001267
+        sigma_n: 2.6973608819296535
         finite: true
   depth_11000_m:
     before:
@@ -255,28 +255,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.17
-        e_s_pct: 1.9326762412674727e-13
-        delta_pct: 0.02938054630336637
+        t_s_s: 0.19
+        e_s_pct: 5.798028723802417e-13
+        delta_pct: 0.002916559732989299
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.11
-        e_s_pct: 9.094947017729283e-14
-        delta_pct: 0.1641735431816642
+        t_s_s: 0.14
+        e_s_pct: 1.2505552149377762e-13
+        delta_pct: 5.689181195793912
         finite: true
       sine:
-        M_e_n: 45.073241140327696
-        mu_n: 0.28292167255650885
-        sigma_n: 31.422084547639436
+        M_e_n: 48.98803475687805
+        mu_n: 0.2586252230602768
+        sigma_n: 34.38000108176477
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 11.283606168743296
-        mu_n: 0.17731425498177805
-        sigma_n: 3.509769444303697
+        M_e_n: 10.936533100640647
+        mu_n: 0.13956206753192285
+        sigma_n: 2.42071136644071
         finite: true
   robust_validation:
     rigs: 32
@@ -284,23 +284,23 @@ metrics:
     horizon_s: 20.0
     specs:
       overshoot_pct:
-        limit: 5.0
+        limit: 3.0
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 4.291289265303817
-        worst_margin: 0.708710734696183
-        median_value: 1.076890896119545
+        worst_value: 1.6700034046436485
+        worst_margin: 1.3299965953563515
+        median_value: 1.13909693041104
         worst_rig:
-          depth_m: 2005.3591287900385
-          temperature_c: 4.2894788228411995
-          beta_scale: 1.193061553504088
-          stiffness_scale: 1.5228533671874462
-          kq_scale: 0.9761763242569333
-          p_supply_pa: 15892137.699798351
-          line_length_m: 3.747
-          coulomb_n: 34.85762255258435
-          damping_scale: 1.3443836765969914
+          depth_m: 3047.0367937555293
+          temperature_c: 3.876824238118588
+          beta_scale: 1.124415438365969
+          stiffness_scale: 1.0536651778043997
+          kq_scale: 1.053631339209757
+          p_supply_pa: 15589185.437241374
+          line_length_m: 3.474
+          coulomb_n: 71.872338437309
+          damping_scale: 0.7954794901939529
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -312,9 +312,9 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.18
-        worst_margin: 0.12
-        median_value: 0.08499999999999999
+        worst_value: 0.19
+        worst_margin: 0.10999999999999999
+        median_value: 0.09
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -335,10 +335,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.84375
-        worst_value: 72.11633877604254
-        worst_margin: -12.11633877604254
-        median_value: 54.77845506923438
+        pass_rate: 0.53125
+        worst_value: 76.44971608700871
+        worst_margin: -16.44971608700871
+        median_value: 59.64841649427878
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -355,5 +355,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.84375
+    pass_all: 0.53125
     diverged: 0
