@@ -89,11 +89,7 @@ _FUZZY_OUTPUT_KEYS = ("centres_u1", "centres_u2")
 _FUZZY_KEYS = ("firing", *_FUZZY_SCALE_KEYS, *_FUZZY_INPUT_KEYS, *_FUZZY_OUTPUT_KEYS)
 _N_TERMS = 7  # NB..PB (SPEC 5)
 
-# Only plain data may appear in a file: no timestamps, sets, binary or python/* tags.
-_ALLOWED_TAGS = frozenset(
-    f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map")
-)
-_MAX_DEPTH = 32  # free-form sections nest a few levels; deeper is a malformed file
+_MAX_DEPTH = schema.MAX_DEPTH
 
 
 class GainsFileError(ValueError):
@@ -582,46 +578,6 @@ def save_gains(
     return path
 
 
-def _node_key(node: yaml.Node, path: str) -> str:
-    if not isinstance(node, yaml.ScalarNode):
-        raise GainsFileError("keys must be plain scalars", path or "(top level)")
-    return node.value
-
-
-def _check_nodes(node: yaml.Node, path: str, seen: set[int], depth: int = 0) -> None:
-    """Structural checks PyYAML does not make: tags, duplicate keys, aliases (on the node tree).
-
-    ``safe_load`` would silently keep the last of two equal keys; an alias shares a node
-    (and can expand exponentially), so both are rejected, with the key path.
-    """
-    if id(node) in seen:
-        raise GainsFileError("YAML aliases (*name) are not allowed in gain files", path)
-    if depth > _MAX_DEPTH:
-        raise GainsFileError(f"nested deeper than {_MAX_DEPTH} levels", path)
-    seen.add(id(node))
-    if node.tag not in _ALLOWED_TAGS:
-        raise GainsFileError(f"tag {node.tag!r} is not allowed (plain data only)", path)
-    if isinstance(node, yaml.MappingNode):
-        keys: set[str] = set()
-        for k_node, v_node in node.value:
-            k = _node_key(k_node, path)
-            if k in keys:
-                raise GainsFileError("duplicate key", _join(path, k))
-            keys.add(k)
-            _check_nodes(v_node, _join(path, k), seen, depth + 1)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, item in enumerate(node.value):
-            _check_nodes(item, _join(path, i), seen, depth + 1)
-
-
-def _yaml_problem(exc: Exception) -> str:
-    """One-line description of a YAML error with its line and column (1-based)."""
-    mark = getattr(exc, "problem_mark", None)
-    problem = getattr(exc, "problem", None) or str(exc)
-    where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
-    return f"invalid YAML ({where}{problem}); truncated or not a gain file?"
-
-
 def loads(text: str, source: str = "<string>") -> LoadedGains:
     """Parse and validate gain-file text.
 
@@ -633,17 +589,12 @@ def loads(text: str, source: str = "<string>") -> LoadedGains:
         GainsFileError: for anything the schema does not admit.
     """
     try:
-        # compose builds nodes only (no objects): safe, and it keeps key paths for messages.
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        if node is not None:
-            _check_nodes(node, "", set())
-        doc = yaml.safe_load(text)
+        doc = schema.strict_yaml(text, error=GainsFileError, what="a gain file")
         return _parse_document(doc)
     except GainsFileError as e:
         raise e.at(source) from None
-    except (yaml.YAMLError, ValueError, TypeError, RecursionError) as e:
-        # ValueError/TypeError: SafeConstructor lets e.g. `!!int abc` raise them directly.
-        raise GainsFileError(_yaml_problem(e), "", source) from None
+    except (ValueError, TypeError, RecursionError) as e:
+        raise GainsFileError(schema.yaml_problem(e, "a gain file"), "", source) from None
 
 
 def load_gains(path: str | os.PathLike[str]) -> LoadedGains:

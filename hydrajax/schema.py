@@ -130,3 +130,82 @@ def number_range(
     if low < lo or high > hi:
         raise error(f"[{low!r}, {high!r}] is outside the admissible range [{lo:g}, {hi:g}]", key)
     return low, high
+
+
+# --- YAML text ------------------------------------------------------------------------
+
+# Only plain data may appear in a file: no timestamps, sets, binary or python/* tags.
+ALLOWED_TAGS = frozenset(
+    f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map")
+)
+MAX_DEPTH = 32  # free-form sections nest a few levels; deeper is a malformed file
+
+
+def _node_key(node: Any, path: str, error: type) -> str:
+    import yaml
+
+    if not isinstance(node, yaml.ScalarNode):
+        raise error("keys must be plain scalars", path or "(top level)")
+    return node.value
+
+
+def check_yaml_nodes(node: Any, path: str = "", *, error: type = SchemaError) -> None:
+    """Structural checks PyYAML does not make: tags, duplicate keys, aliases, depth.
+
+    ``safe_load`` would silently keep the last of two equal keys; an alias shares a node
+    (and can expand exponentially), so both are rejected, with the key path.
+    """
+    import yaml
+
+    seen: set[int] = set()
+
+    def walk(node: Any, path: str, depth: int) -> None:
+        if id(node) in seen:
+            raise error("YAML aliases (*name) are not allowed", path)
+        if depth > MAX_DEPTH:
+            raise error(f"nested deeper than {MAX_DEPTH} levels", path)
+        seen.add(id(node))
+        if node.tag not in ALLOWED_TAGS:
+            raise error(f"tag {node.tag!r} is not allowed (plain data only)", path)
+        if isinstance(node, yaml.MappingNode):
+            keys: set[str] = set()
+            for k_node, v_node in node.value:
+                k = _node_key(k_node, path, error)
+                if k in keys:
+                    raise error("duplicate key", join(path, k))
+                keys.add(k)
+                walk(v_node, join(path, k), depth + 1)
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                walk(item, join(path, i), depth + 1)
+
+    walk(node, path, 0)
+
+
+def yaml_problem(exc: Exception, what: str = "a hydrajax file") -> str:
+    """One-line description of a YAML error with its line and column (1-based)."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc)
+    where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+    return f"invalid YAML ({where}{problem}); truncated or not {what}?"
+
+
+def strict_yaml(text: str, *, error: type = SchemaError, what: str = "a hydrajax file") -> Any:
+    """``yaml.safe_load`` of ``text`` after :func:`check_yaml_nodes`; YAML errors as ``error``.
+
+    ``compose`` builds nodes only (no objects): safe, and it keeps key paths for messages.
+    """
+    import yaml
+
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        if node is not None:
+            check_yaml_nodes(node, "", error=error)
+        return yaml.safe_load(text)
+    except (yaml.YAMLError, TypeError, RecursionError) as e:
+        raise error(yaml_problem(e, what), "") from None
+    except ValueError as e:
+        if isinstance(e, error):
+            raise
+        # SafeConstructor lets e.g. `!!int abc` raise ValueError directly.
+        raise error(yaml_problem(e, what), "") from None

@@ -35,6 +35,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.closed_loop",
         "hydrajax.scenarios",
         "hydrajax.specs",
+        "hydrajax.rig",
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),

@@ -1,9 +1,9 @@
 """Command-line edge of hydrajax (``hydrajax --help`` and ``hydrajax <command> --help``).
 
 Commands, one module each: ``fluid``, ``line``, ``simulate``, ``reproduce``, ``sweep``,
-``tune``, ``bench``; what they share (error contract, converters, devices, signals) is in
-:mod:`hydrajax.cli.common`.  Nothing outside this package imports it; ``python -m hydrajax``
-and the ``tuning/*.py`` scripts come in through :func:`main`.
+``tune``, ``verify``, ``bench``, ``rig``; what they share (error contract, converters,
+devices, signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this package imports
+it; ``python -m hydrajax`` and the ``tuning/*.py`` scripts come in through :func:`main`.
 
 This package is the edge: it alone turns on float64 (inside ``main``, never at import time)
 and starts JAX's CPU backend with one host device per core.  Bad input exits with status 2
@@ -38,7 +38,17 @@ from hydrajax.cli.common import (
     terminate_like_interrupt,
 )
 
-COMMANDS = ("fluid", "line", "simulate", "reproduce", "sweep", "tune", "verify", "bench")
+COMMANDS = (
+    "fluid",
+    "line",
+    "simulate",
+    "reproduce",
+    "sweep",
+    "tune",
+    "verify",
+    "bench",
+    "rig",
+)
 COMMAND_HELP: dict[str, str] = {
     "fluid": "oil properties at a depth",
     "line": "exact vs modal line response",
@@ -48,6 +58,7 @@ COMMAND_HELP: dict[str, str] = {
     "tune": "gradient-tune a controller across depths (writes a gain YAML)",
     "verify": "Monte-Carlo verification of a gain file against specs (exit 0 = specs hold)",
     "bench": "speed / memory benchmark of the closed loop and the tuning gradient",
+    "rig": "rig description files: template, show (schema hydrajax.rig/v1)",
 }
 """One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
 

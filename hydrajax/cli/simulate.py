@@ -15,6 +15,7 @@ from hydrajax import faults as faults_mod
 from hydrajax import health as health_mod
 from hydrajax import metrics
 from hydrajax.cli import common as _cli
+from hydrajax.cli.rig import add_rig_argument
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.gains_io import PRESETS
 from hydrajax.references import REFERENCES
@@ -52,6 +53,7 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
         help="working depth, m (0 to 11,000)",
     )
     p.add_argument("--allow-extrapolation", action="store_true", help="allow depth > 11,000 m")
+    add_rig_argument(p)
     p.add_argument("--reference", choices=REFERENCES, required=True, help="square or sine")
     _cli.add_reference_arguments(p)
     group = p.add_mutually_exclusive_group()
@@ -280,12 +282,20 @@ def _scenario(specs: list[str]) -> Any:
 
 def run_simulate(args: argparse.Namespace) -> int:
     """``hydrajax simulate``: validate, run one closed loop, report."""
+    import dataclasses
+
+    import jax
     import numpy as np
 
     from hydrajax import api, gains_io
+    from hydrajax import rig as rig_mod
+    from hydrajax.cli.rig import load_rig_argument
+    from hydrajax.simulate import SimConfig
 
     depth = _cli.checked_depth_m(args.depth_m, args.allow_extrapolation)
     _cli.warn_if_extrapolated(depth)
+    rig = load_rig_argument(args.rig)
+    ts_s = 0.01 if rig is None else rig.ts_s
     plot_path = _cli.checked_plot_path(args.plot)
     log_path = _cli.checked_output_path(args.log_out, "--log-out", ".csv")
     _cli.checked_reference(args)
@@ -293,15 +303,16 @@ def run_simulate(args: argparse.Namespace) -> int:
         raise _cli.UsageError(
             f"argument --duration-s: {args.duration_s:g} s exceeds {MAX_DURATION_S:g} s"
         )
-    n_samples = int(round(args.duration_s / 0.01))
+    n_samples = int(round(args.duration_s / ts_s))
     if n_samples < api.MIN_SAMPLES:
         raise _cli.UsageError(
             f"argument --duration-s: {args.duration_s:g} s gives {n_samples} sample(s) at "
-            f"Ts = 0.01 s; a run needs at least {api.MIN_SAMPLES} (0.02 s)"
+            f"Ts = {ts_s:g} s; a run needs at least {api.MIN_SAMPLES} "
+            f"({api.MIN_SAMPLES * ts_s:g} s)"
         )
     scenario = _scenario(args.fault)
     if scenario is not None:
-        last = (n_samples - 1) * 0.01
+        last = (n_samples - 1) * ts_s
         for name, onset in faults_mod.fault_onsets_s(scenario):
             if onset > last + 1e-9:
                 raise _cli.UsageError(
@@ -326,17 +337,26 @@ def run_simulate(args: argparse.Namespace) -> int:
             f"[0, {0.5 / args.frequency_hz:g} s); it is cut short",
             file=sys.stderr,
         )
+    sensors = _cli.sensors_from_args(args)
+    if (
+        rig is not None
+        and sensors is None
+        and any(float(x) > 0.0 for x in jax.tree_util.tree_leaves(rig.sensors))
+    ):
+        sensors = rig.sensors
     result = api.run(
         controller=None,
-        depth_m=depth,
+        depth_m=None if rig is not None else depth,
+        plant=None if rig is None else rig.plant_params(depth),
         reference=args.reference,
         gains=ctrl,
-        sensors=_cli.sensors_from_args(args),
+        sensors=sensors,
         seed=args.seed,
         amplitude_n=args.amplitude_n,
         frequency_hz=args.frequency_hz,
         duration_s=args.duration_s,
         faults=scenario,
+        config=SimConfig() if rig is None else SimConfig(ts_s=rig.ts_s),
         allow_extrapolation=args.allow_extrapolation,
     )
     tr = result.trajectory
@@ -350,7 +370,10 @@ def run_simulate(args: argparse.Namespace) -> int:
         "frequency_hz": args.frequency_hz,
         "duration_s": args.duration_s,
         "gains_source": args.gains or f"preset {args.preset or 'baseline'}",
-        "sensors": _cli.sensors_report(args),
+        "sensors": _cli.sensors_report(args)
+        if rig is None or sensors is not rig.sensors
+        else {k: float(v) for k, v in dataclasses.asdict(rig.sensors).items()},
+        "rig": None if rig is None else {"file": args.rig, "hash": rig_mod.content_hash(rig)},
         "seed": args.seed,
         "metrics": _indices(result.metrics),
         "metrics_estimated": _indices(result.metrics_estimated),

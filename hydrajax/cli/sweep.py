@@ -11,6 +11,7 @@ import numpy as np
 
 from hydrajax import files, gains_io
 from hydrajax.cli import common as _cli
+from hydrajax.cli.rig import add_rig_argument, load_rig_argument
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
 from hydrajax.studies import sweep
@@ -68,6 +69,7 @@ def add_sweep_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         help="preset controller when no --gains (default efabc)",
     )
     p.add_argument("--compare", metavar="FILE2", help="second gains YAML, plotted alongside")
+    add_rig_argument(p)
     p.add_argument(
         "--depths-m",
         type=depth_range,
@@ -116,6 +118,7 @@ def run_sweep(args: argparse.Namespace) -> int:
     refs = ("sine", "square") if args.reference == "both" else (args.reference,)
     _cli.checked_reference(args)
     sensors = _cli.sensors_from_args(args)
+    rig = load_rig_argument(args.rig)
     import jax
 
     devices = args.devices or min(jax.local_device_count(), n_points)
@@ -137,6 +140,7 @@ def run_sweep(args: argparse.Namespace) -> int:
                     seed=args.seed,
                     amplitude_n=args.amplitude_n,
                     frequency_hz=args.frequency_hz,
+                    rig=rig,
                 )
                 results.setdefault(label, {k: v for k, v in res.items() if k not in refs})
                 results[label][ref] = res[ref]

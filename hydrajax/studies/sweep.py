@@ -16,6 +16,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import files, health, metrics, plotting
+from hydrajax import rig as rig_mod
 from hydrajax._pytree import broadcast_batch, replace
 from hydrajax.closed_loop import divergence_time_s, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
@@ -23,6 +24,7 @@ from hydrajax.control.sensors import SensorParams
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, make_reference
 from hydrajax.sharding import check_devices
+from hydrajax.simulate import SimConfig
 
 TS_S = 0.01  # the rig's sampling period (SimConfig's default, which the batch uses)
 
@@ -34,9 +36,19 @@ SECOND_PARAMETERS: dict[str, str] = {
 }
 
 
-def _plant_at(depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray) -> PlantParams:
-    """The rig at ``depth_m`` with the second parameter set (traceable)."""
-    p = plant_params_at_depth(depth_m)
+def _plant_at(
+    depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray, rig_plant: tuple | None = None
+) -> PlantParams:
+    """The rig at ``depth_m`` with the second parameter set (traceable).
+
+    ``rig_plant``: (template, beta_e_scale, temperature_c) of a rig file
+    (``hydrajax.rig.plant_at``); None: the paper's rig.
+    """
+    p = (
+        plant_params_at_depth(depth_m)
+        if rig_plant is None
+        else rig_mod.plant_at(depth_m, *rig_plant)
+    )
     if name is None:
         return p
     if name == "beta_scale":
@@ -49,11 +61,12 @@ def _plant_at(depth_m: jnp.ndarray, name: str | None, value: jnp.ndarray) -> Pla
 
 
 @functools.partial(jax.jit, static_argnames=("name", "nominal_fluid"))
-def _grid_plants(depths, values, *, name, nominal_fluid):
+def _grid_plants(depths, values, rig_plant=None, *, name, nominal_fluid):
     """The plants of the grid points and the oils their controllers assume (None: the plant's)."""
-    plants = jax.vmap(lambda z, v: _plant_at(z, name, v))(depths, values)
+    plants = jax.vmap(lambda z, v: _plant_at(z, name, v, rig_plant))(depths, values)
     # beta_scale models a mismatch: the controller keeps the oil model of the depth.
-    ctrl_fluid = jax.vmap(plant_params_at_depth)(depths).fluid if nominal_fluid else None
+    nominal = jax.vmap(lambda z: _plant_at(z, None, 0.0, rig_plant))
+    ctrl_fluid = nominal(depths).fluid if nominal_fluid else None
     return plants, ctrl_fluid
 
 
@@ -93,6 +106,8 @@ def _indices(
     sensors,
     seed,
     summary,
+    rig_plant=None,
+    config: SimConfig = SimConfig(),
 ):
     """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop.
 
@@ -102,11 +117,14 @@ def _indices(
     differ by the plant only).
     """
     n = depths.shape[0]
-    plants, ctrl_fluid = _grid_plants(depths, values, name=name, nominal_fluid=nominal_fluid)
+    plants, ctrl_fluid = _grid_plants(
+        depths, values, rig_plant, name=name, nominal_fluid=nominal_fluid
+    )
     return simulate_closed_loop_batch(
         plants,
         broadcast_batch(ctrl, n),
         broadcast_batch(reference, n),
+        config=config,
         sensors=sensors,
         keys=broadcast_batch(jax.random.PRNGKey(seed), n),
         controller_fluid=ctrl_fluid,
@@ -136,6 +154,7 @@ def sweep(
     seed: int = 0,
     amplitude_n: float = AMPLITUDE_N,
     frequency_hz: float = FREQUENCY_HZ,
+    rig: rig_mod.Rig | None = None,
 ) -> dict[str, Any]:
     """Run ``ctrl`` at every depth (x every second-parameter value), one vmap per reference.
 
@@ -152,6 +171,8 @@ def sweep(
         sensors: sensor noise / quantisation of every run (None: ideal sensors).
         seed: noise seed, the same for every point (common random numbers).
         amplitude_n, frequency_hz: the references' A and f.
+        rig: a rig file's rig (``hydrajax.rig``): its plant, its sampling period, and its
+            sensors where ``sensors`` is None; None: the paper's rig, ideal sensors.
 
     Returns:
         {"depths_m", "second", "second_values", "amplitude_n", "frequency_hz",
@@ -173,9 +194,16 @@ def sweep(
         "frequency_hz": float(frequency_hz),
     }
     check_devices(devices)
-    summary = _summary(float(amplitude_n), float(frequency_hz), TS_S)
+    ts_s = TS_S if rig is None else float(rig.ts_s)
+    config = SimConfig() if rig is None else SimConfig(ts_s=ts_s)
+    rig_plant = None
+    if rig is not None:
+        rig_plant = (rig.template(), jnp.asarray(rig.beta_e_scale), jnp.asarray(rig.temperature_c))
+        if sensors is None and any(float(x) > 0 for x in jax.tree_util.tree_leaves(rig.sensors)):
+            sensors = rig.sensors
+    summary = _summary(float(amplitude_n), float(frequency_hz), ts_s)
     for ref_name in references:
-        ref = make_reference(ref_name, duration_s, TS_S, amplitude_n, frequency_hz)
+        ref = make_reference(ref_name, duration_s, ts_s, amplitude_n, frequency_hz)
         res = jax.device_get(
             _indices(
                 ctrl,
@@ -188,6 +216,8 @@ def sweep(
                 sensors,
                 seed,
                 summary,
+                rig_plant,
+                config,
             )
         )
         out[ref_name] = {k: np.asarray(v).reshape(len(depths), len(values)) for k, v in res.items()}
