@@ -28,7 +28,11 @@ from hydrajax.cli.common import (
 
 def add_rig_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     """Add the ``rig`` subcommand and its two actions (handler: :func:`run_rig`)."""
-    p = sub.add_parser("rig", parents=parents, help="rig description files: template, show")
+    p = sub.add_parser(
+        "rig",
+        parents=parents,
+        help="rig description files: template, show (schema hydrajax.rig/v1)",
+    )
     actions = p.add_subparsers(dest="rig_action", required=True, metavar="{template,show}")
     t = actions.add_parser("template", parents=parents, help="write the paper's rig as a file")
     t.add_argument("--out", help="rig file to write (.yaml); default: print it")
