@@ -172,6 +172,37 @@ SLOW_TESTS: dict[str, str] = {
     "test_plant.py::test_gradient_through_spool_zero_crossing_is_finite": "(13 s)",
     "test_observer.py::test_front_end_gradient_in_w0_finite": "(11 s)",
     "test_rig.py::test_sweep_with_the_template_rig": "three 2-point sweep batches (30 s)",
+    # Second round (cold default suite 11 min 23 s after the first): the shared fixtures
+    # of whole groups, so their compile does not just move to the next test.
+    "test_closed_loop.py::test_baseline_gains_are_stable_at_all_depths": (
+        "3 controllers x 2 references x 3 depths, 20 s (51 s)"
+    ),
+    "test_closed_loop.py::test_pipeline_force_tracks_true_force_in_closed_loop": "shares them",
+    "test_scenarios.py::test_all_off_equals_the_nominal_run_bit_for_bit": (
+        "four scenario batches, 20 s (36 s); the draws and ranges stay"
+    ),
+    "test_scenarios.py::test_realistic_rig_runs_and_differs": "shares them",
+    "test_scenarios.py::test_controller_model_is_built_from_the_nominal_rig": "shares them",
+    "test_scenarios.py::test_friction_dissipates_on_a_trajectory": "shares them",
+    "test_scenarios.py::test_closed_loop_gradient_wrt_coulomb_is_finite": "shares them",
+    "test_reproduce.py::test_metrics_match_metrics_module": (
+        "the three-controller comparison (29 s) and the checks on it"
+    ),
+    "test_reproduce.py::test_tables_have_no_nan": "shares it",
+    "test_reproduce.py::test_write_report_writes_files": "shares it (4 s)",
+    "test_reproduce.py::test_batched_call_is_one_compile_per_kind": "shares it",
+    "test_reproduce.py::test_diverged_run_is_reported_not_nan": "shares it (4 s)",
+    "test_cli_simulate.py::test_json_reports_health_and_definitions": "(14 s)",
+    "test_cli_simulate.py::test_unhealthy_run_warns_on_one_stderr_line": "(12 s)",
+    "test_rig.py::test_simulate_with_the_template_rig": (
+        "three CLI runs (18 s); the rig's plant equals the default's bit for bit stays"
+    ),
+    "test_estimator.py::test_estimate_exact_at_rest_and_finite": "(16 s)",
+    "test_faults.py::test_dropout_is_held_and_flagged_and_never_reaches_the_command": "(14 s)",
+    "test_frontend_options.py::test_dc_anchor_removes_the_slow_force_bias": (
+        "stiff-rig closed loops (21 s); the pre-filter's exact lag stays"
+    ),
+    "test_frontend_options.py::test_anchor_off_is_the_paper_front_end": "shares them",
     "test_linear_plant.py::": (
         "linearised plants with 6-mode lines and the exact-line chain, 4000 frequencies (40 s)"
     ),
