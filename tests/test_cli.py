@@ -389,3 +389,31 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, named):
     assert "Traceback" not in err
     for text in named:  # names the argument, the value and what is allowed
         assert text in err
+
+
+def test_cpu_devices_come_with_long_collective_timeouts(monkeypatch):
+    # A sharded job on a shared machine must not abort when one core is 40 s late (XLA's
+    # default terminate timeout; it killed two robust jobs): the CLI raises the limits
+    # together with the device count, and leaves the environment as it was.
+    import os
+
+    import jax
+
+    from hydrajax.cli import common
+
+    seen = {}
+    monkeypatch.delenv("XLA_FLAGS", raising=False)
+    monkeypatch.setattr(common.os, "sched_getaffinity", lambda pid: {0, 1}, raising=False)
+    monkeypatch.setattr(jax, "devices", lambda: seen.setdefault("flags", os.environ["XLA_FLAGS"]))
+    common.cpu_cores_as_devices()
+    flags = seen["flags"].split()
+    assert "--xla_force_host_platform_device_count=2" in flags
+    assert set(common.COLLECTIVE_TIMEOUT_FLAGS) <= set(flags)
+    assert "XLA_FLAGS" not in os.environ
+    # A user's own timeout wins.
+    mine = "--xla_cpu_collective_call_terminate_timeout_seconds=5"
+    monkeypatch.setenv("XLA_FLAGS", mine)
+    seen.clear()
+    common.cpu_cores_as_devices()
+    assert seen["flags"].split().count(mine) == 1
+    assert "terminate_timeout_seconds=1800" not in seen["flags"]

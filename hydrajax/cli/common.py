@@ -398,6 +398,18 @@ def persistent_compilation_cache() -> str | None:
     return folder
 
 
+COLLECTIVE_TIMEOUT_FLAGS: tuple[str, ...] = (
+    "--xla_cpu_collective_call_warn_stuck_timeout_seconds=60",
+    "--xla_cpu_collective_call_terminate_timeout_seconds=1800",
+)
+"""XLA's CPU collectives (the all-reduce of a sharded loss) abort the whole process when one
+device thread is 40 s late (defaults 20 s warn / 40 s terminate).  On a shared machine a
+starved core is late that long: it killed a robust PI job at iteration ~110 (three heavy
+processes on 2 cores) and a robust EABC job at iteration 89 (two), "Termination timeout
+for all reduce ... of 40 seconds exceeded".  The CLI raises both limits: a late thread then
+costs time, not the job.  Set either flag in XLA_FLAGS to choose your own."""
+
+
 def cpu_cores_as_devices() -> None:
     """Let JAX's CPU backend start with one host device per usable core (the CLI's default).
 
@@ -407,7 +419,8 @@ def cpu_cores_as_devices() -> None:
     (``experiments/main_job_speedup.py``).  Nothing changes if XLA_FLAGS already sets
     ``--xla_force_host_platform_device_count`` (``=1`` turns this off) or if a backend
     has already started (the flag is read once, when JAX creates its CPU client).  Other
-    platforms (GPU) ignore the flag.
+    platforms (GPU) ignore the flag.  With the devices come :data:`COLLECTIVE_TIMEOUT_FLAGS`
+    (unless XLA_FLAGS sets them), so a starved core does not abort a sharded job.
     """
     flags = os.environ.get("XLA_FLAGS")
     if "xla_force_host_platform_device_count" in (flags or ""):
@@ -418,8 +431,9 @@ def cpu_cores_as_devices() -> None:
         cores = os.cpu_count() or 1
     if cores <= 1:
         return
-    flag = f"--xla_force_host_platform_device_count={cores}"
-    os.environ["XLA_FLAGS"] = f"{flags or ''} {flag}".strip()
+    added = [f"--xla_force_host_platform_device_count={cores}"]
+    added += [f for f in COLLECTIVE_TIMEOUT_FLAGS if f.split("=")[0] not in (flags or "")]
+    os.environ["XLA_FLAGS"] = " ".join([flags or "", *added]).strip()
     try:
         import jax
 
