@@ -8,14 +8,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2137.3482045942874
-  k1_per_s: 128.70710788069087
-  k2_per_s: 192.7565932477376
-  lambda1: 0.0003147442406786988
-  lambda2: 0.16687008894940628
-  tau_s: 0.0010817168048038038
-  kappa: 0.008558088700650784
-  gamma: 1.736725809841974e-23
+  w0_rad_per_s: 2024.646617796475
+  k1_per_s: 109.33024163475224
+  k2_per_s: 284.3413803897221
+  lambda1: 0.00032723262158378146
+  lambda2: 0.17973218609095865
+  tau_s: 0.0010475276132594163
+  kappa: 0.010078606824878728
+  gamma: 1.7743381375871827e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -23,21 +23,21 @@ gains:
   theta5_min: 279600.0
   theta5_max: 838800.0
 frontend:
-  dc_anchor_rad_per_s: 271.3078036417623
-  prefilter_tau_x_p_s: 0.001022252567323858
-  prefilter_tau_p_s: 0.020653054045926243
+  dc_anchor_rad_per_s: 195.11111944786313
+  prefilter_tau_x_p_s: 0.001806436905231968
+  prefilter_tau_p_s: 0.01491215093548966
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T16:42:52Z'
+  created_utc: '2026-12-17T19:54:14Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.7556943393540321
+  loss_value: 1.2415798290363877
   iterations: 160
-  best_iteration: 150
+  best_iteration: 160
   seed: 0
   optax_version: 0.2.9
   config:
@@ -69,7 +69,7 @@ provenance:
     validation_horizon_s: 20.0
     robust:
       specs:
-        overshoot_pct: 5.0
+        overshoot_pct: 3.0
         settling_time_s: 0.3
         sine_max_error_n: 60.0
         command_rms_ma: null
@@ -101,7 +101,7 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 1573.5324745159996
+  wall_s: 1185.6973695470006
 metrics:
   depth_0_m:
     before:
@@ -132,27 +132,27 @@ metrics:
     after:
       square:
         t_s_s: 0.06
-        e_s_pct: 1.942908056662418e-13
-        delta_pct: 6.821210263296962e-14
+        e_s_pct: 1.6552803572267293e-13
+        delta_pct: 0.19255954071518316
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.09
-        e_s_pct: 1.5700152289355174e-13
-        delta_pct: 1.1368683772161604e-14
+        t_s_s: 0.07
+        e_s_pct: 1.4711076801177115e-13
+        delta_pct: 0.0478093655644102
         finite: true
       sine:
-        M_e_n: 15.597194582882327
-        mu_n: -0.02363299537637707
-        sigma_n: 3.627151021862854
+        M_e_n: 15.301256797208675
+        mu_n: -0.013392497548654462
+        sigma_n: 2.4478756177432364
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 22.890793925533142
-        mu_n: -0.011928899730004133
-        sigma_n: 5.0650722766929785
+        M_e_n: 20.15810676958612
+        mu_n: -0.009540084240670864
+        sigma_n: 5.989332210481811
         finite: true
   depth_4500_m:
     before:
@@ -182,28 +182,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.1
-        e_s_pct: 3.176410245941952e-13
-        delta_pct: -5.684341886080802e-14
+        t_s_s: 0.09
+        e_s_pct: 3.5299763112561777e-13
+        delta_pct: 0.0021502952296941656
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.1
-        e_s_pct: 2.565911927376874e-13
-        delta_pct: -6.821210263296962e-14
+        t_s_s: 0.08
+        e_s_pct: 2.435172063997016e-13
+        delta_pct: 0.003764907018376107
         finite: true
       sine:
-        M_e_n: 16.610011882408113
-        mu_n: -0.020843653821339545
-        sigma_n: 2.744110084312292
+        M_e_n: 17.389335711532635
+        mu_n: -0.006611462041112873
+        sigma_n: 8.500464926980378
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 17.79624496433644
-        mu_n: -0.01643619562223168
-        sigma_n: 4.628299055479346
+        M_e_n: 15.846699522249914
+        mu_n: -0.013431825668213321
+        sigma_n: 5.476046417102853
         finite: true
   depth_11000_m:
     before:
@@ -233,28 +233,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 1.2050804798491299e-12
-        delta_pct: -1.0459189070388674e-12
+        t_s_s: 0.18
+        e_s_pct: 1.1823431123048067e-12
+        delta_pct: -1.0345502232667058e-12
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.13
-        e_s_pct: 3.9790393202565615e-13
-        delta_pct: 1.9551428454178677e-05
+        t_s_s: 0.1
+        e_s_pct: 5.786660040030256e-13
+        delta_pct: -4.774847184307873e-13
         finite: true
       sine:
-        M_e_n: 43.54198552194771
-        mu_n: 0.0855602757750308
-        sigma_n: 29.798371524893057
+        M_e_n: 51.872114036216885
+        mu_n: 0.11789222275900102
+        sigma_n: 35.52148900033003
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 10.250987592584297
-        mu_n: -0.010889009340183307
-        sigma_n: 4.189178062118189
+        M_e_n: 8.817724244484992
+        mu_n: -0.004111324813909875
+        sigma_n: 4.9679618700440615
         finite: true
   robust_validation:
     rigs: 32
@@ -262,13 +262,13 @@ metrics:
     horizon_s: 20.0
     specs:
       overshoot_pct:
-        limit: 5.0
+        limit: 3.0
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 2.127656580097198
-        worst_margin: 2.872343419902802
-        median_value: 1.115137562641661
+        worst_value: 1.7167825358350115
+        worst_margin: 1.2832174641649885
+        median_value: 1.06604848317603
         worst_rig:
           depth_m: 369.8356602988813
           temperature_c: 4.181275904849446
@@ -290,9 +290,9 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.2
-        worst_margin: 0.09999999999999998
-        median_value: 0.1
+        worst_value: 0.19
+        worst_margin: 0.10999999999999999
+        median_value: 0.09
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -313,10 +313,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.75
-        worst_value: 70.11869020737686
-        worst_margin: -10.118690207376858
-        median_value: 54.32614968205442
+        pass_rate: 0.6875
+        worst_value: 76.71548056874462
+        worst_margin: -16.715480568744624
+        median_value: 57.39703046743023
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -333,5 +333,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.75
+    pass_all: 0.6875
     diverged: 0
