@@ -89,6 +89,16 @@ class Rig:
         """The rig's truth plant at a working depth (traceable in ``depth_m``)."""
         return plant_at(depth_m, self.template(), self.beta_e_scale, self.temperature_c)
 
+    def sensors_unless(self, given: SensorParams | None) -> SensorParams | None:
+        """The sensors a run on this rig uses: ``given`` (command-line options) if any, else
+        the rig file's, else None (ideal sensors, when the file sets every entry to 0)."""
+        if given is not None:
+            return given
+        active = any(
+            float(getattr(self.sensors, f.name)) > 0.0 for f in dataclasses.fields(self.sensors)
+        )
+        return self.sensors if active else None
+
     def template(self) -> PlantParams:
         """The rig's components as a PlantParams pytree (its fluid is the 0 m oil; the
         depth-dependent oil comes from :func:`plant_at`)."""

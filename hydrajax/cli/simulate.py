@@ -284,7 +284,6 @@ def run_simulate(args: argparse.Namespace) -> int:
     """``hydrajax simulate``: validate, run one closed loop, report."""
     import dataclasses
 
-    import jax
     import numpy as np
 
     from hydrajax import api, gains_io
@@ -338,12 +337,8 @@ def run_simulate(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     sensors = _cli.sensors_from_args(args)
-    if (
-        rig is not None
-        and sensors is None
-        and any(float(x) > 0.0 for x in jax.tree_util.tree_leaves(rig.sensors))
-    ):
-        sensors = rig.sensors
+    if rig is not None:
+        sensors = rig.sensors_unless(sensors)
     result = api.run(
         controller=None,
         depth_m=None if rig is not None else depth,

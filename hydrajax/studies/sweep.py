@@ -199,8 +199,7 @@ def sweep(
     rig_plant = None
     if rig is not None:
         rig_plant = (rig.template(), jnp.asarray(rig.beta_e_scale), jnp.asarray(rig.temperature_c))
-        if sensors is None and any(float(x) > 0 for x in jax.tree_util.tree_leaves(rig.sensors)):
-            sensors = rig.sensors
+        sensors = rig.sensors_unless(sensors)
     summary = _summary(float(amplitude_n), float(frequency_hz), ts_s)
     for ref_name in references:
         ref = make_reference(ref_name, duration_s, ts_s, amplitude_n, frequency_hz)
