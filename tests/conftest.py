@@ -56,6 +56,22 @@ def xla_compiles():
         jax.monitoring.unregister_event_duration_listener(listener)
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _release_compiled_programs():
+    """Drop JAX's in-memory compiled programs after each test module.
+
+    Why: every compiled closed loop maps ~700-900 regions of JIT code into the process
+    (measured: three ``hydrajax.run`` compiles took /proc/self/maps from 494 to 2905
+    lines; ``jax.clear_caches()`` brought it back to 678).  Held for the whole slow stage
+    they reach the kernel's ``vm.max_map_count`` (65530 here and on CI), and the next
+    mmap fails inside XLA: CI's slow stage died there twice, at 74 % each time, once as a
+    segfault in the persistent-cache read and once as an abort in its write.  A later
+    module that needs a program again reloads it from the persistent cache.
+    """
+    yield
+    jax.clear_caches()
+
+
 # Checks moved to the second stage (``pytest -m slow``; .ci/run runs it after the default
 # suite) to keep the default suite under 8 minutes on 2 cores (issue 13).  Each entry is a
 # test id prefix and why it is long (seconds on 2 cores, cold compilation cache, most of
