@@ -71,6 +71,8 @@ class Rig:
         ts_s: sampling period of the controller, s.
         uncertainty: the optional ``uncertainty:`` block, as plain data (validated by
             ``scenarios.uncertainty_from_dict`` when read).
+        calibration: the optional ``calibration:`` record ``hydrajax calibrate`` writes
+            (logs' hashes, fitted keys, standard errors, cost before / after), plain data.
     """
 
     name: str = "paper rig (Table 2)"
@@ -84,6 +86,7 @@ class Rig:
     sensors: SensorParams = SensorParams()
     ts_s: float = TS_DEFAULT_S
     uncertainty: dict[str, Any] | None = None
+    calibration: dict[str, Any] | None = None
 
     def plant_params(self, depth_m) -> PlantParams:
         """The rig's truth plant at a working depth (traceable in ``depth_m``)."""
@@ -98,6 +101,54 @@ class Rig:
             float(getattr(self.sensors, f.name)) > 0.0 for f in dataclasses.fields(self.sensors)
         )
         return self.sensors if active else None
+
+    def is_paper(self) -> bool:
+        """True when this rig's plant is the paper's (Table 2 and SPEC 1 oil at 2 C; the
+        name, sensors, sampling and uncertainty block may differ): the plant then takes
+        the paper rig's own code paths, bit for bit."""
+        mine, paper = rig_to_dict(self), rig_to_dict(Rig())
+        return all(mine[k] == paper[k] for k in ("fluid", "line", "cylinder", "valve"))
+
+    def base(self):
+        """The rig as ``scenarios.RigBase`` (what sampled scenarios are drawn around);
+        None for the paper's rig, whose scenarios keep their own path."""
+        from hydrajax.scenarios import RigBase
+
+        if self.is_paper():
+            return None
+        return RigBase(self.template(), float(self.beta_e_scale), float(self.temperature_c))
+
+    def uncertainty_ranges(self, block: Any = None, where: str = "uncertainty"):
+        """The ranges a robust job or a verification draws rigs from on this rig.
+
+        ``block`` (e.g. a tuning config's ``uncertainty:``), else the rig file's own block,
+        else SPEC 9's defaults moved onto this rig (``scenarios.ranges_around``: supply,
+        line lengths and friction scale with the rig).  Keys given are absolute.
+        """
+        from hydrajax.scenarios import UncertaintyError, uncertainty_from_dict
+
+        block = self.uncertainty if block is None else block
+        try:
+            ranges = uncertainty_from_dict(block, where, self.template(), self.temperature_c)
+        except UncertaintyError as e:
+            raise RigFileError(e.problem, e.key) from None
+        given = set(block or ())
+        if self.sensors_unless(None) is not None:
+            # The file states its sensors: those replace SPEC 9's (unless the block sets them).
+            fixed = {
+                f.name: float(getattr(self.sensors, f.name))
+                for f in dataclasses.fields(self.sensors)
+                if f.name not in given
+            }
+            ranges = dataclasses.replace(ranges, **fixed)
+        return ranges
+
+    def off_ranges(self):
+        """Every uncertainty off at this rig's own values, ideal sensors
+        (``scenarios.ranges_around(..., off=True)``: its nominal grid)."""
+        from hydrajax.scenarios import ranges_around
+
+        return ranges_around(self.template(), self.temperature_c, off=True)
 
     def template(self) -> PlantParams:
         """The rig's components as a PlantParams pytree (its fluid is the 0 m oil; the
@@ -179,7 +230,9 @@ def _value(v: Any, key: str, bounds: tuple[float, float, bool]) -> float:
 def rig_from_dict(d: Any) -> Rig:
     """Validate a rig document (``yaml.safe_load`` output) and build the :class:`Rig`."""
     d = schema.mapping(d, "", error=RigFileError)
-    schema.check_keys(d, "", ("schema",), (*_TOP[1:], "uncertainty"), error=RigFileError)
+    schema.check_keys(
+        d, "", ("schema",), (*_TOP[1:], "uncertainty", "calibration"), error=RigFileError
+    )
     if d["schema"] != SCHEMA:
         raise RigFileError(f"expected {SCHEMA!r}, got {d['schema']!r}", "schema")
     base = Rig()
@@ -224,6 +277,9 @@ def rig_from_dict(d: Any) -> Rig:
         except UncertaintyError as e:
             raise RigFileError(e.problem, e.key) from None
         rig = dataclasses.replace(rig, uncertainty=dict(d["uncertainty"]))
+    if d.get("calibration") is not None:
+        record = schema.mapping(d["calibration"], "calibration", error=RigFileError)
+        rig = dataclasses.replace(rig, calibration=dict(record))
     return rig
 
 
@@ -261,6 +317,8 @@ def rig_to_dict(rig: Rig) -> dict[str, Any]:
     }
     if rig.uncertainty is not None:
         d["uncertainty"] = rig.uncertainty
+    if rig.calibration is not None:
+        d["calibration"] = rig.calibration
     return d
 
 
@@ -302,6 +360,30 @@ def content_hash(rig: Rig) -> str:
     """sha256 of the rig's canonical content (key order and formatting do not count)."""
     blob = json.dumps(rig_to_dict(rig), sort_keys=True, separators=(",", ":"))
     return "sha256:" + hashlib.sha256(blob.encode()).hexdigest()
+
+
+def provenance(rig: Rig | None) -> dict[str, str]:
+    """What a gain file records of the rig it was tuned on (``provenance.rig``): its name
+    and :func:`content_hash`; None is the paper's rig."""
+    rig = Rig() if rig is None else rig
+    return {"name": rig.name, "hash": content_hash(rig)}
+
+
+def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -> str | None:
+    """One line when gains tuned on another rig are loaded onto ``rig`` (issue 16: warn,
+    do not refuse), else None.  Gain files from before rig files record no rig: they were
+    tuned on the paper's."""
+    recorded = gain_provenance.get("rig") if isinstance(gain_provenance, dict) else None
+    if not isinstance(recorded, dict) or "hash" not in recorded:
+        recorded = provenance(None)
+    here = provenance(rig)
+    if recorded["hash"] == here["hash"]:
+        return None
+    return (
+        f"warning: {gains_label} was tuned on rig {recorded.get('name', '?')!r} "
+        f"({str(recorded['hash'])[:19]}), not on this one ({here['name']!r}, "
+        f"{here['hash'][:19]}); its gains may not suit this rig"
+    )
 
 
 TEMPLATE_HEADER = """The paper's rig (Table 2, SPEC 2-4) as a hydrajax.rig/v1 file.

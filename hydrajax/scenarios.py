@@ -37,7 +37,8 @@ from hydrajax.closed_loop import DEFAULT_CHUNK, Trajectory, simulate_closed_loop
 from hydrajax.control.controller import ControllerParams
 from hydrajax.control.sensors import SensorParams
 from hydrajax.faults import FaultScenario
-from hydrajax.physics.fluid import MAX_DEPTH_M, T_REF_C, TEMPERATURE_RANGE_C
+from hydrajax.physics.cylinder import CylinderParams
+from hydrajax.physics.fluid import MAX_DEPTH_M, T_REF_C, TEMPERATURE_RANGE_C, fluid_at_depth
 from hydrajax.physics.line import LineGeometry
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.physics.valve import ValveParams
@@ -190,13 +191,16 @@ def _lengths(value: Any, key: str, where: str = "") -> tuple[float, ...]:
 _FIELDS = tuple(f.name for f in dataclasses.fields(UncertaintyRanges))
 
 
-def uncertainty_from_dict(d: Any, where: str = "uncertainty") -> UncertaintyRanges:
+def uncertainty_from_dict(
+    d: Any, where: str = "uncertainty", template: PlantParams | None = None, temperature_c=None
+) -> UncertaintyRanges:
     """Ranges from a YAML ``uncertainty:`` block (missing keys keep the SPEC 9 defaults).
 
     Each key is a field of :class:`UncertaintyRanges`: ``[low, high]`` or one number (a
     fixed value); ``line_lengths_m`` a list of lengths.  ``all_off: true`` starts from
     ``UncertaintyRanges.off()`` instead of the defaults (the other keys then switch single
-    uncertainties on).
+    uncertainties on).  With ``template`` (a rig file's components) and ``temperature_c``
+    the defaults are :func:`ranges_around` that rig; the keys given stay absolute.
 
     Raises:
         UncertaintyError: unknown key (with a did-you-mean hint), wrong type, non-finite
@@ -217,8 +221,48 @@ def uncertainty_from_dict(d: Any, where: str = "uncertainty") -> UncertaintyRang
         if k == "all_off":
             continue
         kwargs[k] = _lengths(v, k, where) if k == "line_lengths_m" else _range(v, k, where)
-    base = UncertaintyRanges.off() if off else UncertaintyRanges()
+    if template is None:
+        base = UncertaintyRanges.off() if off else UncertaintyRanges()
+    else:
+        base = ranges_around(template, T_REF_C if temperature_c is None else temperature_c, off)
     return dataclasses.replace(base, **kwargs)
+
+
+def ranges_around(
+    template: PlantParams, temperature_c: float, off: bool = False
+) -> UncertaintyRanges:
+    """SPEC 9's default ranges moved onto another rig (a rig file without its own block).
+
+    The ranges that are ratios (bulk modulus, stiffness, valve gain, damping), the depth,
+    the oil temperature and the sensors stay as they are.  The three absolute ones scale
+    with the rig: supply pressure by p_s / 15 MPa (+-1/15 of it), the two line lengths by
+    l / 3.474 m (the paper's 3.474 / 3.747 m spread), Coulomb friction by the stall force
+    p_s A_1 over the paper's (SPEC 9's ~1 % of stall).  For Table 2 every factor is exactly
+    1, so these are the defaults to the bit.
+
+    ``off``: every uncertainty off at the rig's own values (its temperature, supply, line
+    length and friction), ideal sensors, the depth still drawn.
+    """
+    length = float(template.line.length_m)
+    supply = float(template.valve.p_supply_pa)
+    stall_ratio = (supply * float(template.cylinder.a1_m2)) / (
+        NOMINAL_SUPPLY_PA * float(CylinderParams().a1_m2)
+    )
+    if off:
+        return dataclasses.replace(
+            UncertaintyRanges.off(),
+            temperature_c=float(temperature_c),
+            p_supply_pa=supply,
+            line_lengths_m=(length,),
+            coulomb_n=float(template.cylinder.f_coulomb_n),
+        )
+    d = UncertaintyRanges()
+    return dataclasses.replace(
+        d,
+        p_supply_pa=tuple(x * (supply / NOMINAL_SUPPLY_PA) for x in d.p_supply_pa),
+        line_lengths_m=tuple(x * (length / NOMINAL_LINE_LENGTH_M) for x in d.line_lengths_m),
+        coulomb_n=tuple(x * stall_ratio for x in d.coulomb_n),
+    )
 
 
 def uncertainty_to_dict(r: UncertaintyRanges) -> dict[str, Any]:
@@ -338,16 +382,20 @@ def sample_scenarios(
     return Scenario(**values, line_length_m=lengths[pick], key=noise_keys)
 
 
-def nominal_scenarios(depths_m: Any, key: jax.Array | None = None) -> Scenario:
+def nominal_scenarios(
+    depths_m: Any, key: jax.Array | None = None, off: UncertaintyRanges | None = None
+) -> Scenario:
     """The nominal rig with ideal sensors at each of ``depths_m`` (e.g. a depth grid).
 
     Args:
         depths_m: (n,) depths, m.
         key: base PRNG key of the (unused, noise-free) sensor keys; default PRNGKey(0).
+        off: the all-off ranges of the rig (``ranges_around(..., off=True)``, a rig
+            file's ``Rig.off_ranges()``); default: the paper rig's.
     """
     depths = jnp.asarray(depths_m, jnp.result_type(float))
     n = depths.shape[0]
-    off = UncertaintyRanges.off()
+    off = UncertaintyRanges.off() if off is None else off
     values = {name: jnp.full((n,), getattr(off, name)[0], depths.dtype) for name in RANGE_FIELDS}
     values["depth_m"] = depths
     key = jax.random.PRNGKey(0) if key is None else key
@@ -365,11 +413,40 @@ def clip_scenario(s: Scenario, ranges: UncertaintyRanges) -> Scenario:
     )
 
 
-def truth_plant(s: Scenario) -> PlantParams:
+class RigBase(NamedTuple):
+    """The rig that scenarios are drawn around, when it is not the paper's (a pytree).
+
+    Built by ``hydrajax.rig.Rig.base()`` from a rig file (issue 16).  The scenario's
+    mismatches then scale this rig's values (``beta_scale`` its bulk modulus,
+    ``stiffness_scale`` its load stiffness, ...), and the controller's nominal model is
+    this rig at the scenario's depth.
+
+    Attributes:
+        template: the rig's components (``Rig.template()``; its fluid is replaced).
+        beta_e_scale: the rig's nominal bulk-modulus factor (``fluid.beta_e_scale``).
+        temperature_c: the oil temperature the controller assumes, C.
+    """
+
+    template: PlantParams
+    beta_e_scale: Any
+    temperature_c: Any
+
+
+def _rig_at(base: RigBase | None, depth_m, temperature_c) -> PlantParams:
+    # The paper's rig keeps its own path (plant_params_at_depth), so every committed
+    # number of the paper rig stays bit-for-bit what it was.
+    if base is None:
+        return plant_params_at_depth(depth_m, temperature_c)
+    fluid = fluid_at_depth(depth_m, temperature_c)
+    fluid = replace(fluid, beta_e_pa=fluid.beta_e_pa * base.beta_e_scale)
+    return replace(base.template, fluid=fluid)
+
+
+def truth_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:
     """The true rig of one scenario (leaves ()): SPEC 1 oil at its depth and temperature,
     then the mismatches: beta_e, stiffness, damping and k_q scaled, supply pressure, line
-    length and Coulomb friction set."""
-    p = plant_params_at_depth(s.depth_m, s.temperature_c)
+    length and Coulomb friction set.  ``base``: the rig they apply to (default: Table 2)."""
+    p = _rig_at(base, s.depth_m, s.temperature_c)
     return replace(
         p,
         fluid=replace(p.fluid, beta_e_pa=p.fluid.beta_e_pa * s.beta_scale),
@@ -387,16 +464,21 @@ def truth_plant(s: Scenario) -> PlantParams:
     )
 
 
-def nominal_plant(s: Scenario) -> PlantParams:
+def nominal_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:
     """What the controller is built from: the nominal rig (Table 2, SPEC 1 oil at the
-    SPEC's 2 C) at the scenario's depth.  Nothing else of the scenario is read."""
-    return plant_params_at_depth(s.depth_m)
+    SPEC's 2 C; or ``base`` at its stated temperature) at the scenario's depth.  Nothing
+    else of the scenario is read."""
+    if base is None:
+        return plant_params_at_depth(s.depth_m)
+    return _rig_at(base, s.depth_m, base.temperature_c)
 
 
 @jax.jit
-def scenario_plants(s: Scenario) -> tuple[PlantParams, PlantParams]:
-    """(truth, nominal) plant batches of a scenario batch (leaves (n,))."""
-    return jax.vmap(truth_plant)(s), jax.vmap(nominal_plant)(s)
+def scenario_plants(s: Scenario, base: RigBase | None = None) -> tuple[PlantParams, PlantParams]:
+    """(truth, nominal) plant batches of a scenario batch (leaves (n,)) around ``base``
+    (default: the paper's rig)."""
+    truth = jax.vmap(truth_plant, in_axes=(0, None))(s, base)
+    return truth, jax.vmap(nominal_plant, in_axes=(0, None))(s, base)
 
 
 def scenario_sensors(s: Scenario) -> SensorParams:
@@ -413,6 +495,7 @@ def simulate_scenarios(
     summary: Callable[[Trajectory], Any] | None = None,
     chunk_size: int = DEFAULT_CHUNK,
     faults: FaultScenario | None = None,
+    base: RigBase | None = None,
 ) -> Any:
     """Run one controller on every scenario of a batch (``simulate_closed_loop_batch``).
 
@@ -427,12 +510,13 @@ def simulate_scenarios(
         scenarios: n scenarios (leaves (n,)).
         reference: one reference (leaves (K,)) for all, or one per scenario ((n, K)).
         config, devices, summary, chunk_size, faults: as ``simulate_closed_loop_batch``.
+        base: the rig the scenarios are drawn around (default: the paper's rig).
 
     Returns:
         Trajectory with (n, K) leaves, or ``summary`` of it.
     """
     n = scenarios.depth_m.shape[0]
-    truth, nominal = scenario_plants(scenarios)
+    truth, nominal = scenario_plants(scenarios, base)
     if reference.force_n.ndim == 1:
         reference = broadcast_batch(reference, n)
     return simulate_closed_loop_batch(

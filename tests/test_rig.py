@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from hydrajax import cli, rig
+from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.plant import plant_params_at_depth
 
 
@@ -190,3 +191,159 @@ def test_sweep_with_the_template_rig_equals_the_default_and_follows_a_changed_ri
     changed = sweep.sweep(ctrl, [0.0, 11000.0], rig=long, **kw)
     # Three times the line: more lag and resistance, worse tracking at both depths.
     assert np.all(changed["sine"]["M_e_n"] > default["sine"]["M_e_n"])
+
+
+# --- rigs in the robust job, verification, reproduce and bench (issue 16, 2) ------------
+
+
+def _long_rig(**changes):
+    base = rig.Rig()
+    return dataclasses.replace(
+        base,
+        name="ten-metre lines",
+        line=dataclasses.replace(base.line, length_m=10.0),
+        valve=dataclasses.replace(base.valve, p_supply_pa=21e6),
+        cylinder=dataclasses.replace(base.cylinder, a1_m2=2 * base.cylinder.a1_m2),
+        **changes,
+    )
+
+
+def test_paper_rig_keeps_the_spec9_ranges_to_the_bit_and_another_rig_moves_them():
+    from hydrajax import scenarios as sc
+
+    # Every scale factor of the paper rig is exactly 1.0, so the defaults come back
+    # unchanged (the committed robust results rest on them).
+    assert rig.Rig().uncertainty_ranges() == sc.UncertaintyRanges()
+    assert rig.Rig().off_ranges() == sc.UncertaintyRanges.off()
+    r = _long_rig().uncertainty_ranges()
+    d = sc.UncertaintyRanges()
+    # The absolute ranges scale with the rig (scenarios.ranges_around), the ratios stay.
+    assert r.line_lengths_m == pytest.approx([10.0, 10.0 * 3.747 / 3.474], rel=1e-15)
+    assert r.p_supply_pa == pytest.approx([14e6 * 1.4, 16e6 * 1.4], rel=1e-15)
+    stall_ratio = 1.4 * 2.0  # supply x1.4, bore area x2
+    assert r.coulomb_n == pytest.approx([0.0, 300.0 * stall_ratio], rel=1e-14)
+    assert (r.beta_scale, r.kq_scale, r.depth_m, r.noise_p_pa) == (
+        d.beta_scale,
+        d.kq_scale,
+        d.depth_m,
+        d.noise_p_pa,
+    )
+    # Keys given in a block stay absolute; the rest are the rig's.
+    given = _long_rig().uncertainty_ranges({"coulomb_n": [0, 50]})
+    assert given.coulomb_n == (0.0, 50.0) and given.line_lengths_m == r.line_lengths_m
+    # A rig file that states its sensors replaces SPEC 9's noise by them.
+    noisy = _long_rig(sensors=dataclasses.replace(rig.Rig().sensors, noise_p_pa=5e4))
+    assert noisy.uncertainty_ranges().noise_p_pa == (5e4, 5e4)
+
+
+def test_scenario_plants_around_a_rig_use_its_components_and_the_mismatch():
+    from hydrajax import scenarios as sc
+
+    long = _long_rig(beta_e_scale=0.8, temperature_c=10.0)
+    s = sc.sample_scenarios(jax.random.PRNGKey(3), 4, long.uncertainty_ranges())
+    truth, nominal = sc.scenario_plants(s, long.base())
+    # The rig at the drawn depths, as filed (jitted too: XLA's fused oil law rounds its
+    # last bit differently from the op-by-op one).
+    ref = jax.jit(jax.vmap(long.plant_params))(s.depth_m)
+    # The controller's model is the rig at its stated temperature and bulk-modulus scale.
+    assert _leaves_equal(nominal, ref)
+    # The truth is the same rig with the drawn mismatch applied on top of its values.
+    np.testing.assert_array_equal(truth.cylinder.a1_m2, ref.cylinder.a1_m2)
+    np.testing.assert_array_equal(truth.line.length_m, s.line_length_m)
+    # The drawn temperature moves the oil, then the rig's 0.8 and the drawn scale apply.
+    oil = jax.vmap(fluid_at_depth)(s.depth_m, s.temperature_c)
+    np.testing.assert_allclose(
+        truth.fluid.beta_e_pa, oil.beta_e_pa * 0.8 * s.beta_scale, rtol=1e-15
+    )  # the same three factors, rounded in another order: a few ulps
+    np.testing.assert_allclose(
+        truth.cylinder.stiffness_n_per_m, ref.cylinder.stiffness_n_per_m * s.stiffness_scale
+    )
+    # A rig that is the paper's takes the paper path (base None), to the bit.
+    assert rig.Rig().base() is None
+    paper_truth, _ = sc.scenario_plants(s)
+    forced, _ = sc.scenario_plants(s, sc.RigBase(rig.Rig().template(), 1.0, 2.0))
+    assert _leaves_equal(paper_truth, forced)
+
+
+def test_tuning_config_carries_the_rig_and_its_ranges_through_yaml(tmp_path):
+    from hydrajax.tune import config as cfg
+
+    long = _long_rig()
+    c = cfg.default_config("pi", long)
+    assert c.rig == long and c.robust.uncertainty == long.uncertainty_ranges()
+    back = cfg.config_from_dict(yaml.safe_load(cfg.dump_config(c)))
+    assert back == c
+    # ``rig:`` may name a rig file, relative to the config's folder.
+    rig.save_rig(tmp_path / "long.yaml", long)
+    (tmp_path / "job.yaml").write_text("controller: pi\nrig: long.yaml\nrobust: {}\n")
+    job = cfg.load_config(tmp_path / "job.yaml")
+    assert job.rig == long and job.robust.uncertainty.line_lengths_m[0] == 10.0
+    # The paper rig's config writes no rig key (checkpoint keys of old jobs unchanged).
+    assert "rig" not in cfg.default_config("pi").to_dict()
+    (tmp_path / "bad.yaml").write_text(
+        "controller: pi\nrig: {schema: hydrajax.rig/v1, cylinder: {a1_m2: -1}}\n"
+    )
+    with pytest.raises(cfg.ConfigError, match=r"rig\.cylinder\.a1_m2"):
+        cfg.load_config(tmp_path / "bad.yaml")
+
+
+def test_gains_from_another_rig_warn_in_one_line_and_the_same_rig_is_silent():
+    long = _long_rig()
+    assert rig.gains_rig_warning({"rig": rig.provenance(long)}, long, "g.yaml") is None
+    # Files from before rig files record none: they were tuned on the paper's rig.
+    assert rig.gains_rig_warning({}, None, "g.yaml") is None
+    msg = rig.gains_rig_warning({}, long, "g.yaml")
+    assert "g.yaml" in msg and "ten-metre lines" in msg and "\n" not in msg
+
+
+def test_tune_verify_reproduce_refuse_a_bad_rig_in_one_line(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("schema: hydrajax.rig/v1\nvalve: {k_qq: 1}\n")
+    gains = "tuning/results/tuned_pi.yaml"
+    for argv in (
+        ["tune", "--quick", "--rig", str(bad), "--out", str(tmp_path / "t.yaml")],
+        ["verify", "--gains", gains, "--rig", str(bad)],
+        ["reproduce", "--out", str(tmp_path / "r"), "--rig", str(bad)],
+        ["bench", "--quick", "--rig", str(bad)],
+    ):
+        code, _, err = run(capsys, *argv)
+        assert code == 2, argv
+        assert err.count("\n") == 1 and "valve.k_qq" in err and "k_q" in err, err
+
+
+def test_tune_verify_and_reproduce_run_on_a_modified_rig(capsys, tmp_path):
+    long = _long_rig()
+    rig.save_rig(tmp_path / "long.yaml", long)
+    out = tmp_path / "tuned.yaml"
+    code, _, err = run(
+        capsys, "tune", "--quick", "--quiet", "--controller", "pi", "--rig",
+        str(tmp_path / "long.yaml"), "--out", str(out), "--devices", "1",
+    )  # fmt: skip
+    assert code == 0, err
+    from hydrajax import gains_io
+
+    prov = gains_io.load_gains(out).provenance
+    # The gain file records the rig it was tuned on, and the job's config holds it.
+    assert prov["rig"] == rig.provenance(long)
+    assert prov["config"]["rig"]["line"]["length_m"] == 10.0
+    # Verification on the same rig is silent about rigs; on the paper's it warns.
+    base = ["verify", "--gains", str(out), "--scenarios", "2", "--duration-s", "0.5"]
+    base += ["--grid-depths-m", "0", "--json", "--quiet", "--devices", "1"]
+    code, text, err = run(capsys, *base, "--rig", str(tmp_path / "long.yaml"))
+    assert code in (0, 1) and "tuned on rig" not in err
+    choices = np.array([10.0, 10.0 * 3.747 / 3.474])  # drawn around the rig
+    for run_ in json.loads(text)["runs"]:
+        assert np.min(np.abs(choices - run_["line_length_m"])) < 1e-12
+    code, _, err = run(capsys, *base)
+    assert code in (0, 1) and err.count("tuned on rig 'ten-metre lines'") == 1
+    code, _, err = run(
+        capsys, "reproduce", "--out", str(tmp_path / "rep"), "--duration-s", "0.5",
+        "--rig", str(tmp_path / "long.yaml"), "--gains", str(out),
+    )  # fmt: skip
+    assert code == 0 and "tuned on rig" not in err
+    # bench times the closed loop on the rig (its forward part; the full bench is minutes).
+    from hydrajax.simulate import SimConfig
+    from hydrajax.studies import bench
+
+    fwd = bench.forward_throughput([2], 0.2, 1, SimConfig(ts_s=float(long.ts_s)), rig=long)
+    assert fwd["2"]["traj_steps_per_s"] > 0.0

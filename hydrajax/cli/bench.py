@@ -23,6 +23,12 @@ def add_bench_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--quick", action="store_true", help="small batches and horizons (about a minute)"
     )
+    p.add_argument(
+        "--rig",
+        metavar="FILE",
+        help="rig file (schema hydrajax.rig/v1): time the forward loop and the tuning loss on "
+        "your rig (the other parts stay on the paper's; the JSON's rig_applies_to)",
+    )
     p.set_defaults(handler=run_bench)
 
 
@@ -30,6 +36,12 @@ def summary(r: dict[str, Any]) -> str:
     """Human-readable table of a ``run_benchmark`` result."""
     fmt = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
     lines = [f"hydrajax bench ({'quick' if r['quick'] else 'full'}, median of {r['repeats']})"]
+    if r.get("rig_applies_to") not in (None, "all"):
+        lines.append(
+            f"rig {r['rig']['name']!r} ({r['rig']['hash'][:19]}) for: "
+            + ", ".join(r["rig_applies_to"])
+            + "; the rest on the paper's rig"
+        )
     for b, v in r["forward"].items():
         lines.append(
             f"forward batch {b:>5}: {v['traj_steps_per_s'] / 1e6:7.2f} M traj-steps/s, "
@@ -59,8 +71,10 @@ def summary(r: dict[str, Any]) -> str:
 
 
 def run_bench(args: argparse.Namespace) -> int:
+    from hydrajax.cli.rig import load_rig_argument
     from hydrajax.studies.bench import run_benchmark
 
-    result = run_benchmark(quick=args.quick, progress=sys.stderr)
+    rig = load_rig_argument(getattr(args, "rig", None))
+    result = run_benchmark(quick=args.quick, progress=sys.stderr, rig=rig)
     print(json.dumps(result, indent=2) if args.json else summary(result))
     return 0

@@ -13,7 +13,9 @@ from typing import Any
 
 from hydrajax import gains_io
 from hydrajax.cli import common as _cli
+from hydrajax.cli.rig import add_rig_argument, load_rig_argument, warn_if_gains_from_another_rig
 from hydrajax.control.controller import CONTROLLER_KINDS
+from hydrajax.simulate import SimConfig
 from hydrajax.studies import reproduce
 
 
@@ -43,11 +45,14 @@ def add_reproduce_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> No
     )
     _cli.add_reference_arguments(p)
     _cli.add_sensor_arguments(p)
+    add_rig_argument(p)
     p.set_defaults(handler=run_reproduce)
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
     """``hydrajax reproduce``: validate, run the batched comparison, write the report."""
+    rig = load_rig_argument(args.rig)
+    ts_s = 0.01 if rig is None else float(rig.ts_s)
     gain_sets = {k: gains_io.load_preset(args.preset, k) for k in CONTROLLER_KINDS}
     sources = {k: f"preset {args.preset}" for k in CONTROLLER_KINDS}
     for path in args.gains:
@@ -59,22 +64,28 @@ def run_reproduce(args: argparse.Namespace) -> int:
             raise _cli.UsageError(f"argument --gains: two files for controller {params.kind!r}")
         gain_sets[params.kind] = params
         sources[params.kind] = os.path.basename(path)
+        warn_if_gains_from_another_rig(path, rig)
     _cli.checked_reference(args)
-    if int(round(args.duration_s / 0.01)) < 2:
+    if int(round(args.duration_s / ts_s)) < 2:
         raise _cli.UsageError(
             f"argument --duration-s: {args.duration_s:g} s gives fewer than 2 samples at "
-            "Ts = 0.01 s (at least 0.02 s)"
+            f"Ts = {ts_s:g} s (at least {2 * ts_s:g} s)"
         )
     out = os.path.abspath(args.out)
     if os.path.exists(out) and not os.path.isdir(out):
         raise _cli.UsageError(f"argument --out: {args.out!r} exists and is not a folder")
+    sensors = _cli.sensors_from_args(args)
+    if rig is not None:
+        sensors = rig.sensors_unless(sensors)
     result = reproduce.run_comparison(
         gain_sets,
         duration_s=args.duration_s,
-        sensors=_cli.sensors_from_args(args),
+        sensors=sensors,
         seed=args.seed,
         amplitude_n=args.amplitude_n,
         frequency_hz=args.frequency_hz,
+        config=SimConfig(ts_s=ts_s),
+        rig=rig,
     )
     title = ", ".join(f"{k.upper()}: {v}" for k, v in sources.items())
     paths = reproduce.write_report(result, out, title, None)

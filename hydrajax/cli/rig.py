@@ -63,6 +63,24 @@ def add_rig_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def warn_if_gains_from_another_rig(gains_path: str | None, rig) -> None:
+    """One stderr line when ``--gains`` was tuned on another rig than ``rig`` (None: the
+    paper's); issue 16: a warning, never a refusal.  A gain file that cannot be read is
+    left to the command's own loading, which reports it."""
+    if gains_path is None:
+        return
+    from hydrajax import gains_io
+    from hydrajax import rig as rig_mod
+
+    try:
+        prov = gains_io.load_gains(gains_path).provenance
+    except (gains_io.GainsFileError, OSError):
+        return
+    message = rig_mod.gains_rig_warning(prov, rig, str(gains_path))
+    if message:
+        print(f"{PROG}: {message}", file=sys.stderr)
+
+
 def load_rig_argument(path: str | None):
     """The ``--rig`` option of the commands that build a plant: a Rig, or None."""
     if path is None:

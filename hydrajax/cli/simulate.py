@@ -288,7 +288,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 
     from hydrajax import api, gains_io
     from hydrajax import rig as rig_mod
-    from hydrajax.cli.rig import load_rig_argument
+    from hydrajax.cli.rig import load_rig_argument, warn_if_gains_from_another_rig
     from hydrajax.simulate import SimConfig
 
     depth = _cli.checked_depth_m(args.depth_m, args.allow_extrapolation)
@@ -326,6 +326,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         )
     except gains_io.GainsFileError as exc:
         raise _cli.UsageError(f"argument --gains: {exc}") from exc
+    warn_if_gains_from_another_rig(args.gains, rig)
     if args.controller is not None and args.controller != ctrl.kind:
         raise _cli.UsageError(
             f"argument --controller: {args.controller!r} but {args.gains} holds {ctrl.kind!r} gains"

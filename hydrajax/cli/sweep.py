@@ -11,7 +11,7 @@ import numpy as np
 
 from hydrajax import files, gains_io
 from hydrajax.cli import common as _cli
-from hydrajax.cli.rig import add_rig_argument, load_rig_argument
+from hydrajax.cli.rig import add_rig_argument, load_rig_argument, warn_if_gains_from_another_rig
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.physics import fluid
 from hydrajax.studies import sweep
@@ -119,6 +119,8 @@ def run_sweep(args: argparse.Namespace) -> int:
     _cli.checked_reference(args)
     sensors = _cli.sensors_from_args(args)
     rig = load_rig_argument(args.rig)
+    for path in (args.gains, args.compare):
+        warn_if_gains_from_another_rig(path, rig)
     import jax
 
     devices = args.devices or min(jax.local_device_count(), n_points)

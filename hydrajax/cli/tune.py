@@ -74,18 +74,27 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
         help="shard each loss evaluation's runs over N local devices (default: all of them, "
         "at most one per run; README, Performance)",
     )
+    p.add_argument(
+        "--rig",
+        metavar="FILE",
+        help="rig file (schema hydrajax.rig/v1): tune for your rig; the default uncertainty "
+        "ranges move onto it (supply, line lengths, friction scale with the rig), a "
+        "config's or the file's own uncertainty block wins (replaces the config's rig:)",
+    )
     p.set_defaults(handler=run_tune)
     return p
 
 
 def build_config(args: argparse.Namespace):
     """The TuneConfig of the command line (raises ConfigError / ValueError)."""
+    from hydrajax.cli.rig import load_rig_argument
     from hydrajax.tune import config as cfg
 
+    rig = load_rig_argument(getattr(args, "rig", None))
     if args.config:
-        c = cfg.load_config(args.config)
+        c = cfg.load_config(args.config, rig=rig)
     else:
-        c = cfg.default_config(args.controller or "efabc")
+        c = cfg.default_config(args.controller or "efabc", rig)
     if args.controller and args.controller != c.controller:
         from hydrajax.tune.params import tunable_names
 

@@ -151,6 +151,12 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         help="shard each batched call over N local devices (default: all)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument(
+        "--rig",
+        metavar="FILE",
+        help="rig file (schema hydrajax.rig/v1): verify on rigs drawn around yours (its "
+        "sensors, if set, replace SPEC 9's; an --uncertainty block's keys stay absolute)",
+    )
     p.set_defaults(handler=run_verify)
 
 
@@ -189,15 +195,22 @@ def _specs(base, overrides: list[str]):
     return dataclasses.replace(base, **changes)
 
 
-def _uncertainty(path: str | None):
-    """(UncertaintyRanges, Specs or None) from ``--uncertainty`` (UsageError on problems)."""
+def _uncertainty(path: str | None, rig=None):
+    """(UncertaintyRanges, Specs or None) from ``--uncertainty`` (UsageError on problems);
+    around ``rig`` (``--rig``) when given: its defaults, keys given stay absolute."""
     import yaml
 
+    from hydrajax import rig as rig_mod
     from hydrajax import scenarios as sc
     from hydrajax import specs as sp
 
+    def ranges_of(block, where):
+        if rig is None:
+            return sc.uncertainty_from_dict(block, where)
+        return rig.uncertainty_ranges(block, where)
+
     if path is None:
-        return sc.UncertaintyRanges(), None
+        return (sc.UncertaintyRanges() if rig is None else rig.uncertainty_ranges()), None
     flag = f"argument --uncertainty: {path}"
     try:
         text = pathlib.Path(path).read_text(encoding="utf-8")
@@ -212,14 +225,14 @@ def _uncertainty(path: str | None):
         if isinstance(doc, dict) and isinstance(doc.get("robust"), dict):
             # a robust tuning config: its robust: block holds both (tuning/robust.yaml)
             block = doc["robust"]
-            ranges = sc.uncertainty_from_dict(block.get("uncertainty"), "robust.uncertainty")
+            ranges = ranges_of(block.get("uncertainty"), "robust.uncertainty")
             specs = sp.specs_from_dict(block["specs"], "robust.specs") if "specs" in block else None
         elif isinstance(doc, dict) and "uncertainty" in doc:
-            ranges = sc.uncertainty_from_dict(doc["uncertainty"], "uncertainty")
+            ranges = ranges_of(doc["uncertainty"], "uncertainty")
             specs = sp.specs_from_dict(doc["specs"], "specs") if "specs" in doc else None
         else:
-            ranges, specs = sc.uncertainty_from_dict(doc, ""), None
-    except (sc.UncertaintyError, sp.SpecError) as exc:
+            ranges, specs = ranges_of(doc, ""), None
+    except (sc.UncertaintyError, sp.SpecError, rig_mod.RigFileError) as exc:
         raise _cli.UsageError(f"{flag}: {exc}") from exc
     return ranges, specs
 
@@ -257,7 +270,11 @@ def run_verify(args: argparse.Namespace) -> int:
             "best-so-far gains (partial: true)",
             file=sys.stderr,
         )
-    ranges, file_specs = _uncertainty(args.uncertainty)
+    from hydrajax.cli.rig import load_rig_argument, warn_if_gains_from_another_rig
+
+    rig = load_rig_argument(args.rig)
+    warn_if_gains_from_another_rig(args.gains, rig)
+    ranges, file_specs = _uncertainty(args.uncertainty, rig)
     specs = _specs(file_specs or sp.Specs(), args.spec)
     if not specs.active:
         raise _cli.UsageError("argument --spec: every spec is off; nothing to verify")
@@ -266,6 +283,7 @@ def run_verify(args: argparse.Namespace) -> int:
     import jax
 
     import hydrajax
+    from hydrajax.simulate import SimConfig
     from hydrajax.studies import verify as v
 
     n_rows = 2 * (args.scenarios + len(args.grid_depths_m))
@@ -289,6 +307,8 @@ def run_verify(args: argparse.Namespace) -> int:
         chunk=args.chunk,
         devices=devices,
         progress=progress,
+        rig=rig,
+        **({} if rig is None else {"config": SimConfig(ts_s=float(rig.ts_s))}),
     )
     doc = v.report_json(
         result,

@@ -30,6 +30,7 @@ Only ``run_benchmark`` does work; ``hydrajax.cli.bench`` is the command-line edg
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import os
@@ -84,10 +85,17 @@ def _timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float]:
     return _timed_interleaved([fn], repeats)[0]
 
 
-def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1):
+def _plants_at(rig: Any = None):
+    """Jitted depths -> plant batch of the paper's rig or of a rig file's ``Rig``."""
+    if rig is None or rig.is_paper():
+        return jax.jit(jax.vmap(plant_params_at_depth))
+    return jax.jit(jax.vmap(rig.plant_params))
+
+
+def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1, rig: Any = None):
     ctrl = gains_io.load_preset("baseline", "efabc")
-    ref = make_reference("sine", horizon_s)
-    plants_at = jax.jit(jax.vmap(plant_params_at_depth))
+    ref = make_reference("sine", horizon_s, float(sim.ts_s))
+    plants_at = _plants_at(rig)
     copies = jax.jit(broadcast_batch, static_argnums=1)  # one dispatch, not one per leaf
     worst_error = lambda tr: jnp.max(jnp.abs(tr.force_n - tr.force_ref_n), axis=-1)  # noqa: E731
 
@@ -108,11 +116,17 @@ def _forward_fn(horizon_s: float, sim: SimConfig = SimConfig(), devices: int = 1
 
 
 def forward_throughput(
-    batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig(), devices: int = 1
+    batches,
+    horizon_s: float,
+    repeats: int,
+    sim: SimConfig = SimConfig(),
+    devices: int = 1,
+    rig: Any = None,
 ) -> dict[str, Any]:
-    """Closed-loop forward runs per batch size (``simulate_closed_loop_batch``)."""
-    run = _forward_fn(horizon_s, sim, devices)
-    steps = round(horizon_s / TS_S) * DEFAULT_SUBSTEPS
+    """Closed-loop forward runs per batch size (``simulate_closed_loop_batch``); on a rig
+    file's ``Rig`` if given (``sim`` should carry its sampling period)."""
+    run = _forward_fn(horizon_s, sim, devices, rig)
+    steps = round(horizon_s / float(sim.ts_s)) * int(sim.n_substeps)
     out = {}
     for b in batches:
         depths = jnp.linspace(0.0, 11000.0, b)
@@ -127,9 +141,14 @@ def forward_throughput(
 
 
 def tuning_loss(
-    horizon_s: float, repeats: int, sim: SimConfig = SimConfig(), devices: int = 1
+    horizon_s: float,
+    repeats: int,
+    sim: SimConfig = SimConfig(),
+    devices: int = 1,
+    rig: Any = None,
 ) -> dict[str, Any]:
-    """Forward and value-and-grad of the main job's loss (3 depths x 2 references)."""
+    """Forward and value-and-grad of the main job's loss (3 depths x 2 references); on a
+    rig file's ``Rig`` if given."""
     from hydrajax.tune import loss as loss_mod
     from hydrajax.tune import optimizer as opt_mod
     from hydrajax.tune.config import TuneConfig
@@ -139,7 +158,9 @@ def tuning_loss(
     settings = opt_mod.loss_settings(config, devices)
     base = loss_mod.canonical(opt_mod.start_params(config))
     z0, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
-    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim)
+    if rig is not None:
+        sim = dataclasses.replace(sim, ts_s=float(rig.ts_s))
+    batch = loss_mod.make_batch(config.depths_m, config.references, horizon_s, sim=sim, rig=rig)
     key = jax.random.PRNGKey(0)
     scales = jnp.ones((len(config.references), len(config.depths_m)))
 
@@ -420,8 +441,15 @@ def machine_info() -> dict[str, Any]:
     }
 
 
-def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
-    """Every measurement of the module docstring; ``quick`` shrinks batches and horizons."""
+def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> dict[str, Any]:
+    """Every measurement of the module docstring; ``quick`` shrinks batches and horizons.
+
+    ``rig`` (a rig file's ``Rig``, issue 16): the forward closed loop (one device and
+    sharded) and the tuning loss run on it, at its sampling period; the fresh-interpreter
+    parts (one iteration's RSS, float32), the layout study and the numpy / scipy
+    baselines stay on the paper's rig (the JSON's ``rig_applies_to`` says which).
+    """
+    rig_sim = SimConfig() if rig is None else SimConfig(ts_s=float(rig.ts_s))
     repeats = 3 if quick else 5
     batches = (1, 3, 64) if quick else (1, 3, 64, 1024)
     fwd_h = 0.5 if quick else 2.0
@@ -432,9 +460,9 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
             print(f"bench: {text}", file=progress, flush=True)
 
     say(f"forward closed loop, batches {batches}, {fwd_h:g} s sine")
-    fwd = forward_throughput(batches, fwd_h, repeats)
+    fwd = forward_throughput(batches, fwd_h, repeats, rig_sim, rig=rig)
     say(f"tuning loss value-and-grad, {loss_h:g} s")
-    loss = tuning_loss(loss_h, repeats)
+    loss = tuning_loss(loss_h, repeats, rig=rig)
     process_peak_rss_mb = peak_rss_mb()
     say("peak RSS of one tuning iteration (fresh interpreter)")
     iteration_rss = tuning_iteration_rss_mb(loss_h)
@@ -449,17 +477,21 @@ def run_benchmark(quick: bool = False, progress=sys.stderr) -> dict[str, Any]:
         sharded = {
             "devices": n_dev,
             "forward": forward_throughput(
-                [b for b in batches if b >= 64], fwd_h, repeats, devices=n_dev
+                [b for b in batches if b >= 64], fwd_h, repeats, rig_sim, devices=n_dev, rig=rig
             ),
-            "tuning_loss": tuning_loss(loss_h, repeats, devices=min(n_dev, loss["batch"])),
+            "tuning_loss": tuning_loss(loss_h, repeats, devices=min(n_dev, loss["batch"]), rig=rig),
         }
     say("numpy / scipy baselines")
     base = baselines(0.2 if quick else 0.5)
     per64 = fwd["64"]["median_s"] / (64 * fwd_h)  # wall s per simulated trajectory-second
     big = fwd.get("1024")
+    from hydrajax import rig as rig_mod
+
     result = {
         "machine": machine_info(),
         "quick": quick,
+        "rig": rig_mod.provenance(rig),
+        "rig_applies_to": ["forward", "tuning_loss", "sharded"] if rig is not None else "all",
         "repeats": repeats,
         "forward": fwd,
         "forward_traj_steps_per_s": {b: v["traj_steps_per_s"] for b, v in fwd.items()},

@@ -232,6 +232,7 @@ def run_comparison(
     seed: int = 0,
     amplitude_n: float = AMPLITUDE_N,
     frequency_hz: float = FREQUENCY_HZ,
+    rig: Any = None,
 ) -> dict[str, Any]:
     """Every controller x depth x reference, one jitted batched call per controller.
 
@@ -245,6 +246,8 @@ def run_comparison(
         sensors: sensor noise / quantisation of every run (None: ideal sensors).
         seed: its seed, the same for every run (common random numbers).
         amplitude_n, frequency_hz: the references' A and f.
+        rig: a rig file's ``hydrajax.rig.Rig`` (issue 16): its plant at every depth
+            (``config`` should carry its sampling period); None: the paper's rig.
 
     Returns:
         Dict described in the module docstring, plus "names", "depths_m", "references",
@@ -262,7 +265,10 @@ def run_comparison(
         raise ValueError(f"references repeat: {references}")
     depths = np.asarray(depths_m, dtype=float).reshape(-1)
     ts_s = float(config.ts_s)
-    plants = jax.vmap(plant_params_at_depth)(jnp.asarray(depths))
+    if rig is None or rig.is_paper():
+        plants = jax.vmap(plant_params_at_depth)(jnp.asarray(depths))
+    else:
+        plants = jax.vmap(rig.plant_params)(jnp.asarray(depths))
     sampled = [make_reference(r, duration_s, ts_s, amplitude_n, frequency_hz) for r in references]
     refs = jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *sampled)
 

@@ -49,6 +49,7 @@ from hydrajax.closed_loop import Trajectory, divergence_time_s
 from hydrajax.control.controller import ControllerParams
 from hydrajax.references import make_reference
 from hydrajax.scenarios import (
+    RigBase,
     Scenario,
     UncertaintyRanges,
     nominal_scenarios,
@@ -126,8 +127,10 @@ def run_rows(
     chunk: int = DEFAULT_CHUNK,
     devices: int = 1,
     progress: Callable[[int, int, float], None] | None = None,
+    base: RigBase | None = None,
 ) -> dict[str, np.ndarray]:
-    """Indices of R runs: row i is scenario ``rows[i]`` on reference ``references[i]``.
+    """Indices of R runs: row i is scenario ``rows[i]`` on reference ``references[i]``
+    (drawn around ``base``, a rig file's ``Rig.base()``; None: the paper's rig).
 
     Args:
         ctrl: the controller.
@@ -156,7 +159,7 @@ def run_rows(
         sl = slice(c * size, (c + 1) * size)
         block = jax.tree_util.tree_map(lambda x, sl=sl: x[sl], (rows_p, ref_p))
         out = simulate_scenarios(
-            ctrl, block[0], block[1], config, devices=devices, summary=_run_summary
+            ctrl, block[0], block[1], config, devices=devices, summary=_run_summary, base=base
         )
         parts.append(jax.device_get(out))
         if progress is not None:
@@ -188,7 +191,7 @@ def _per_run(indices: dict[str, np.ndarray], square: np.ndarray, sine: np.ndarra
 def verify(
     ctrl: ControllerParams,
     *,
-    ranges: UncertaintyRanges = UncertaintyRanges(),
+    ranges: UncertaintyRanges | None = None,
     specs: Specs = Specs(),
     n_scenarios: int = DEFAULT_SCENARIOS,
     seed: int = DEFAULT_SEED,
@@ -201,12 +204,14 @@ def verify(
     chunk: int = DEFAULT_CHUNK,
     devices: int = 1,
     progress: Callable[[int, int, float], None] | None = None,
+    rig: Any = None,
 ) -> dict[str, Any]:
     """Verify ``ctrl`` on ``n_scenarios`` scenarios x {square, sine} plus the nominal grid.
 
     Args:
         ctrl: the controller (e.g. ``gains_io.load_gains(path).params``).
-        ranges: the uncertainty the scenarios are drawn from.
+        ranges: the uncertainty the scenarios are drawn from (default: SPEC 9's, or the
+            rig's ``Rig.uncertainty_ranges()``).
         specs: the limits.
         n_scenarios: N, independent scenarios (>= 1).
         seed: PRNG seed of the draws (the same seed gives the same scenarios and noise).
@@ -217,6 +222,9 @@ def verify(
         stratified: stratify the scenarios' depths (not i.i.d.: off by default).
         config: sampling and integration.
         chunk, devices, progress: as :func:`run_rows`.
+        rig: a rig file's ``hydrajax.rig.Rig`` (issue 16): the scenarios are drawn around
+            it and the grid is its nominal plant; ``config``'s sampling period should be
+            the rig's.  None: the paper's rig.
 
     Returns:
         Plain data (JSON-ready once ``inf`` is mapped, ``report_json``): settings, per
@@ -228,6 +236,9 @@ def verify(
         if not 0.0 < float(x) < 1.0:
             raise ValueError(f"{name} must lie in (0, 1), got {x!r}")
     t_start = time.perf_counter()
+    if ranges is None:
+        ranges = UncertaintyRanges() if rig is None else rig.uncertainty_ranges()
+    base = None if rig is None else rig.base()
     n = n_scenarios
     scen = sample_scenarios(jax.random.PRNGKey(seed), n, ranges, stratified=stratified)
     grid = list(grid_depths_m)
@@ -235,11 +246,19 @@ def verify(
     rows = _concat(scen, scen)
     refs = ["square"] * n + ["sine"] * n
     if g:
-        grid_s = nominal_scenarios(grid)
+        grid_s = nominal_scenarios(grid, off=None if rig is None else rig.off_ranges())
         rows = _concat(rows, _concat(grid_s, grid_s))
         refs += ["square"] * g + ["sine"] * g
     idx = run_rows(
-        ctrl, rows, refs, duration_s, config=config, chunk=chunk, devices=devices, progress=progress
+        ctrl,
+        rows,
+        refs,
+        duration_s,
+        config=config,
+        chunk=chunk,
+        devices=devices,
+        progress=progress,
+        base=base,
     )
     wall_s = time.perf_counter() - t_start
     runs = _per_run(idx, np.arange(n), np.arange(n, 2 * n))

@@ -22,6 +22,7 @@ from typing import Any
 import yaml
 
 from hydrajax import files
+from hydrajax import rig as rig_mod
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.references import DURATION_S, REFERENCES
 from hydrajax.scenarios import UncertaintyRanges, uncertainty_from_dict, uncertainty_to_dict
@@ -143,8 +144,9 @@ class RobustConfig:
         return d
 
 
-def robust_from_dict(d: Any) -> RobustConfig:
-    """The ``robust:`` block (``{}`` or ``true``: every default)."""
+def robust_from_dict(d: Any, rig: rig_mod.Rig | None = None) -> RobustConfig:
+    """The ``robust:`` block (``{}`` or ``true``: every default).  With ``rig`` (a rig
+    file, issue 16) the uncertainty defaults are that rig's (``Rig.uncertainty_ranges``)."""
     if d is True or d is None:
         d = {}
     if not isinstance(d, Mapping):
@@ -160,10 +162,15 @@ def robust_from_dict(d: Any) -> RobustConfig:
             if k == "specs":
                 v = specs_from_dict(v, "robust.specs")
             elif k == "uncertainty":
-                v = uncertainty_from_dict(v, "robust.uncertainty")
+                if rig is None:
+                    v = uncertainty_from_dict(v, "robust.uncertainty")
+                else:
+                    v = rig.uncertainty_ranges(v, "robust.uncertainty")
         except SchemaError as e:
             _fail(e.problem, e.key)
         kwargs[k] = v
+    if rig is not None and "uncertainty" not in kwargs:
+        kwargs["uncertainty"] = rig.uncertainty_ranges()
     return RobustConfig(**kwargs)
 
 
@@ -241,6 +248,7 @@ class TuneConfig:
     validate_every: int = 10
     validation_horizon_s: float = DURATION_S
     robust: RobustConfig | None = None
+    rig: rig_mod.Rig | None = None
 
     def __post_init__(self):
         if self.freeze is None:
@@ -264,6 +272,10 @@ class TuneConfig:
             del d["robust"]  # the nominal job's YAML (and checkpoint key) is unchanged
         else:
             d["robust"] = self.robust.to_dict()
+        if self.rig is None:
+            del d["rig"]  # the paper rig's YAML (and checkpoint key) is unchanged
+        else:
+            d["rig"] = rig_mod.rig_to_dict(self.rig)
         return d
 
 
@@ -281,13 +293,18 @@ M_e target (60 N) is already below the 80 N that verification asks for.  ``hydra
 judges the stated specs, not these."""
 
 
-def default_config(controller: str = "efabc") -> TuneConfig:
+def default_config(controller: str = "efabc", rig: rig_mod.Rig | None = None) -> TuneConfig:
     """The built-in main job (issue 14): robust tuning of ``controller`` from the
-    ``robust_start`` preset against :data:`TRAINING_SPECS` over the default uncertain rig."""
+    ``robust_start`` preset against :data:`TRAINING_SPECS` over the default uncertain rig
+    (around ``rig``, a rig file, if given: issue 16)."""
+    robust = RobustConfig(specs=TRAINING_SPECS)
+    if rig is not None:
+        robust = dataclasses.replace(robust, uncertainty=rig.uncertainty_ranges())
     return TuneConfig(
         controller=controller,
         start="robust_start",
-        robust=RobustConfig(specs=TRAINING_SPECS),
+        rig=rig,
+        robust=robust,
         stages=ROBUST_STAGES,
         learning_rate=0.1,
         warmup_iterations=5,
@@ -406,6 +423,24 @@ def validate(c: TuneConfig) -> None:
     _integer(c.checkpoint_every, "checkpoint_every", 1)
     _integer(c.validate_every, "validate_every", 1)
     _real(c.validation_horizon_s, "validation_horizon_s", 0.0)
+    if c.rig is not None and not isinstance(c.rig, rig_mod.Rig):
+        _fail(f"expected a rig (hydrajax.rig.Rig), got {type(c.rig).__name__}", "rig")
+
+
+def _rig(v: Any, source: str) -> rig_mod.Rig | None:
+    """The ``rig:`` key: a rig file's path (relative to the config's folder) or its
+    content inline; None or absent: the paper's rig."""
+    if v is None or isinstance(v, rig_mod.Rig):
+        return v
+    try:
+        if isinstance(v, str):
+            here = pathlib.Path(source).parent if source != "<config>" else pathlib.Path(".")
+            path = pathlib.Path(v) if pathlib.Path(v).is_absolute() else here / v
+            return rig_mod.load_rig(path)
+        return rig_mod.rig_from_dict(v)
+    except rig_mod.RigFileError as e:
+        key = f"rig.{e.key}" if e.key else "rig"
+        _fail(e.problem if isinstance(v, Mapping) else str(e), key)
 
 
 # --- YAML ----------------------------------------------------------------------------
@@ -413,8 +448,14 @@ def validate(c: TuneConfig) -> None:
 _TUPLE_FIELDS = ("depths_m", "references", "reference_weights", "freeze")
 
 
-def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
+def config_from_dict(
+    d: Any, source: str = "<config>", rig_override: rig_mod.Rig | None = None
+) -> TuneConfig:
     """Build a config from plain data (missing keys take the defaults).
+
+    ``rig``: a rig file (path relative to the config's folder) or its content; the
+    ``robust.uncertainty`` defaults then are that rig's.  ``rig_override`` (``--rig``)
+    replaces it.
 
     Raises:
         ConfigError: unknown key, wrong type or out-of-range value (naming the key).
@@ -432,7 +473,12 @@ def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
                 "",
             )
         kwargs: dict[str, Any] = {}
+        rig = _rig(d.get("rig"), source) if rig_override is None else rig_override
+        if rig is not None:
+            kwargs["rig"] = rig
         for k, v in d.items():
+            if k == "rig":
+                continue
             if k not in _FIELDS:
                 close = difflib.get_close_matches(str(k), list(_FIELDS), n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
@@ -444,7 +490,7 @@ def config_from_dict(d: Any, source: str = "<config>") -> TuneConfig:
             elif k == "stages":
                 v = _stages(v)
             elif k == "robust":
-                v = None if v is False else robust_from_dict(v)
+                v = None if v is False else robust_from_dict(v, rig)
             kwargs[k] = v
         return TuneConfig(**kwargs)
     except ConfigError as e:
@@ -474,8 +520,8 @@ def _stages(v: Any) -> tuple[Stage, ...]:
     return tuple(out)
 
 
-def load_config(path: str | os.PathLike[str]) -> TuneConfig:
-    """Read a tuning config YAML (``yaml.safe_load``)."""
+def load_config(path: str | os.PathLike[str], rig: rig_mod.Rig | None = None) -> TuneConfig:
+    """Read a tuning config YAML (``yaml.safe_load``); ``rig`` replaces its ``rig:``."""
     source = str(path)
     try:
         text = pathlib.Path(path).read_text(encoding="utf-8")
@@ -485,7 +531,7 @@ def load_config(path: str | os.PathLike[str]) -> TuneConfig:
         d = yaml.safe_load(text)
     except yaml.YAMLError as e:
         raise ConfigError(f"invalid YAML ({' '.join(str(e).split())})", "", source) from None
-    return config_from_dict(d, source)
+    return config_from_dict(d, source, rig)
 
 
 def dump_config(config: TuneConfig, header: str | None = None) -> str:

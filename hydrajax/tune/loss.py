@@ -41,7 +41,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -148,13 +148,21 @@ def make_batch(
     horizon_s: float,
     ts_s: float = 0.01,
     sim: SimConfig | None = None,
+    rig: Any = None,
 ) -> Batch:
     """Plants at ``depths_m`` and the named references sampled over ``horizon_s``.
 
-    ``sim``: integration settings (default: ``SimConfig(ts_s=ts_s)``).
+    ``sim``: integration settings (default: ``SimConfig(ts_s=ts_s)``).  ``rig``: a rig
+    file's ``hydrajax.rig.Rig`` (issue 16): its plants and its sampling period; None:
+    the paper's rig.
     """
     depths = jnp.asarray([float(d) for d in depths_m])
-    plants = jax.vmap(plant_params_at_depth)(depths)
+    if rig is None or rig.is_paper():
+        plants = jax.vmap(plant_params_at_depth)(depths)
+    else:
+        plants = jax.vmap(rig.plant_params)(depths)
+    if rig is not None:
+        ts_s = float(rig.ts_s)
     refs = [make_reference(name, horizon_s, ts_s) for name in references]
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
     sim = SimConfig(ts_s=ts_s) if sim is None else sim

@@ -570,7 +570,9 @@ def optimise(
 
     # The start's raw terms on the validation horizon normalise every loss; the shorter
     # stage horizons take the prefix of the same runs (the loop is causal).
-    val_batch = loss_mod.make_batch(config.depths_m, config.references, config.validation_horizon_s)
+    val_batch = loss_mod.make_batch(
+        config.depths_m, config.references, config.validation_horizon_s, rig=config.rig
+    )
     eval_key = jax.random.PRNGKey(config.seed)
     _, _, traj0 = loss_mod.evaluate(base, val_batch, eval_key, settings=settings)
     u_max = val_batch.plants.valve.u_max_ma[None, :]
@@ -666,7 +668,9 @@ def optimise(
             nxt = state
             if s != current_stage:
                 current_stage = s
-                batch = loss_mod.make_batch(config.depths_m, config.references, stage.horizon_s)
+                batch = loss_mod.make_batch(
+                    config.depths_m, config.references, stage.horizon_s, rig=config.rig
+                )
                 scales = jnp.asarray(stage_scales[s])
                 if i == sum(st.iterations for st in config.stages[:s]):
                     nxt = start_stage(nxt)

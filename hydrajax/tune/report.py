@@ -27,6 +27,7 @@ import optax
 
 import hydrajax
 from hydrajax import files, gains_io, health, metrics, plotting
+from hydrajax import rig as rig_mod
 from hydrajax.closed_loop import Trajectory
 from hydrajax.control.controller import ControllerParams
 from hydrajax.references import AMPLITUDE_N, DURATION_S, FREQUENCY_HZ
@@ -56,17 +57,18 @@ def _metric_dict(traj: Trajectory, name: str, force: str) -> dict[str, Any]:
 
 
 def simulate_report(
-    params: ControllerParams, depths_m: Sequence[float], seed: int = 0
+    params: ControllerParams, depths_m: Sequence[float], seed: int = 0, rig: Any = None
 ) -> Trajectory:
-    """Square and sine, 20 s, at every depth, in one batch: leaves (2, D, K)."""
-    batch = loss_mod.make_batch(depths_m, REPORT_REFERENCES, DURATION_S)
+    """Square and sine, 20 s, at every depth, in one batch: leaves (2, D, K); on ``rig``
+    (a rig file's ``Rig``; None: the paper's)."""
+    batch = loss_mod.make_batch(depths_m, REPORT_REFERENCES, DURATION_S, rig=rig)
     settings = loss_mod.LossSettings()
     _, _, traj = loss_mod.evaluate(params, batch, jax.random.PRNGKey(seed), settings=settings)
     return traj
 
 
 def depth_metrics(
-    params: ControllerParams, depths_m: Sequence[float], seed: int = 0
+    params: ControllerParams, depths_m: Sequence[float], seed: int = 0, rig: Any = None
 ) -> tuple[dict[str, dict[str, Any]], Trajectory]:
     """Table 3/4 indices per depth (true and estimated force) and the trajectories.
 
@@ -74,7 +76,7 @@ def depth_metrics(
         ({depth_key: {"square": {...}, "sine": {...}, "square_estimated": {...},
         "sine_estimated": {...}}}, trajectories with leaves (2, D, K)).
     """
-    traj = simulate_report(params, depths_m, seed)
+    traj = simulate_report(params, depths_m, seed, rig)
     out: dict[str, dict[str, Any]] = {}
     for d, depth in enumerate(depths_m):
         entry: dict[str, Any] = {}
@@ -404,6 +406,7 @@ def provenance(result, loss_value: float, wall_s: float | None = None) -> dict[s
         "best_iteration": int(result.best_iteration),
         "seed": int(c.seed),
         "optax_version": optax.__version__,
+        "rig": rig_mod.provenance(c.rig),
         "config": c.to_dict(),
     }
     if wall_s is not None:
@@ -441,8 +444,8 @@ def write_report(result, out_path: str | os.PathLike[str], t_job_s: float) -> di
     prov = provenance(result, result.best_loss)
     after = as_file_params(best_params(result), prov)
     before = result.base
-    m_before, tr_before = depth_metrics(before, c.depths_m, c.seed)
-    m_after, tr_after = depth_metrics(after, c.depths_m, c.seed)
+    m_before, tr_before = depth_metrics(before, c.depths_m, c.seed, c.rig)
+    m_after, tr_after = depth_metrics(after, c.depths_m, c.seed, c.rig)
     doc_metrics = {
         depth_key(d): {"before": m_before[depth_key(d)], "after": m_after[depth_key(d)]}
         for d in c.depths_m

@@ -50,7 +50,7 @@ from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
 from hydrajax.metrics import SETTLING_BAND
 from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, Reference, make_reference
-from hydrajax.scenarios import Scenario, scenario_plants, scenario_sensors
+from hydrajax.scenarios import RigBase, Scenario, scenario_plants, scenario_sensors
 from hydrajax.simulate import SimConfig
 from hydrajax.specs import Specs
 from hydrajax.tune.loss import canonical, gradient_guard
@@ -112,11 +112,13 @@ class RobustBatch(NamedTuple):
         scenarios: n rigs (leaves (n,)).
         refs: square and sine, leaves (2, K).
         sim: sampling and integration settings.
+        base: the rig the scenarios are drawn around (``Rig.base()``; None: the paper's).
     """
 
     scenarios: Scenario
     refs: Reference
     sim: SimConfig = SimConfig()
+    base: RigBase | None = None
 
 
 class RobustAux(NamedTuple):
@@ -144,15 +146,17 @@ def make_robust_batch(
     horizon_s: float,
     sim: SimConfig | None = None,
     falling_sine: bool = False,
+    base: RigBase | None = None,
 ) -> RobustBatch:
     """The square and the sine of ``horizon_s`` for every rig of ``scenarios`` (and the
-    falling sine, :data:`FALLING_SINE`, if asked: refs (3, K))."""
+    falling sine, :data:`FALLING_SINE`, if asked: refs (3, K)); ``base``: the rig they
+    are drawn around (default: the paper's)."""
     sim = SimConfig() if sim is None else sim
     refs = [make_reference(name, horizon_s, float(sim.ts_s)) for name in ROBUST_REFERENCES]
     if falling_sine:
         refs.append(make_reference("sine", horizon_s, float(sim.ts_s), amplitude_n=-AMPLITUDE_N))
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
-    return RobustBatch(scenarios=scenarios, refs=stacked, sim=sim)
+    return RobustBatch(scenarios=scenarios, refs=stacked, sim=sim, base=base)
 
 
 def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int = 1) -> Trajectory:
@@ -163,7 +167,7 @@ def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int =
     n = batch.scenarios.depth_m.shape[0]
     n_refs = batch.refs.force_n.shape[0]
     both = jax.tree_util.tree_map(lambda x: jnp.concatenate([x] * n_refs), batch.scenarios)
-    truth, nominal = scenario_plants(both)
+    truth, nominal = scenario_plants(both, batch.base)
     refs = jax.tree_util.tree_map(lambda x: jnp.repeat(x, n, axis=0), batch.refs)
     # One guarded copy of the parameters per run: a diverged run's NaN cotangent is zeroed
     # alone, the others still count.

@@ -54,6 +54,7 @@ from hydrajax.scenarios import (
     sample_scenarios,
     scenario_at,
 )
+from hydrajax.simulate import SimConfig
 from hydrajax.specs import SPEC_NAMES
 from hydrajax.tune import optimizer as opt_mod
 from hydrajax.tune import robust as rb
@@ -81,6 +82,14 @@ def robust_settings(config: TuneConfig, devices: int = 1) -> rb.RobustSettings:
         divergence_force_n=float(config.divergence_force_n),
         devices=devices,
     )
+
+
+def rig_batch(config: TuneConfig) -> dict[str, Any]:
+    """``make_robust_batch``'s rig arguments of a job: its rig file's base and sampling
+    period (issue 16), or nothing (the paper's rig, its own code path)."""
+    if config.rig is None:
+        return {}
+    return {"sim": SimConfig(ts_s=float(config.rig.ts_s)), "base": config.rig.base()}
 
 
 def robust_start_params(config: TuneConfig) -> ControllerParams:
@@ -151,7 +160,9 @@ def worst_case_search(
     first = None
     per = None
     for step in range(rc.worst_case_steps + 1):
-        batch = rb.make_robust_batch(scen, horizon_s, falling_sine=rc.falling_sine)
+        batch = rb.make_robust_batch(
+            scen, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config)
+        )
         per, g = _per_rig_loss_grad(params, batch, scales, settings=settings)
         per = np.asarray(per)
         if first is None:
@@ -281,7 +292,7 @@ def optimise_robust(
     schedule = opt_mod.make_schedule(config)
 
     val_scen = validation_scenarios(config)
-    val_batch = rb.make_robust_batch(val_scen, config.validation_horizon_s)
+    val_batch = rb.make_robust_batch(val_scen, config.validation_horizon_s, **rig_batch(config))
     # One compiled program runs the validation rigs over the full horizon (start, every
     # validation, the report).  The start's mean ISE on them normalises the performance
     # term; the stage horizons take the prefix of the same runs (the loop is causal).
@@ -367,7 +378,9 @@ def optimise_robust(
         key = jax.random.fold_in(jnp.asarray(state.key), i)
         fresh = sample_scenarios(key, rc.scenarios, rc.uncertainty)
         rigs = _concat(fresh, worst) if n_worst else fresh
-        return rb.make_robust_batch(rigs, horizon_s, falling_sine=rc.falling_sine)
+        return rb.make_robust_batch(
+            rigs, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config)
+        )
 
     current_stage = -1
     try:
@@ -513,7 +526,7 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
 
     rc = config.robust
     scen = validation_scenarios(config)
-    batch = rb.make_robust_batch(scen, config.validation_horizon_s)
+    batch = rb.make_robust_batch(scen, config.validation_horizon_s, **rig_batch(config))
     traj = _simulate_jit(params, batch, devices)
     # the same rigs and program as the loop's validation
     sq = jax.vmap(lambda t: metrics.indices(t, "square"))(
