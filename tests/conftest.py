@@ -222,6 +222,16 @@ SLOW_TESTS: dict[str, str] = {
     "test_linear_plant.py::": (
         "linearised plants with 6-mode lines and the exact-line chain, 4000 frequencies (40 s)"
     ),
+    # Issue 16 (session 4): rigs in tune / verify / reproduce; the rig-relative ranges,
+    # scenario plants, config round trip and bad-rig refusals stay in the default suite.
+    "test_rig.py::test_tune_verify_and_reproduce_run_on_a_modified_rig": (
+        "a quick robust tune, two verifications and a reproduce on a 10 m rig (6 min)"
+    ),
+    "test_calibrate.py::test_calibration_recovers": (
+        "compiles the residual and Jacobian programs of a fit (~40 s); the solver, the "
+        "argument and log refusals stay"
+    ),
+    "test_calibrate.py::test_a_constant_command": "another fit's programs (~30 s)",
 }
 
 

@@ -1,9 +1,10 @@
 """Command-line edge of hydrajax (``hydrajax --help`` and ``hydrajax <command> --help``).
 
 Commands, one module each: ``fluid``, ``line``, ``simulate``, ``reproduce``, ``sweep``,
-``tune``, ``verify``, ``bench``, ``rig``; what they share (error contract, converters,
-devices, signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this package imports
-it; ``python -m hydrajax`` and the ``tuning/*.py`` scripts come in through :func:`main`.
+``tune``, ``verify``, ``bench``, ``rig``, ``calibrate``; what they share (error contract,
+converters, devices, signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this
+package imports it; ``python -m hydrajax`` and the ``tuning/*.py`` scripts come in through
+:func:`main`.
 
 This package is the edge: it alone turns on float64 (inside ``main``, never at import time)
 and starts JAX's CPU backend with one host device per core.  Bad input exits with status 2
@@ -48,6 +49,7 @@ COMMANDS = (
     "verify",
     "bench",
     "rig",
+    "calibrate",
 )
 COMMAND_HELP: dict[str, str] = {
     "fluid": "oil properties at a depth",
@@ -59,6 +61,7 @@ COMMAND_HELP: dict[str, str] = {
     "verify": "Monte-Carlo verification of a gain file against specs (exit 0 = specs hold)",
     "bench": "speed / memory benchmark of the closed loop and the tuning gradient",
     "rig": "rig description files: template, show (schema hydrajax.rig/v1)",
+    "calibrate": "fit rig-file parameters to logged runs (writes a fitted rig file)",
 }
 """One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
 
