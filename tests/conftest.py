@@ -56,20 +56,39 @@ def xla_compiles():
         jax.monitoring.unregister_event_duration_listener(listener)
 
 
+def _map_limit() -> int:
+    try:
+        return int(pathlib.Path("/proc/sys/vm/max_map_count").read_text())
+    except (OSError, ValueError):
+        return 65530  # the Linux default
+
+
+def _mapped_regions() -> int:
+    try:
+        with open("/proc/self/maps", "rb") as f:
+            return sum(1 for _ in f)
+    except OSError:
+        return 0
+
+
 @pytest.fixture(autouse=True, scope="module")
 def _release_compiled_programs():
-    """Drop JAX's in-memory compiled programs after each test module.
+    """Drop JAX's in-memory compiled programs after a test module once the process holds
+    half the kernel's memory-map limit.
 
     Why: every compiled closed loop maps ~700-900 regions of JIT code into the process
     (measured: three ``hydrajax.run`` compiles took /proc/self/maps from 494 to 2905
     lines; ``jax.clear_caches()`` brought it back to 678).  Held for the whole slow stage
-    they reach the kernel's ``vm.max_map_count`` (65530 here and on CI), and the next
-    mmap fails inside XLA: CI's slow stage died there twice, at 74 % each time, once as a
-    segfault in the persistent-cache read and once as an abort in its write.  A later
-    module that needs a program again reloads it from the persistent cache.
+    they reach ``vm.max_map_count`` (65530 here and on CI; a monitored run of the slow
+    stage crashed at 71 % with 62,560 regions mapped), and the next mmap fails inside XLA:
+    CI's slow stage died there twice, once as a segfault in the persistent-cache read and
+    once as an abort in its write.  Not after every module: clearing also drops the many
+    small eager-op programs, which are not in the persistent cache (under its 0.2 s
+    threshold), and the cold default suite took 10 min 25 s instead of ~8 min that way.
     """
     yield
-    jax.clear_caches()
+    if _mapped_regions() > _map_limit() // 2:
+        jax.clear_caches()
 
 
 # Checks moved to the second stage (``pytest -m slow``; .ci/run runs it after the default
@@ -232,6 +251,19 @@ SLOW_TESTS: dict[str, str] = {
         "argument and log refusals stay"
     ),
     "test_calibrate.py::test_a_constant_command": "another fit's programs (~30 s)",
+    # Third round (cold default suite 10 min 25 s with the rig and calibration tests and a
+    # compiled-program release after every module; the release is now conditional):
+    "test_sweep.py::test_sweep_interrupt_keeps_finished_calls_and_marks_partial": (
+        "(30 s); the batched sweep against a loop stays"
+    ),
+    "test_estimator.py::test_inflow_forms_estimate_equally_well": (
+        "(19 s); the estimator's accuracy against the port pressure is already slow, its "
+        "rest state stays in test_observer"
+    ),
+    "test_readme.py::test_readme_python_example_matches_the_cli": (
+        "(25 s): a 20 s closed loop through the Python API and the CLI; the API's own "
+        "tests (test_api.py) stay"
+    ),
 }
 
 

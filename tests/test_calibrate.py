@@ -134,8 +134,10 @@ def test_calibrate_refuses_bad_arguments_in_one_line(capsys, tmp_path, change, n
 
 def test_a_zero_start_without_a_default_is_refused():
     r = dataclasses.replace(rig.Rig(), valve=dataclasses.replace(rig.Rig().valve, k_q=0.0))
+    t = np.arange(5) * 0.01
+    log = logs.Log(t_s=t, u_ma=0 * t, x_p_m=0 * t, p1s_pa=0 * t + 7e6, p2s_pa=0 * t + 8e6)
     with pytest.raises(cal.CalibrationError, match="positive start"):
-        cal.calibrate(r, 0.0, [_ideal_log(rig.Rig(), np.zeros(5), 1.0, 0)], ["valve.k_q"])
+        cal.calibrate(r, 0.0, [log], ["valve.k_q"])
 
 
 def test_plant_of_sets_the_fitted_keys_and_nothing_else():
