@@ -12,6 +12,7 @@ nested by component with the code's own field names and SI units in every key::
     sensors: {noise_p_pa: ..., quant_x_p_m: ..., filter_tau_p_s: ..., ...}
     sampling: {ts_s: 0.01}
     uncertainty: {...}          # optional: the robust job's block (scenarios.py)
+    calibration: {...}          # optional: what `hydrajax calibrate` fitted (free form)
 
 ``fluid.beta_e_scale`` multiplies the depth model's effective bulk modulus (SPEC 1; 1 = the
 SPEC oil, entrained air lowers it); the oil's viscosity and density follow the depth model

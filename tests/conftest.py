@@ -252,13 +252,20 @@ SLOW_TESTS: dict[str, str] = {
     ),
     "test_calibrate.py::test_a_constant_command": "another fit's programs (~30 s)",
     # Third round (cold default suite 10 min 25 s with the rig and calibration tests and a
-    # compiled-program release after every module; the release is now conditional):
+    # compiled-program release after every module; with the release conditional and the
+    # first three moves 8 min 14 s, then two more):
     "test_sweep.py::test_sweep_interrupt_keeps_finished_calls_and_marks_partial": (
         "(30 s); the batched sweep against a loop stays"
     ),
     "test_estimator.py::test_inflow_forms_estimate_equally_well": (
         "(19 s); the estimator's accuracy against the port pressure is already slow, its "
         "rest state stays in test_observer"
+    ),
+    "test_cli_simulate.py::test_simulate_square_keys_and_gains_file": (
+        "(22 s); the simulate command's argument and gain-file refusals stay"
+    ),
+    "test_observer.py::test_velocity_only_inflow_makes_the_fused_front_end_unstable": (
+        "(8 s: the only user of the velocity-only front end); its stable twin stays"
     ),
     "test_readme.py::test_readme_python_example_matches_the_cli": (
         "(25 s): a 20 s closed loop through the Python API and the CLI; the API's own "

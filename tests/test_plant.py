@@ -32,11 +32,13 @@ def test_rest_state_stays_put(depth_m):
 
 
 def test_positive_command_pushes_force_up():
-    res = simulate_open_loop(plant_params_at_depth(0.0), jnp.full(20, 0.05))
-    f = np.asarray(res.outputs.force_n)
+    # 100 samples, as test_rest_state_stays_put: the same compiled program (the command is
+    # an argument); the checks read the first 20 (0.2 s).
+    res = simulate_open_loop(plant_params_at_depth(0.0), jnp.full(100, 0.05))
+    f = np.asarray(res.outputs.force_n)[:20]
     assert np.all(np.diff(f[1:]) > 0) and f[-1] > 500.0  # ~4.8 kN/s at 0.05 mA
     # A flow into chamber 1 through line A needs P_1s > P_1c (positive line resistance).
-    assert np.all(np.asarray(res.outputs.p1s_pa - res.outputs.p1c_pa)[2:] > 0)
+    assert np.all(np.asarray(res.outputs.p1s_pa - res.outputs.p1c_pa)[2:20] > 0)
 
 
 class _Accounting(NamedTuple):
