@@ -308,7 +308,7 @@ def test_tune_verify_reproduce_refuse_a_bad_rig_in_one_line(capsys, tmp_path):
     ):
         code, _, err = run(capsys, *argv)
         assert code == 2, argv
-        assert err.count("\n") == 1 and "valve.k_qq" in err and "k_q" in err, err
+        assert err.count("\n") == 1 and "valve.k_qq" in err and "did you mean 'k_q'" in err, err
 
 
 def test_tune_verify_and_reproduce_run_on_a_modified_rig(capsys, tmp_path):
