@@ -45,7 +45,7 @@ from hydrajax.physics import line as line_mod
 from hydrajax.physics.cylinder import CylinderParams
 from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.line import LineGeometry
-from hydrajax.physics.plant import DEFAULT_TRUTH_MODES, PlantParams
+from hydrajax.physics.plant import DEFAULT_TRUTH_MODES, PlantParams, plant_at
 from hydrajax.physics.valve import ValveParams
 
 SCHEMA = "hydrajax.rig/v1"
@@ -162,15 +162,6 @@ class Rig:
             n_modes=self.n_modes,
             modal_method=self.modal_method,
         )
-
-
-def plant_at(depth_m, template: PlantParams, beta_e_scale, temperature_c) -> PlantParams:
-    """A rig's plant at ``depth_m``: the template's components with the depth model's oil at
-    ``temperature_c``, its bulk modulus times ``beta_e_scale``.  Traceable in every argument
-    (pass the template through ``jit``/``vmap`` as a pytree)."""
-    fluid = fluid_at_depth(depth_m, temperature_c)
-    fluid = dataclasses.replace(fluid, beta_e_pa=fluid.beta_e_pa * beta_e_scale)
-    return dataclasses.replace(template, fluid=fluid)
 
 
 # Admissible values per key: (low, high, low is open).  Physical, not typical: a bore of

@@ -38,9 +38,9 @@ from hydrajax.control.controller import ControllerParams
 from hydrajax.control.sensors import SensorParams
 from hydrajax.faults import FaultScenario
 from hydrajax.physics.cylinder import CylinderParams
-from hydrajax.physics.fluid import MAX_DEPTH_M, T_REF_C, TEMPERATURE_RANGE_C, fluid_at_depth
+from hydrajax.physics.fluid import MAX_DEPTH_M, T_REF_C, TEMPERATURE_RANGE_C
 from hydrajax.physics.line import LineGeometry
-from hydrajax.physics.plant import PlantParams, plant_params_at_depth
+from hydrajax.physics.plant import PlantParams, plant_at, plant_params_at_depth
 from hydrajax.physics.valve import ValveParams
 from hydrajax.references import Reference
 from hydrajax.simulate import SimConfig
@@ -437,9 +437,7 @@ def _rig_at(base: RigBase | None, depth_m, temperature_c) -> PlantParams:
     # number of the paper rig stays bit-for-bit what it was.
     if base is None:
         return plant_params_at_depth(depth_m, temperature_c)
-    fluid = fluid_at_depth(depth_m, temperature_c)
-    fluid = replace(fluid, beta_e_pa=fluid.beta_e_pa * base.beta_e_scale)
-    return replace(base.template, fluid=fluid)
+    return plant_at(depth_m, base.template, base.beta_e_scale, temperature_c)
 
 
 def truth_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:

@@ -11,6 +11,8 @@ import json
 import sys
 from typing import Any
 
+from hydrajax.cli.rig import add_rig_argument
+
 
 def add_bench_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     """Add the ``bench`` subcommand to ``sub``."""
@@ -23,9 +25,8 @@ def add_bench_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--quick", action="store_true", help="small batches and horizons (about a minute)"
     )
-    p.add_argument(
-        "--rig",
-        metavar="FILE",
+    add_rig_argument(
+        p,
         help="rig file (schema hydrajax.rig/v1): time the forward loop and the tuning loss on "
         "your rig (the other parts stay on the paper's; the JSON's rig_applies_to)",
     )

@@ -52,15 +52,17 @@ def add_rig_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     p.set_defaults(handler=run_rig)
 
 
-def add_rig_argument(parser: argparse.ArgumentParser) -> None:
-    """The ``--rig FILE`` option of the commands that build a plant."""
-    parser.add_argument(
-        "--rig",
-        metavar="FILE",
-        help="rig file (schema hydrajax.rig/v1, `hydrajax rig template`): plant, sensors and "
-        "sampling period of your rig (default: the paper's); sensor options given here "
-        "replace the file's sensors",
-    )
+RIG_HELP = (
+    "rig file (schema hydrajax.rig/v1, `hydrajax rig template`): plant, sensors and "
+    "sampling period of your rig (default: the paper's); sensor options given here "
+    "replace the file's sensors"
+)
+
+
+def add_rig_argument(parser: argparse.ArgumentParser, help: str = RIG_HELP) -> None:
+    """The ``--rig FILE`` option of the commands that build a plant (``help``: what the
+    rig does for this command)."""
+    parser.add_argument("--rig", metavar="FILE", help=help)
 
 
 def warn_if_gains_from_another_rig(gains_path: str | None, rig) -> None:

@@ -33,6 +33,7 @@ from hydrajax.cli.common import (
     positive_int,
     report_error,
 )
+from hydrajax.cli.rig import add_rig_argument
 
 
 def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ()):
@@ -74,9 +75,8 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
         help="shard each loss evaluation's runs over N local devices (default: all of them, "
         "at most one per run; README, Performance)",
     )
-    p.add_argument(
-        "--rig",
-        metavar="FILE",
+    add_rig_argument(
+        p,
         help="rig file (schema hydrajax.rig/v1): tune for your rig; the default uncertainty "
         "ranges move onto it (supply, line lengths, friction scale with the rig), a "
         "config's or the file's own uncertainty block wins (replaces the config's rig:)",

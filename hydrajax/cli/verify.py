@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from hydrajax.cli import common as _cli
+from hydrajax.cli.rig import add_rig_argument
 
 DEFAULT_GRID = "0:11000:500"
 
@@ -151,9 +152,8 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         help="shard each batched call over N local devices (default: all)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    p.add_argument(
-        "--rig",
-        metavar="FILE",
+    add_rig_argument(
+        p,
         help="rig file (schema hydrajax.rig/v1): verify on rigs drawn around yours (its "
         "sensors, if set, replace SPEC 9's; an --uncertainty block's keys stay absolute)",
     )

@@ -13,6 +13,7 @@ properties, line constants, modal matrices including G) once, outside the time l
 
 from __future__ import annotations
 
+import dataclasses
 from typing import NamedTuple
 
 import jax.numpy as jnp
@@ -53,6 +54,16 @@ class PlantParams:
 def plant_params_at_depth(depth_m, temperature_c=2.0, **kwargs) -> PlantParams:
     """Default rig (Table 2) at a working depth; ``kwargs`` override PlantParams fields."""
     return PlantParams(fluid=fluid_at_depth(depth_m, temperature_c), **kwargs)
+
+
+def plant_at(depth_m, template: PlantParams, beta_e_scale, temperature_c) -> PlantParams:
+    """A rig's plant at ``depth_m``: the template's components with the depth model's oil at
+    ``temperature_c``, its bulk modulus times ``beta_e_scale`` (a rig file's
+    ``fluid.beta_e_scale``, ``hydrajax.rig``).  Traceable in every argument (pass the
+    template through ``jit``/``vmap`` as a pytree)."""
+    fluid = fluid_at_depth(depth_m, temperature_c)
+    fluid = dataclasses.replace(fluid, beta_e_pa=fluid.beta_e_pa * beta_e_scale)
+    return dataclasses.replace(template, fluid=fluid)
 
 
 @pytree_dataclass

@@ -386,7 +386,6 @@ def calibrate(
     def residuals(z, s):
         return res_jit(jnp.asarray(z), jnp.asarray(s))
 
-    r_before = np.asarray(residuals(z0, sigma))
     z = np.asarray(z0)
     steps = 0
     for round_ in range(REWEIGHT_ROUNDS):
@@ -489,7 +488,6 @@ def calibrate(
         "warnings": warnings,
         "cost_before": float(np.sum(r0**2) / max(n_used, 1)),
         "cost_after": float(np.sum(r_after**2) / max(n_used, 1)),
-        "cost_first_weights_before": float(np.sum(r_before**2) / max(n_used, 1)),
         "residual_rms": {CHANNELS[c]: [float(rms_before[c]), float(rms_after[c])] for c in present},
         "sigma": {CHANNELS[c]: float(sigma[c]) for c in present},
         "steps": steps,
