@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hydrajax.excitation import standard_command_ma
-from hydrajax.integrate import hold_period
+from hydrajax.integrate import hold_period, rk4_step
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics import valve as valve_mod
 from hydrajax.physics.fluid import fluid_at_depth
@@ -80,22 +80,40 @@ def test_chamber_mass_balance():
     assert abs(acc.compression_1_m3) > 1e-8  # the run really moved oil (~0.1 cm^3)
 
 
+@jax.jit
+def _force_with_substeps(params, u, n_substeps):
+    """Open-loop force with ``n_substeps`` RK4 steps per 10 ms, ``n_substeps`` traced.
+
+    The same integration as ``simulate_open_loop`` (``rk4_step`` of ``plant.rhs`` with the
+    command held, output before each period), but one compiled program serves every
+    substep count (a static count compiles five programs: 31 s of the default suite).
+    """
+    plant = plant_mod.build_plant(params)
+    dt = 0.01 / n_substeps
+
+    def period(x, u_k):
+        y = plant_mod.outputs(x, plant).force_n
+        x = jax.lax.fori_loop(
+            0, n_substeps, lambda _, s: rk4_step(plant_mod.rhs, s, u_k, plant, dt), x
+        )
+        return x, y
+
+    return jax.lax.scan(period, plant_mod.equilibrium_state(plant), u)[1]
+
+
 def test_rk4_fourth_order_convergence():
     params = plant_params_at_depth(4500.0)
     u = jnp.full(20, 1.0)  # 0.2 s valve step
-    ref = simulate_open_loop(params, u, SimConfig(n_substeps=2560)).outputs.force_n
+    ref = _force_with_substeps(params, u, 2560)
+    # The traced-count program is the simulator's integration: equal to it at 40.
+    np.testing.assert_allclose(
+        _force_with_substeps(params, u, 40),
+        simulate_open_loop(params, u, SimConfig(n_substeps=40)).outputs.force_n,
+        rtol=0,
+        atol=1e-9,  # rounding of a differently fused loop, 1e-13 of the ~4 kN force
+    )
     ns = np.array([40, 80, 160, 320])
-    errs = [
-        float(
-            jnp.max(
-                jnp.abs(
-                    simulate_open_loop(params, u, SimConfig(n_substeps=int(n))).outputs.force_n
-                    - ref
-                )
-            )
-        )
-        for n in ns
-    ]
+    errs = [float(jnp.max(jnp.abs(_force_with_substeps(params, u, int(n)) - ref))) for n in ns]
     slope = -np.polyfit(np.log(ns), np.log(errs), 1)[0]
     # Acceptance: 4 +- 0.3.  Below 40 substeps h*lambda_max ~ 1 is outside the asymptotic range.
     assert abs(slope - 4.0) < 0.3, (errs, slope)

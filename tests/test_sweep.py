@@ -16,9 +16,10 @@ CTRL = gains_io.load_preset("baseline", "efabc")
 
 def test_batched_sweep_equals_loop_at_three_depths():
     depths = [0.0, 5500.0, 11000.0]
-    res = sweep(CTRL, depths, references=("sine",), duration_s=2.0)
+    # 1 s: the single runs then share test_closed_loop's compiled program (same shapes).
+    res = sweep(CTRL, depths, references=("sine",), duration_s=1.0)
     for i, z in enumerate(depths):
-        tr = simulate_closed_loop(plant_params_at_depth(z), CTRL, make_reference("sine", 2.0))
+        tr = simulate_closed_loop(plant_params_at_depth(z), CTRL, make_reference("sine", 1.0))
         m = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
         # Batched vs single XLA reductions: ~1e-11 of A in force (see test_closed_loop),
         # i.e. ~1e-9 relative on a ~50 N index.
