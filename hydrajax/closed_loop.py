@@ -46,8 +46,13 @@ from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
 from hydrajax.references import Reference
-from hydrajax.sharding import check_devices, map_over_devices, pad_batch
-from hydrajax.simulate import SimConfig, plant_period_step, stores_substeps
+from hydrajax.sharding import check_devices, map_in_blocks, map_over_devices
+from hydrajax.simulate import (  # noqa: F401  (FLAT_STATE_MAX_BLOCK: re-exported)
+    FLAT_STATE_MAX_BLOCK,
+    SimConfig,
+    plant_period_step,
+    stores_substeps,
+)
 
 
 class Trajectory(NamedTuple):
@@ -122,13 +127,6 @@ def divergence_time_s(traj: Trajectory) -> jnp.ndarray:
 DEFAULT_CHUNK = 128
 """Trajectories per batch-last block (PERF_NOTES: blocks of <= 128 keep the working set of
 one RK4 substep in cache; ``experiments/benchmark.py`` measures the effect)."""
-
-
-FLAT_STATE_MAX_BLOCK = 16
-"""Blocks of at most this many trajectories integrate the plant state as one flat vector
-(``integrate.hold_period(flatten=True)``), larger ones leaf by leaf.  Measured on 2 cores
-(plant alone, M trajectory-steps/s, leaves vs flat): B = 8: 0.98 vs 1.70; 32: ~3.0 vs 2.7;
-64: 4.0 vs 3.4; the tuning loss (B = 6) value-and-grad 3.6 s vs 2.6 s (BENCHMARKS.md)."""
 
 
 PREPARE_BLOCK = 8
@@ -341,18 +339,6 @@ def _time_loop(
     return jax.tree_util.tree_map(lambda x: jnp.swapaxes(x, 0, 1), traj)
 
 
-def _blocked(fn, chunk_size: int, *args):
-    """``fn(*args)`` over the leading axis in blocks of ``chunk_size`` (``lax.map``)."""
-    b = jax.tree_util.tree_leaves(args)[0].shape[0]
-    if b <= chunk_size:
-        return fn(*args)
-    n_blocks = -(-b // chunk_size)
-    padded, _ = pad_batch(args, chunk_size)
-    split = lambda x: x.reshape((n_blocks, chunk_size) + x.shape[1:])  # noqa: E731
-    out = jax.lax.map(lambda a: fn(*a), jax.tree_util.tree_map(split, padded))
-    return jax.tree_util.tree_map(lambda x: x.reshape((-1,) + x.shape[2:])[:b], out)
-
-
 def _loop_choices(
     start: LoopStart, n_samples: int, config: SimConfig, chunk_size: int
 ) -> tuple[bool, bool]:
@@ -394,7 +380,7 @@ def prepare_batch(
     run_sensors = sensors if sensors_per_run(sensors) else None
     shared = None if run_sensors is not None else sensors
     prepare = functools.partial(_prepare, config=config, sensors=shared, faults=faults)
-    return _blocked(
+    return map_in_blocks(
         prepare,
         PREPARE_BLOCK,
         plant_params,
@@ -433,7 +419,7 @@ def run_from_start(
         _time_loop, config=config, sensors=sensors, faults=faults, flat=flat, store=store
     )
     traj = map_over_devices(
-        lambda *a: _blocked(loop, chunk_size, *a), devices, start, ctrl_params, reference
+        lambda *a: map_in_blocks(loop, chunk_size, *a), devices, start, ctrl_params, reference
     )
     return traj if summary is None else summary(traj)
 

@@ -86,3 +86,17 @@ def map_over_devices(fn: Callable[..., Any], devices: int, *args: Any) -> Any:
     sharded = jax.shard_map(fn, mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False)
     out = sharded(*padded)
     return jax.tree_util.tree_map(lambda x: x[:b], out)
+
+
+def map_in_blocks(fn: Callable[..., Any], chunk_size: int, *args: Any) -> Any:
+    """``fn(*args)`` over the leading batch axis in blocks of at most ``chunk_size`` rows
+    (``lax.map``, one block after another; the last block padded with copies of the last
+    row, whose results are dropped).  Rows must be independent, as in ``map_over_devices``."""
+    b = jax.tree_util.tree_leaves(args)[0].shape[0]
+    if b <= chunk_size:
+        return fn(*args)
+    n_blocks = -(-b // chunk_size)
+    padded, _ = pad_batch(args, chunk_size)
+    split = lambda x: x.reshape((n_blocks, chunk_size) + x.shape[1:])  # noqa: E731
+    out = jax.lax.map(lambda a: fn(*a), jax.tree_util.tree_map(split, padded))
+    return jax.tree_util.tree_map(lambda x: x.reshape((-1,) + x.shape[2:])[:b], out)

@@ -7,6 +7,7 @@ command u[k] acts, which is what a controller sampling at t_k would see.
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import jax
@@ -18,10 +19,21 @@ from hydrajax.faults import FaultScenario, faulty_period_step
 from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.plant import PlantOutputs, PlantParams, PlantState
+from hydrajax.sharding import check_devices, map_in_blocks, map_over_devices
 
 DEFAULT_SUBSTEPS = 40
 """RK4 substeps per 10 ms period (0.25 ms).  Chosen by ``experiments/substep_study.py``:
 the force stays within 1e-4 * 4000 N of a 4x finer run over 20 s at all three depths."""
+
+FLAT_STATE_MAX_BLOCK = 16
+"""Blocks of at most this many trajectories integrate the plant state as one flat vector
+(``integrate.hold_period(flatten=True)``), larger ones leaf by leaf.  Measured on 2 cores
+(plant alone, M trajectory-steps/s, leaves vs flat): B = 8: 0.98 vs 1.70; 32: ~3.0 vs 2.7;
+64: 4.0 vs 3.4; the tuning loss (B = 6) value-and-grad 3.6 s vs 2.6 s (BENCHMARKS.md)."""
+
+OPEN_LOOP_CHUNK = 128
+"""Trajectories per batch-last block of :func:`simulate_open_loop_batch` (as the closed
+loop's ``DEFAULT_CHUNK``)."""
 
 REFERENCE_SUBSTEPS = 160
 """Substeps of the "reference" accuracy setting (force within 1e-6 * 4000 N of 4x finer)."""
@@ -62,7 +74,7 @@ class SimConfig:
         state_layout: how the closed loop's RK4 substeps hold a block of plant states
             (static): "leaves" (one batch-last array per state variable), "flat" (one
             vector of all of them, ``integrate.hold_period(flatten=True)``) or "auto"
-            (flat for blocks of at most ``closed_loop.FLAT_STATE_MAX_BLOCK`` trajectories).
+            (flat for blocks of at most ``FLAT_STATE_MAX_BLOCK`` trajectories).
             Same arithmetic; the speed differs (BENCHMARKS.md).
     """
 
@@ -187,3 +199,80 @@ def simulate_open_loop(
 
     final, ys = jax.lax.scan(step, x0, (u_sat, t))
     return OpenLoopResult(t_s=t, outputs=ys, u_ma=u_sat, final_state=final)
+
+
+def _batch_last(tree):
+    return jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, -1), tree)
+
+
+@jax.jit
+def open_loop_start(params: PlantParams) -> tuple[plant_mod.Plant, PlantState]:
+    """Built plants (modal line matrices) and rest states of B parameter sets (leading B)."""
+    plants = jax.vmap(plant_mod.build_plant)(params)
+    return plants, jax.vmap(plant_mod.equilibrium_state)(plants)
+
+
+@functools.partial(jax.jit, static_argnames=("chunk_size", "devices"))
+def open_loop_from_start(
+    plants: plant_mod.Plant,
+    x0: PlantState,
+    u_ma: jnp.ndarray,
+    config: SimConfig = SimConfig(),
+    chunk_size: int = OPEN_LOOP_CHUNK,
+    devices: int = 1,
+) -> PlantOutputs:
+    """The time loops of :func:`simulate_open_loop_batch` from ``open_loop_start``'s plants
+    and states (leading axis B): what the benchmark times against the compiled plant."""
+    check_devices(devices)
+    b = u_ma.shape[0]
+    flat = config.state_layout == "flat" or (
+        config.state_layout == "auto" and min(b, chunk_size) <= FLAT_STATE_MAX_BLOCK
+    )
+
+    def block(plants_c, x0_c, u):
+        plant = _batch_last(plants_c)
+        u_sat = saturate_ma(u, plant.params.valve.u_max_ma[:, None])
+
+        def step(x, u_k):
+            y = plant_mod.outputs(x, plant)
+            return plant_period_step(x, u_k, plant, config, flat), y
+
+        _, ys = jax.lax.scan(step, _batch_last(x0_c), jnp.swapaxes(u_sat, 0, 1))
+        return jax.tree_util.tree_map(lambda x: jnp.swapaxes(x, 0, 1), ys)
+
+    return map_over_devices(
+        lambda *a: map_in_blocks(block, chunk_size, *a), devices, plants, x0, u_ma
+    )
+
+
+def simulate_open_loop_batch(
+    params: PlantParams,
+    u_ma: jnp.ndarray,
+    config: SimConfig = SimConfig(),
+    chunk_size: int = OPEN_LOOP_CHUNK,
+    devices: int = 1,
+) -> PlantOutputs:
+    """B open-loop runs from rest in the closed loop's fast layout (issue 15).
+
+    The plant state of a block of trajectories is held batch-last (each state a (C,) row),
+    so one RK4 substep is a few elementwise loops over C, exactly as inside
+    ``closed_loop.simulate_closed_loop_batch``; blocks of ``chunk_size`` run one after
+    another, and ``devices`` shards the blocks.  Two programs: ``open_loop_start`` (line
+    matrices, rest states) and ``open_loop_from_start`` (the time loops).  Equal to
+    ``jax.vmap(simulate_open_loop)`` to rounding (tests/test_compiled_baseline.py);
+    forward only (no sensors, no faults).  It is the JAX side of the benchmark against the
+    compiled (numba) plant.
+
+    Args:
+        params: B plants (leading axis B).
+        u_ma: (B, K) valve commands, held over each period and saturated at +-u_max.
+        config: sampling period and substeps; the layout follows ``config.state_layout``.
+        chunk_size: trajectories per batch-last block.
+        devices: local devices to shard the batch over.
+
+    Returns:
+        PlantOutputs with (B, K) leaves at the sampling instants t_k = k Ts.
+    """
+    check_devices(devices)
+    plants, x0 = open_loop_start(params)
+    return open_loop_from_start(plants, x0, jnp.asarray(u_ma), config, chunk_size, devices)

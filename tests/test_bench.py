@@ -19,6 +19,8 @@ KEYS = (
     "peak_rss_mb",
     "speedup_vs_scipy",
     "speedup_vs_numpy",
+    "vs_numba",
+    "grad_over_forward_loss",
 )
 
 
@@ -34,6 +36,11 @@ def test_quick_bench_json_has_the_issue_keys(capsys):
     assert all(math.isfinite(x) and x > 0 for x in numbers)
     # A gradient cannot cost less than the forward pass it contains.
     assert result["grad_over_forward"] > 1.0
+    assert result["grad_over_forward_loss"].startswith("robust")
+    assert result["robust_loss"]["runs"] == 60  # (16 + 4) rigs x 3 references
+    if result["vs_numba"] is not None:  # the bench extra (CI installs it)
+        assert set(result["vs_numba"]) == {"1", "64"}
+        assert all(math.isfinite(v) and v > 0 for v in result["vs_numba"].values())
     assert summary(result).startswith("hydrajax bench (quick")
 
 

@@ -22,6 +22,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.plotting",
         "hydrajax.schema",
         "hydrajax.logs",
+        "hydrajax.sharding",  # batch-axis utilities on jax alone (the open loop uses them too)
     ),
     ("hydrajax.physics",),
     ("hydrajax.integrate", "hydrajax.adjoint", "hydrajax.faults", "hydrajax.simulate"),
@@ -30,7 +31,6 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.references",
         "hydrajax.metrics",
         "hydrajax.health",
-        "hydrajax.sharding",
         "hydrajax.excitation",
         "hydrajax.closed_loop",
         "hydrajax.scenarios",

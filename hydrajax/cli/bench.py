@@ -48,9 +48,16 @@ def summary(r: dict[str, Any]) -> str:
             f"forward batch {b:>5}: {v['traj_steps_per_s'] / 1e6:7.2f} M traj-steps/s, "
             f"{v['sim_s_per_wall_s']:8.1f} sim s / wall s, compile {v['compile_s']:.1f} s"
         )
+    rl = r.get("robust_loss")
+    if rl:
+        lines.append(
+            f"robust loss ({rl['runs']} runs x {rl['horizon_s']:g} s, {rl['devices']} devices): "
+            f"forward {rl['forward_s']:.3f} s, value-and-grad {rl['value_and_grad_s']:.3f} s, "
+            f"grad_over_forward {rl['grad_over_forward']:.2f}"
+        )
     t = r["tuning_loss"]
     lines += [
-        f"tuning loss ({t['batch']} runs x {t['horizon_s']:g} s, {t['parameters']} params): "
+        f"nominal loss ({t['batch']} runs x {t['horizon_s']:g} s, {t['parameters']} params): "
         f"forward {t['forward_s']:.3f} s, value-and-grad {t['value_and_grad_s']:.3f} s, "
         f"grad_over_forward {t['grad_over_forward']:.2f}",
         f"compile value-and-grad {t['compile_value_and_grad_s']:.1f} s; XLA temp "
@@ -68,6 +75,14 @@ def summary(r: dict[str, Any]) -> str:
         f"speedup vs numpy RK4 loop: {fmt(r['speedup_vs_numpy'], '.0f')}x, "
         f"vs scipy solve_ivp: {fmt(r['speedup_vs_scipy'], '.0f')}x (per trajectory, batch 64)",
     ]
+    vs = r.get("vs_numba")
+    if vs:
+        lines.append(
+            "JAX open-loop plant / numba prange per trajectory-step: "
+            + ", ".join(f"batch {b} {v:.2f}" for b, v in vs.items())
+        )
+    else:
+        lines.append('vs numba: n/a (pip install -e ".[bench]")')
     return "\n".join(lines)
 
 

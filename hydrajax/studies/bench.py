@@ -9,8 +9,10 @@ machine conditions.  Measured:
   batched over depths with ``simulate_closed_loop_batch``: trajectory-steps/s (one
   trajectory-step = one RK4 substep of one trajectory, 0.25 ms of simulated time) and
   simulated seconds per wall second, at batch 1, 3, 64 and 1024;
-* the tuning loss (the main job's: 3 depths x 2 references) forward and value-and-grad, and
-  their ratio ``grad_over_forward``, with the XLA temp memory of the compiled gradient;
+* the default main job's robust loss (16 + 4 sampled rigs x square, sine, falling sine,
+  on the first stage's 2 s windows, all local devices) forward and value-and-grad: its
+  ratio is ``grad_over_forward`` (issue 15); the nominal loss (3 depths x 2 references,
+  the main job before issue 14) beside it, with the XLA temp memory of its gradient;
 * peak RSS: of the whole benchmark process, and of a fresh process that runs one tuning
   iteration (compile + one ``loss_and_grad``, what ``hydrajax tune`` does per step);
 * the two performance defaults against their alternatives: the state layout of the RK4
@@ -22,7 +24,11 @@ machine conditions.  Measured:
   (same 0.25 ms step), and ``scipy.integrate.solve_ivp`` (RK45 at rtol 1e-6 and 1e-4 with
   per-state atol, restarted every 10 ms period; the faster counts), as per-trajectory speed
   ratios against batch 64.
-  They need the repository checkout (``tests/``) and scipy; otherwise they are null.
+  They need the repository checkout (``tests/``) and scipy; otherwise they are null;
+* the compiled yardstick (issue 15): the JAX open-loop plant in the closed loop's
+  batch-last layout against the same rhs and RK4 hand-written in numba
+  (``compiled_baseline``), per trajectory-step at batch 1, 64 (and 1024), on one core and
+  on all; ``vs_numba`` (null without the ``bench`` extra).
 
 Only ``run_benchmark`` does work; ``hydrajax.cli.bench`` is the command-line edge and
 ``experiments/benchmark.py`` writes BENCHMARKS.md from the same numbers.
@@ -188,6 +194,48 @@ def tuning_loss(
         "compile_forward_s": max(f_first - f_med, 0.0),
         "compile_value_and_grad_s": max(g_first - g_med, 0.0),
         "xla_temp_mb": temp_mb,
+    }
+
+
+def robust_tuning_loss(
+    horizon_s: float, repeats: int, devices: int = 1, sim: SimConfig | None = None
+) -> dict[str, Any]:
+    """Forward and value-and-grad of the default main job's robust loss (issue 14's:
+    16 fresh + 4 worst-case rigs x square, sine, falling sine on ``horizon_s`` windows, at
+    the start gains; ``robust_loop.training_problem``), alternating as :func:`tuning_loss`.
+    ``sim`` replaces the batch's integration settings (e.g. fewer substeps)."""
+    from hydrajax.tune import robust as rb
+    from hydrajax.tune.config import default_config
+    from hydrajax.tune.robust_loop import training_problem
+
+    p = training_problem(default_config("efabc"), horizon_s, devices)
+    batch = p.batch if sim is None else p.batch._replace(sim=sim)
+    forward = jax.jit(
+        lambda z: rb.robust_objective(z, p.base, batch, p.scales, p.spec, p.settings)[0]
+    )
+
+    def value_and_grad():
+        (j, _), g = rb.robust_loss_and_grad(
+            p.vector, p.base, batch, p.scales, spec=p.spec, settings=p.settings
+        )
+        return j, g
+
+    (f_first, f_med), (g_first, g_med) = _timed_interleaved(
+        [lambda: forward(p.vector), value_and_grad], repeats
+    )
+    runs = int(batch.scenarios.depth_m.shape[0]) * int(batch.refs.force_n.shape[0])
+    return {
+        "loss": "robust (default main job: 16 + 4 rigs x square, sine, falling sine)",
+        "horizon_s": horizon_s,
+        "runs": runs,
+        "devices": devices,
+        "n_substeps": int(batch.sim.n_substeps),
+        "parameters": int(p.vector.size),
+        "forward_s": f_med,
+        "value_and_grad_s": g_med,
+        "grad_over_forward": g_med / f_med,
+        "compile_forward_s": max(f_first - f_med, 0.0),
+        "compile_value_and_grad_s": max(g_first - g_med, 0.0),
     }
 
 
@@ -429,6 +477,77 @@ def layout_and_adjoint(
     return {"forward_traj_steps_per_s_by_layout": layout, "adjoint_alternatives": alternatives}
 
 
+def _open_loop_commands(b: int, horizon_s: float) -> np.ndarray:
+    """(B, K) valve commands of the compiled-baseline comparison: a 5 Hz, 3 mA sine with a
+    +-1 mA step (both metering edges), a different phase per trajectory."""
+    t = np.arange(round(horizon_s / TS_S)) * TS_S
+    phase = np.linspace(0.0, np.pi, b)[:, None]
+    return 3.0 * np.sin(2 * np.pi * 5.0 * t[None] + phase) + np.where(t > horizon_s / 2, 1.0, -1.0)
+
+
+def versus_numba(batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig()):
+    """JAX open-loop plant batch against the numba plant, per trajectory-step (issue 15).
+
+    JAX: ``open_loop_from_start`` (the time loops of ``simulate_open_loop_batch``, the
+    closed loop's batch-last layout) on one device and sharded over all local devices (at
+    most one per trajectory); the start (line matrices, rest state) is built once, outside
+    the timing, as it is for numba.  numba
+    (``compiled_baseline``): ``run_one`` trajectory after trajectory on one core, and
+    ``run_batch`` (``prange``) on all of numba's threads.  Every time is a median of
+    ``repeats`` after a warm-up; JAX and numba alternate, so that each ratio is taken
+    under the same machine conditions.  ``vs_numba[b]`` = JAX all cores / numba prange
+    (lower is better; < 1: JAX faster).  None if numba is not installed.
+    """
+    from hydrajax.simulate import open_loop_from_start, open_loop_start
+    from hydrajax.studies import compiled_baseline
+
+    if not compiled_baseline.numba_available():
+        return None
+    import numba
+
+    n_dev = jax.local_device_count()
+    steps = round(horizon_s / float(sim.ts_s)) * int(sim.n_substeps)
+    per_batch = {}
+    for b in batches:
+        params = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, b))
+        u = _open_loop_commands(b, horizon_s)
+        u_jax = jnp.asarray(u)
+        start = open_loop_start(params)  # line matrices and rest states: not timed
+        arrays = compiled_baseline.plant_arrays(params)
+        dev_all = min(n_dev, b)
+
+        def jax_run(devices, start=start, u_jax=u_jax):
+            return lambda: open_loop_from_start(*start, u_jax, sim, devices=devices).force_n
+
+        def numba_run(parallel, arrays=arrays, u=u):
+            return lambda: compiled_baseline.simulate_force(
+                arrays, u, float(sim.ts_s), int(sim.n_substeps), parallel=parallel
+            )
+
+        timed = _timed_interleaved(
+            [jax_run(1), jax_run(dev_all), numba_run(False), numba_run(True)], repeats
+        )
+        ns = [1e9 * med / (b * steps) for _, med in timed]
+        per_batch[str(b)] = {
+            "jax_one_device_ns_per_traj_step": ns[0],
+            "jax_all_devices_ns_per_traj_step": ns[1],
+            "jax_devices": dev_all,
+            "numba_one_core_ns_per_traj_step": ns[2],
+            "numba_prange_ns_per_traj_step": ns[3],
+            "jax_compile_s": max(timed[1][0] - timed[1][1], 0.0),
+            "one_core_ratio": ns[0] / ns[2],
+            "all_cores_ratio": ns[1] / ns[3],
+        }
+    return {
+        "horizon_s": horizon_s,
+        "numba": numba.__version__,
+        "numba_threads": numba.get_num_threads(),
+        "what": "open-loop plant from rest, RK4 with the default substeps, sine+step command",
+        "by_batch": per_batch,
+        "vs_numba": {b: v["all_cores_ratio"] for b, v in per_batch.items()},
+    }
+
+
 def machine_info() -> dict[str, Any]:
     return {
         "python": platform.python_version(),
@@ -463,6 +582,10 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
     fwd = forward_throughput(batches, fwd_h, repeats, rig_sim, rig=rig)
     say(f"tuning loss value-and-grad, {loss_h:g} s")
     loss = tuning_loss(loss_h, repeats, rig=rig)
+    n_dev = jax.local_device_count()
+    robust_h = 0.5 if quick else 2.0
+    say(f"robust main-job loss value-and-grad, {robust_h:g} s windows, {n_dev} device(s)")
+    robust = robust_tuning_loss(robust_h, repeats, devices=n_dev)
     process_peak_rss_mb = peak_rss_mb()
     say("peak RSS of one tuning iteration (fresh interpreter)")
     iteration_rss = tuning_iteration_rss_mb(loss_h)
@@ -470,7 +593,6 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
     f32 = float32_throughput(64, fwd_h, repeats)
     say("state layouts and reverse-mode alternatives")
     policy = layout_and_adjoint(fwd_h, loss_h, repeats)
-    n_dev = jax.local_device_count()
     sharded = None
     if n_dev > 1:
         say(f"forward and tuning loss sharded over the {n_dev} local devices")
@@ -483,6 +605,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
         }
     say("numpy / scipy baselines")
     base = baselines(0.2 if quick else 0.5)
+    say("JAX open-loop plant against the compiled (numba) plant")
+    numba_cmp = versus_numba((1, 64) if quick else (1, 64, 1024), fwd_h, repeats)
     per64 = fwd["64"]["median_s"] / (64 * fwd_h)  # wall s per simulated trajectory-second
     big = fwd.get("1024")
     from hydrajax import rig as rig_mod
@@ -499,10 +623,16 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
             fwd["64"]["traj_steps_per_s"] / big["traj_steps_per_s"] if big else None
         ),
         "tuning_loss": loss,
-        "grad_over_forward": loss["grad_over_forward"],
+        "robust_loss": robust,
+        # Issue 15: grad_over_forward is the default tuning loss's, the robust one since
+        # issue 14; the nominal 6-run loss's stays beside it.
+        "grad_over_forward": robust["grad_over_forward"],
+        "grad_over_forward_loss": robust["loss"] + f", {robust['horizon_s']:g} s windows",
+        "grad_over_forward_nominal": loss["grad_over_forward"],
         "compile_s": {
             "forward_batch64": fwd["64"]["compile_s"],
             "tuning_value_and_grad": loss["compile_value_and_grad_s"],
+            "robust_value_and_grad": robust["compile_value_and_grad_s"],
         },
         "peak_rss_mb": process_peak_rss_mb,
         "tuning_iteration_peak_rss_mb": iteration_rss,
@@ -517,5 +647,7 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
         "baselines": base,
         "speedup_vs_numpy": base["numpy_rk4_s_per_traj_s"] / per64 if base else None,
         "speedup_vs_scipy": base["scipy_rk45_s_per_traj_s"] / per64 if base else None,
+        "compiled_baseline": numba_cmp,
+        "vs_numba": None if numba_cmp is None else numba_cmp["vs_numba"],
     }
     return result

@@ -37,7 +37,7 @@ import pathlib
 import sys
 import time
 from collections.abc import Callable
-from typing import Any, TextIO
+from typing import Any, NamedTuple, TextIO
 
 import jax
 import jax.numpy as jnp
@@ -110,6 +110,42 @@ def validation_scenarios(config: TuneConfig) -> Scenario:
     return sample_scenarios(
         jax.random.PRNGKey(rc.validation_seed), rc.validation_scenarios, rc.uncertainty
     )
+
+
+class TrainingProblem(NamedTuple):
+    """What one training iteration of a robust job differentiates (``robust_loss_and_grad``'s
+    arguments): the start point, its spec, a batch of fresh + worst-case rigs, the scales."""
+
+    vector: jnp.ndarray
+    base: ControllerParams
+    batch: rb.RobustBatch
+    scales: jnp.ndarray
+    spec: Any
+    settings: rb.RobustSettings
+
+
+def training_problem(
+    config: TuneConfig, horizon_s: float, devices: int = 1, seed: int = 0
+) -> TrainingProblem:
+    """A training iteration of ``config``'s robust job on ``horizon_s`` windows at the start
+    gains: ``robust.scenarios`` fresh rigs plus ``robust.worst_case`` more (as the job's
+    batch before its first search), every training reference, unit performance scales
+    (the job's come from the validation rigs; the cost is the same).  For benchmarks and
+    gradient checks: ``rb.robust_loss_and_grad(p.vector, p.base, p.batch, p.scales,
+    spec=p.spec, settings=p.settings)``."""
+    if config.robust is None:
+        raise ValueError("training_problem needs a config with a robust: block")
+    rc = config.robust
+    base = robust_start_params(config)
+    z0, spec = to_unconstrained(base, config.controller, off_frontend(base, config.freeze))
+    key = jax.random.PRNGKey(seed)
+    rigs = _concat(
+        sample_scenarios(key, rc.scenarios, rc.uncertainty),
+        sample_scenarios(jax.random.fold_in(key, 1), max(rc.worst_case, 1), rc.uncertainty),
+    )
+    batch = rb.make_robust_batch(rigs, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config))
+    scales = jnp.ones(3 if rc.falling_sine else 2)
+    return TrainingProblem(z0, base, batch, scales, spec, robust_settings(config, devices))
 
 
 def _concat(a: Scenario, b: Scenario) -> Scenario:
