@@ -56,8 +56,9 @@ def markdown(r: dict) -> str:
         "A trajectory-step is one RK4 substep (0.25 ms) of one trajectory.  Batch-1024 cost per"
         f" trajectory-step relative to batch 64: {fmt(r['batch1024_cost_over_batch64'], '.2f')}x.",
         "",
-        f"## Tuning loss ({t['batch']} runs = 3 depths x 2 references, {t['horizon_s']:g} s, "
-        f"{t['parameters']} parameters)",
+        *_robust_section(r),
+        f"## Nominal tuning loss ({t['batch']} runs = 3 depths x 2 references, "
+        f"{t['horizon_s']:g} s, {t['parameters']} parameters; the main job before issue 14)",
         "",
         "| forward (s) | value-and-grad (s) | grad_over_forward | compile forward (s) "
         "| compile value-and-grad (s) | XLA temp (MB) | peak RSS, one iteration alone (MB) "
@@ -151,7 +152,56 @@ def markdown(r: dict) -> str:
         ]
     else:
         lines.append("- baselines: not run (needs the repository's tests/ and scipy).")
+    lines += ["", *_numba_section(r)]
     return "\n".join(lines) + "\n"
+
+
+def _robust_section(r: dict) -> list[str]:
+    rl = r.get("robust_loss")
+    if not rl:
+        return []
+    return [
+        f"## Robust tuning loss (the default main job's: {rl['runs']} runs = 16 + 4 rigs x "
+        f"square, sine, falling sine, {rl['horizon_s']:g} s windows, {rl['parameters']} "
+        f"parameters, {rl['devices']} devices)",
+        "",
+        "`grad_over_forward` of `hydrajax bench --json` is this loss's (issue 15).",
+        "",
+        "| forward (s) | value-and-grad (s) | grad_over_forward | compile forward (s) "
+        "| compile value-and-grad (s) |",
+        "|---|---|---|---|---|",
+        f"| {rl['forward_s']:.3f} | {rl['value_and_grad_s']:.3f} | "
+        f"{rl['grad_over_forward']:.2f} | {rl['compile_forward_s']:.1f} | "
+        f"{rl['compile_value_and_grad_s']:.1f} |",
+        "",
+    ]
+
+
+def _numba_section(r: dict) -> list[str]:
+    c = r.get("compiled_baseline")
+    if not c:
+        return ['## Compiled baseline: not run (`pip install -e ".[bench]"` for numba)']
+    lines = [
+        f"## Compiled baseline (numba {c['numba']}, {c['numba_threads']} threads; issue 15)",
+        "",
+        "The same plant rhs and RK4 period hand-written in numba (`fastmath=False`; "
+        "`hydrajax/studies/compiled_baseline.py`), open loop from rest under a sine + step "
+        f"command, {c['horizon_s']:g} s, against the JAX open-loop plant in the closed "
+        "loop's batch-last layout (`simulate_open_loop_batch`'s time loops).  Nanoseconds "
+        "per trajectory-step; ratio JAX / numba (lower is better).",
+        "",
+        "| batch | JAX 1 device | numba 1 core | ratio | JAX all devices | numba prange "
+        "| ratio (`vs_numba`) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for b, v in c["by_batch"].items():
+        lines.append(
+            f"| {b} | {v['jax_one_device_ns_per_traj_step']:.0f} | "
+            f"{v['numba_one_core_ns_per_traj_step']:.0f} | {v['one_core_ratio']:.2f} | "
+            f"{v['jax_all_devices_ns_per_traj_step']:.0f} ({v['jax_devices']}) | "
+            f"{v['numba_prange_ns_per_traj_step']:.0f} | {v['all_cores_ratio']:.2f} |"
+        )
+    return lines
 
 
 def main() -> None:
