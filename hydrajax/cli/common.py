@@ -392,9 +392,11 @@ def persistent_compilation_cache() -> str | None:
         base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
         folder = os.path.join(base, "hydrajax", "xla")
     jax.config.update("jax_compilation_cache_dir", folder)
-    # Programs that compile faster than they load are not worth keeping.
+    # Every program, however small: a quick robust tune compiles 357 programs, 344 of them
+    # under 0.5 s, and with a 0.5 s threshold its second run still spent 34.9 s compiling
+    # those (experiments/second_tune_compile.py, issue 15).
     if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
-        jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
     return folder
 
 
