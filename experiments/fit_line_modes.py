@@ -37,6 +37,7 @@ G = lambda sqrt(N(lambda / Dn)).
 from __future__ import annotations
 
 import argparse
+import io
 import pathlib
 import sys
 import time
@@ -201,12 +202,14 @@ def build_table() -> None:
         for n in range(1, N_MAX + 1):
             bg_tab[n][j] = fit_residues(dn, n, a_ac, bg_ac)
         print(f"Dn {dn:.4f} done ({time.time() - t0:.0f} s)", flush=True)
+    buf = io.BytesIO()  # compressed, then written by the one atomic writer
     np.savez_compressed(
-        TABLE_PATH,
+        buf,
         log_dn=log_dn,
         a_acoustic=a_tab,
         **{f"bg_{n}": bg_tab[n] for n in range(1, N_MAX + 1)},
     )
+    files.write_bytes(TABLE_PATH, buf.getvalue())
     print(f"wrote {TABLE_PATH.relative_to(ROOT)}")
 
 

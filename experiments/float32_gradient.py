@@ -51,7 +51,9 @@ def measure(horizon_s: float, rigs_npz: str | None = None) -> dict:
     p = training_problem(default_config("efabc"), horizon_s, jax.local_device_count())
     leaves, tree = jax.tree_util.tree_flatten(p.batch.scenarios)
     if rigs_npz is None:
-        np.savez(RIGS, *[np.asarray(x) for x in leaves])
+        from hydrajax import files
+
+        files.write_npz(RIGS, {f"arr_{i}": np.asarray(x) for i, x in enumerate(leaves)})
     else:
         with np.load(rigs_npz) as saved:
             loaded = [saved[f"arr_{i}"].astype(x.dtype) for i, x in enumerate(leaves)]

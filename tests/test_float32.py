@@ -66,6 +66,7 @@ def test_robust_loss_gradient_in_float32_is_finite_and_parallel_to_float64(tmp_p
     gradient with cosine >= 0.99 against float64 (same sampled rigs, cast; the sensor
     noise drawn inside the loop differs between the dtypes, so the two are not the same
     sum: measured at 2 s windows, experiments/results/float32_robust.md)."""
+    from hydrajax import files
     from hydrajax.tune import robust as rb
     from hydrajax.tune.config import default_config
     from hydrajax.tune.robust_loop import training_problem
@@ -73,7 +74,8 @@ def test_robust_loss_gradient_in_float32_is_finite_and_parallel_to_float64(tmp_p
     horizon_s = 0.5
     p = training_problem(default_config("efabc"), horizon_s)
     rigs = tmp_path / "rigs.npz"
-    np.savez(rigs, *[np.asarray(x) for x in jax.tree_util.tree_leaves(p.batch.scenarios)])
+    leaves = jax.tree_util.tree_leaves(p.batch.scenarios)
+    files.write_npz(rigs, {f"arr_{i}": np.asarray(x) for i, x in enumerate(leaves)})
     (j64, _), g64 = rb.robust_loss_and_grad(
         p.vector, p.base, p.batch, p.scales, spec=p.spec, settings=p.settings
     )
