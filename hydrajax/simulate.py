@@ -274,5 +274,17 @@ def simulate_open_loop_batch(
         PlantOutputs with (B, K) leaves at the sampling instants t_k = k Ts.
     """
     check_devices(devices)
+    u = jnp.asarray(u_ma)
+    b = {jnp.shape(x)[0] if jnp.ndim(x) else None for x in jax.tree_util.tree_leaves(params)}
+    if None in b or len(b) != 1:
+        raise ValueError(
+            "params must be a batch: every leaf with the same leading axis B "
+            "(e.g. jax.vmap(plant_params_at_depth)(depths))"
+        )
+    (n,) = b
+    if u.ndim != 2 or u.shape[0] != n:
+        raise ValueError(f"u_ma must be (B, K) with B = {n} plants, got shape {u.shape}")
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise ValueError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
     plants, x0 = open_loop_start(params)
-    return open_loop_from_start(plants, x0, jnp.asarray(u_ma), config, chunk_size, devices)
+    return open_loop_from_start(plants, x0, u, config, chunk_size, devices)

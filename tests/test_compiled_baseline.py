@@ -44,10 +44,18 @@ def test_open_loop_batch_equals_vmap_of_one_run(layout):
     np.testing.assert_allclose(batch.x_p_m, one.x_p_m, rtol=0, atol=1e-10 * 1e-3)
 
 
-def test_open_loop_batch_refuses_a_bad_device_count():
+def test_open_loop_batch_refuses_bad_arguments():
     params = jax.vmap(plant_params_at_depth)(DEPTHS_M)
     with pytest.raises(ValueError, match="devices"):
         simulate_open_loop_batch(params, _commands(0.02), devices=0)
+    with pytest.raises(ValueError, match=r"u_ma must be \(B, K\) with B = 3"):
+        simulate_open_loop_batch(params, _commands(0.02)[:2])
+    with pytest.raises(ValueError, match="u_ma must be"):
+        simulate_open_loop_batch(params, _commands(0.02)[0])
+    with pytest.raises(ValueError, match="params must be a batch"):
+        simulate_open_loop_batch(plant_params_at_depth(0.0), _commands(0.02))
+    with pytest.raises(ValueError, match="chunk_size"):
+        simulate_open_loop_batch(params, _commands(0.02), chunk_size=0)
 
 
 @pytest.mark.slow  # numba compiles its parallel kernel (~20 s cold) beside the JAX reference
