@@ -50,8 +50,10 @@ from hydrajax.sharding import check_devices, map_in_blocks, map_over_devices
 from hydrajax.simulate import (  # noqa: F401  (FLAT_STATE_MAX_BLOCK: re-exported)
     FLAT_STATE_MAX_BLOCK,
     SimConfig,
+    batch_last,
     plant_period_step,
     stores_substeps,
+    uses_flat_layout,
 )
 
 
@@ -136,11 +138,6 @@ PREPARE_BLOCK = 8
 def _ideal_measurement(y: plant_mod.PlantOutputs) -> Measurement:
     """What noise-free sensors read: x_p and the two valve-port pressures (SPEC 4)."""
     return Measurement(y.x_p_m, y.p1s_pa, y.p2s_pa)
-
-
-def _batch_last(tree):
-    """Move the leading batch axis of every leaf to the end (structure of arrays)."""
-    return jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, -1), tree)
 
 
 class LoopStart(NamedTuple):
@@ -252,7 +249,7 @@ def _time_loop(
     n = reference.force_n.shape[-1]
     t = jnp.arange(n) * config.ts_s
     models = start.models
-    plant = _batch_last(start.plants)
+    plant = batch_last(start.plants)
     # Per-run sensor settings travel in the start (split with it into blocks and devices).
     per_run = start.sensors is not None
     active = start.sensors if per_run else sensors
@@ -262,7 +259,7 @@ def _time_loop(
         sense_all = _sense_all(active, per_run, config.ts_s)
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
-    x0 = _batch_last(start.x0)
+    x0 = batch_last(start.x0)
     if faults is None:
         # Reverse mode: the hand-written RK4 adjoint unless config.adjoint says otherwise
         # (``simulate.plant_period_step``, ``hydrajax.adjoint``).
@@ -348,10 +345,7 @@ def _loop_choices(
     ``chunk_size``); the substep states are kept if the whole batch's fit the adjoint's
     budget (``stores_substeps``).  Both from B, never from a device's share of it.
     """
-    b = start.x0.x_p_m.shape[0]
-    flat = config.state_layout == "flat" or (
-        config.state_layout == "auto" and min(b, chunk_size) <= FLAT_STATE_MAX_BLOCK
-    )
+    flat = uses_flat_layout(config, start.x0.x_p_m.shape[0], chunk_size)
     return flat, stores_substeps(config, n_samples, start.x0)
 
 

@@ -201,8 +201,18 @@ def simulate_open_loop(
     return OpenLoopResult(t_s=t, outputs=ys, u_ma=u_sat, final_state=final)
 
 
-def _batch_last(tree):
+def batch_last(tree):
+    """Move the leading batch axis of every leaf to the end (structure of arrays)."""
     return jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, -1), tree)
+
+
+def uses_flat_layout(config: SimConfig, batch: int, chunk_size: int) -> bool:
+    """Whether blocks of a batch of ``batch`` runs integrate their state as one flat vector:
+    ``config.state_layout``, with "auto" flat for blocks (min(batch, chunk_size)) of at
+    most ``FLAT_STATE_MAX_BLOCK`` trajectories."""
+    return config.state_layout == "flat" or (
+        config.state_layout == "auto" and min(batch, chunk_size) <= FLAT_STATE_MAX_BLOCK
+    )
 
 
 @jax.jit
@@ -224,20 +234,17 @@ def open_loop_from_start(
     """The time loops of :func:`simulate_open_loop_batch` from ``open_loop_start``'s plants
     and states (leading axis B): what the benchmark times against the compiled plant."""
     check_devices(devices)
-    b = u_ma.shape[0]
-    flat = config.state_layout == "flat" or (
-        config.state_layout == "auto" and min(b, chunk_size) <= FLAT_STATE_MAX_BLOCK
-    )
+    flat = uses_flat_layout(config, u_ma.shape[0], chunk_size)
 
     def block(plants_c, x0_c, u):
-        plant = _batch_last(plants_c)
+        plant = batch_last(plants_c)
         u_sat = saturate_ma(u, plant.params.valve.u_max_ma[:, None])
 
         def step(x, u_k):
             y = plant_mod.outputs(x, plant)
             return plant_period_step(x, u_k, plant, config, flat), y
 
-        _, ys = jax.lax.scan(step, _batch_last(x0_c), jnp.swapaxes(u_sat, 0, 1))
+        _, ys = jax.lax.scan(step, batch_last(x0_c), jnp.swapaxes(u_sat, 0, 1))
         return jax.tree_util.tree_map(lambda x: jnp.swapaxes(x, 0, 1), ys)
 
     return map_over_devices(

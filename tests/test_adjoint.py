@@ -8,14 +8,14 @@ import pytest
 from hydrajax import simulate as sim_mod
 from hydrajax._pytree import broadcast_batch, replace
 from hydrajax.adjoint import hold_period_adjoint
-from hydrajax.closed_loop import _batch_last, simulate_closed_loop_batch
+from hydrajax.closed_loop import simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
 from hydrajax.integrate import hold_period
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.plant import PlantParams, plant_params_at_depth
 from hydrajax.references import make_reference
-from hydrajax.simulate import SimConfig
+from hydrajax.simulate import SimConfig, batch_last
 
 
 def _rough_plant(depth_m):
@@ -73,7 +73,7 @@ def _block(depths):
     """A batch-last block of plants and rest states, as the closed loop holds them."""
     plants = jax.vmap(plant_mod.build_plant)(jax.vmap(plant_params_at_depth)(jnp.asarray(depths)))
     x0 = jax.vmap(plant_mod.equilibrium_state)(plants)
-    return _batch_last(plants), _batch_last(x0)
+    return batch_last(plants), batch_last(x0)
 
 
 def _three_periods(period, x, u):
