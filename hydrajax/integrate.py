@@ -23,15 +23,29 @@ def tree_axpy(a: jnp.ndarray, x: Any, y: Any) -> Any:
     return jax.tree_util.tree_map(lambda xi, yi: yi + a * xi, x, y)
 
 
-def rk4_step(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray) -> State:
-    """One classical 4th-order Runge-Kutta step with inputs held over the step."""
+def rk4_stages(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray):
+    """One classical RK4 step and its four stage states: (y, (x1, x2, x3, x4)).
+
+    x1 is ``state``; x2 = x1 + dt/2 k1, x3 = x1 + dt/2 k2, x4 = x1 + dt k3, k_i = rhs(x_i).
+    The one definition of the step's arithmetic (``rk4_step`` and the adjoint's forward
+    pass use it; under ``jit`` the stages a caller drops cost nothing).
+    """
     k1 = rhs(state, inputs, params)
-    k2 = rhs(tree_axpy(0.5 * dt_s, k1, state), inputs, params)
-    k3 = rhs(tree_axpy(0.5 * dt_s, k2, state), inputs, params)
-    k4 = rhs(tree_axpy(dt_s, k3, state), inputs, params)
-    return jax.tree_util.tree_map(
+    x2 = tree_axpy(0.5 * dt_s, k1, state)
+    k2 = rhs(x2, inputs, params)
+    x3 = tree_axpy(0.5 * dt_s, k2, state)
+    k3 = rhs(x3, inputs, params)
+    x4 = tree_axpy(dt_s, k3, state)
+    k4 = rhs(x4, inputs, params)
+    y = jax.tree_util.tree_map(
         lambda x, a, b, c, d: x + dt_s / 6.0 * (a + 2.0 * b + 2.0 * c + d), state, k1, k2, k3, k4
     )
+    return y, (state, x2, x3, x4)
+
+
+def rk4_step(rhs: Rhs, state: State, inputs: Any, params: Any, dt_s: jnp.ndarray) -> State:
+    """One classical 4th-order Runge-Kutta step with inputs held over the step."""
+    return rk4_stages(rhs, state, inputs, params, dt_s)[0]
 
 
 def hold_period(

@@ -43,14 +43,15 @@ STATE_LAYOUTS: tuple[str, ...] = ("auto", "leaves", "flat")
 
 ADJOINTS: tuple[str, ...] = ("auto", "stored", "recompute", "autodiff")
 
-ADJOINT_STORE_BUDGET_BYTES = 256 * 2**20
-"""``adjoint="auto"`` keeps the substep states for the backward pass while they take at most
-this much (the default tuning loss, 6 runs x 20 s: 111 MB), and recomputes them beyond (e.g.
-128 runs x 20 s would need 2.4 GB).  The budget counts the whole batch of
-``simulate_closed_loop_batch`` (all devices together, so that the choice, and with it the
-gradient's last bits, does not depend on the device count), but only one trajectory under
-a user's ``vmap`` of ``simulate_closed_loop``: choose "recompute" for a large vmapped
-batch."""
+ADJOINT_STORE_BUDGET_BYTES = 512 * 2**20
+"""``adjoint="auto"`` keeps the RK4 stages' linearisation points (``plant.RhsPoint``: 4 x 9
+numbers per substep and trajectory) for the backward pass while they take at most this much
+(the robust main job, 60 runs x 4 s windows: 276 MB; the nominal tuning loss, 6 runs x 20
+s: 138 MB), and recomputes them beyond (e.g. 128 runs x 20 s would need 2.9 GB).  The
+budget counts the whole batch of ``simulate_closed_loop_batch`` (all devices together, so
+that the choice, and with it the gradient's last bits, does not depend on the device
+count), but only one trajectory under a user's ``vmap`` of ``simulate_closed_loop``:
+choose "recompute" for a large vmapped batch."""
 
 
 @pytree_dataclass
@@ -115,15 +116,18 @@ def saturate_ma(u_ma: jnp.ndarray, u_max_ma: jnp.ndarray) -> jnp.ndarray:
 
 
 def stores_substeps(config: SimConfig, n_samples: int, state: PlantState, copies: int = 1) -> bool:
-    """Whether the adjoint keeps the substep states of ``n_samples`` periods of ``state``.
+    """Whether the adjoint keeps the RK4 stage points of ``n_samples`` periods of ``state``.
 
     ``state`` is one trajectory's or a batch-last block's, run ``copies`` times in one
     program (the blocks of a batch, whose residuals reverse mode keeps together).
     """
     if config.adjoint != "auto":
         return config.adjoint == "stored"
-    state_bytes = sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(state))
-    return copies * n_samples * config.n_substeps * state_bytes <= ADJOINT_STORE_BUDGET_BYTES
+    # A point is len(RhsPoint._fields) arrays the size of a scalar state leaf, whatever the
+    # batch layout (batch-first or batch-last) of ``state``.
+    scalar_bytes = state.x_v_m.size * state.x_v_m.dtype.itemsize
+    per_substep = 4 * len(plant_mod.RhsPoint._fields) * scalar_bytes  # four RK4 stages
+    return copies * n_samples * config.n_substeps * per_substep <= ADJOINT_STORE_BUDGET_BYTES
 
 
 def plant_period_step(
@@ -151,7 +155,8 @@ def plant_period_step(
         return (jax.checkpoint(period) if config.checkpoint_period else period)(state, u_ma)
     return hold_period_adjoint(
         plant_mod.rhs,
-        plant_mod.rhs_vjp,
+        plant_mod.rhs_point,
+        plant_mod.rhs_vjp_at,
         state,
         u_ma,
         plant,

@@ -94,7 +94,16 @@ def test_period_adjoint_equals_autodiff(flatten, store):
 
     def adjoint(x, u):
         return hold_period_adjoint(
-            plant_mod.rhs, plant_mod.rhs_vjp, x, u, plant, 0.002, 8, flatten, store
+            plant_mod.rhs,
+            plant_mod.rhs_point,
+            plant_mod.rhs_vjp_at,
+            x,
+            u,
+            plant,
+            0.002,
+            8,
+            flatten,
+            store,
         )
 
     @jax.jit
@@ -187,11 +196,15 @@ def test_auto_adjoint_stores_within_budget_only():
         plant_mod.equilibrium_state(plant_mod.build_plant(plant_params_at_depth(0.0))),
     )
     block = jax.tree_util.tree_map(lambda a: jnp.zeros(a.shape + (128,)), one_run)
+    block60 = jax.tree_util.tree_map(lambda a: jnp.zeros(a.shape + (60,)), one_run)
     auto = SimConfig()
-    assert sim_mod.stores_substeps(auto, 2000, one_run)  # the tuning loss: 6 x 20 s
-    assert not sim_mod.stores_substeps(auto, 2000, block)  # 128 x 20 s would be 2.4 GB
-    assert sim_mod.stores_substeps(auto, 200, block)  # 128 x 2 s: 237 MB
-    assert not sim_mod.stores_substeps(auto, 200, block, copies=2)  # 256 x 2 s
+    # 4 RK4 stages x 9 point numbers x 8 bytes per substep and run, 40 substeps per sample,
+    # against the 512 MiB budget:
+    assert sim_mod.stores_substeps(auto, 2000, one_run)  # one 20 s run: 23 MB
+    assert not sim_mod.stores_substeps(auto, 2000, block)  # 128 x 20 s would be 2.9 GB
+    assert sim_mod.stores_substeps(auto, 200, block)  # 128 x 2 s: 295 MB
+    assert sim_mod.stores_substeps(auto, 400, block60)  # the main job's 60 runs x 4 s: 276 MB
+    assert not sim_mod.stores_substeps(auto, 200, block, copies=2)  # 256 x 2 s: 590 MB
     assert sim_mod.stores_substeps(SimConfig(adjoint="stored"), 2000, block)
     assert not sim_mod.stores_substeps(SimConfig(adjoint="recompute"), 2000, one_run)
     with pytest.raises(ValueError, match="unknown adjoint"):

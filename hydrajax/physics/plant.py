@@ -216,38 +216,75 @@ def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
     )
 
 
+class RhsPoint(NamedTuple):
+    """What the Jacobian of ``rhs`` depends on at a state: its five scalar leaves and the
+    four line outputs.  The modal states enter ``rhs`` linearly (SPEC 2, eq. 2), so the
+    (n, 2) line leaves are not needed; the adjoint stores 9 numbers per RK4 stage instead
+    of the 5 + 4n of a state and re-sums no modes (``hydrajax.adjoint``)."""
+
+    x_v_m: jnp.ndarray
+    x_p_m: jnp.ndarray
+    v_p_m_per_s: jnp.ndarray
+    p1c_pa: jnp.ndarray
+    p2c_pa: jnp.ndarray
+    p1s_pa: jnp.ndarray
+    q1c_m3_per_s: jnp.ndarray
+    p2s_pa: jnp.ndarray
+    q2c_m3_per_s: jnp.ndarray
+
+
+def rhs_point(state: PlantState) -> RhsPoint:
+    """The linearisation point of ``rhs`` at ``state`` (see ``RhsPoint``)."""
+    p1s, q1c, p2s, q2c = _line_outputs(state)
+    return RhsPoint(
+        state.x_v_m, state.x_p_m, state.v_p_m_per_s, state.p1c_pa, state.p2c_pa, p1s, q1c, p2s, q2c
+    )
+
+
 def rhs_vjp(
     state: PlantState, u_ma: jnp.ndarray, plant: Plant, state_dot_bar: PlantState
 ) -> tuple[PlantState, jnp.ndarray]:
     """Transpose of the Jacobian of ``rhs`` in (state, u): the adjoint's right-hand side.
 
-    Written out by hand through the same data flow as ``rhs`` (``adjoint.py`` explains why):
-    given the cotangent of state_dot, returns (state_bar, u_bar).  The plant parameters
-    are not differentiated here.  tests/test_adjoint.py checks it against ``jax.vjp(rhs)``.
+    Given the cotangent of state_dot, returns (state_bar, u_bar); the plant parameters are
+    not differentiated.  ``rhs_vjp_at`` of ``rhs_point(state)``; tests/test_adjoint.py
+    checks it against ``jax.vjp(rhs)``.
+    """
+    return rhs_vjp_at(rhs_point(state), u_ma, plant, state_dot_bar)
+
+
+def rhs_vjp_at(
+    point: RhsPoint, u_ma: jnp.ndarray, plant: Plant, state_dot_bar: PlantState
+) -> tuple[PlantState, jnp.ndarray]:
+    """``rhs_vjp`` from the linearisation point (``rhs_point``) instead of the state.
+
+    Written out by hand through the same data flow as ``rhs`` (``adjoint.py`` explains why).
+    The line leaves of state_bar have the shape of ``state_dot_bar``'s.
     """
     p = plant.params
     lam = state_dot_bar
-    p1s, q1c, p2s, q2c = _line_outputs(state)
+    s = point
+    p1s, q1c, p2s, q2c = s.p1s_pa, s.q1c_m3_per_s, s.p2s_pa, s.q2c_m3_per_s
     # The line equations are linear in the valve flows: only the flows' cotangents enter.
     line_a_bar, (p1c_from_a, q1s_bar) = line_mod.modal_rhs_vjp(lam.line_a, plant.line_eq2)
     line_b_bar, (p2c_from_b, minus_q2s_bar) = line_mod.modal_rhs_vjp(lam.line_b, plant.line_eq2)
     x_v_bar, p1s_bar, p2s_bar = valve_mod.valve_flows_vjp(
-        state.x_v_m, p1s, p2s, p.valve, q1s_bar, -minus_q2s_bar
+        s.x_v_m, p1s, p2s, p.valve, q1s_bar, -minus_q2s_bar
     )
     p1c_bar, p2c_bar, q1c_bar, q2c_bar, x_p_bar, v_bar = cyl_mod.chamber_pressure_rates_vjp(
-        state.p1c_pa,
-        state.p2c_pa,
+        s.p1c_pa,
+        s.p2c_pa,
         q1c,
         q2c,
-        state.x_p_m,
-        state.v_p_m_per_s,
+        s.x_p_m,
+        s.v_p_m_per_s,
         p.fluid.beta_e_pa,
         p.cylinder,
         lam.p1c_pa,
         lam.p2c_pa,
     )
     force_bar, x_p_from_acc, v_from_acc = cyl_mod.piston_acceleration_vjp(
-        state.x_p_m, state.v_p_m_per_s, p.cylinder, lam.v_p_m_per_s
+        s.x_p_m, s.v_p_m_per_s, p.cylinder, lam.v_p_m_per_s
     )
     valve = p.valve
     # Line outputs are sums over the modes: their cotangents reach every mode (SPEC 2:
