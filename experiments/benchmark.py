@@ -3,7 +3,7 @@
 Same measurements as ``hydrajax bench`` (``hydrajax.studies.bench.run_benchmark``); writes the JSON
 to experiments/results/benchmark.json and the tables to BENCHMARKS.md at the repository root.
 
-Run:  python experiments/benchmark.py [--quick]
+Run:  python experiments/benchmark.py [--quick]   (``--from-json``: re-render BENCHMARKS.md only)
 """
 
 from __future__ import annotations
@@ -88,14 +88,14 @@ def markdown(r: dict) -> str:
         lines += [
             "",
             "Tuning value-and-grad by how reverse mode goes through the RK4 substeps"
-            " (`SimConfig.adjoint`, default `auto` = the discrete adjoint keeping the substep"
-            " states while they fit 256 MiB per block; `SimConfig.checkpoint_period` applies"
-            " to autodiff):",
+            " (`SimConfig.adjoint`, default `auto` = the discrete adjoint keeping the RK4"
+            " stages' linearisation points while they fit 512 MiB per batch;"
+            " `SimConfig.checkpoint_period` applies to autodiff):",
             "",
             "| reverse mode | value-and-grad (s) | forward (s) | grad_over_forward"
             " | XLA temp (MB) | peak RSS, one iteration alone (MB) |",
             "|---|---|---|---|---|---|",
-            f"| discrete adjoint, substep states kept (default) | {t['value_and_grad_s']:.3f} "
+            f"| discrete adjoint, stage points kept (default) | {t['value_and_grad_s']:.3f} "
             f"| {t['forward_s']:.3f} | {t['grad_over_forward']:.2f} "
             f"| {fmt(t['xla_temp_mb'], '.0f')} | {fmt(r['tuning_iteration_peak_rss_mb'], '.0f')} |",
         ]
@@ -207,11 +207,19 @@ def _numba_section(r: dict) -> list[str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument(
+        "--from-json",
+        action="store_true",
+        help="re-render BENCHMARKS.md from the committed benchmark.json (no measuring)",
+    )
     args = ap.parse_args()
-    result = run_benchmark(quick=args.quick)
     out = ROOT / "experiments" / "results"
-    out.mkdir(parents=True, exist_ok=True)
-    files.write_text(out / "benchmark.json", json.dumps(result, indent=2) + "\n")
+    if args.from_json:
+        result = json.loads((out / "benchmark.json").read_text())
+    else:
+        result = run_benchmark(quick=args.quick)
+        out.mkdir(parents=True, exist_ok=True)
+        files.write_text(out / "benchmark.json", json.dumps(result, indent=2) + "\n")
     text = markdown(result)
     files.write_text(ROOT / "BENCHMARKS.md", text)
     print(text)

@@ -437,7 +437,7 @@ ADJOINT_ALTERNATIVES: tuple[tuple[str, str, bool], ...] = (
     ("JAX autodiff, no checkpoint", "autodiff", False),
 )
 """The reverse-mode alternatives to the default (``adjoint="auto"``: the discrete adjoint
-with the substep states kept), measured on the tuning loss by :func:`layout_and_adjoint`."""
+with the RK4 stage points kept), measured on the tuning loss by :func:`layout_and_adjoint`."""
 
 
 def layout_and_adjoint(
