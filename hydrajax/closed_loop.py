@@ -339,10 +339,10 @@ def _time_loop(
 def _loop_choices(
     start: LoopStart, n_samples: int, config: SimConfig, chunk_size: int
 ) -> tuple[bool, bool]:
-    """(flat state layout, adjoint keeps substep states) for a whole batch of B runs.
+    """(flat state layout, adjoint keeps the RK4 stage points) for a whole batch of B runs.
 
     Flat for blocks of at most ``FLAT_STATE_MAX_BLOCK``, the block being min(B,
-    ``chunk_size``); the substep states are kept if the whole batch's fit the adjoint's
+    ``chunk_size``); the stage points are kept if the whole batch's fit the adjoint's
     budget (``stores_substeps``).  Both from B, never from a device's share of it.
     """
     flat = uses_flat_layout(config, start.x0.x_p_m.shape[0], chunk_size)

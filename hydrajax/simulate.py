@@ -64,8 +64,9 @@ class SimConfig:
         adjoint: how reverse mode differentiates the plant's RK4 substeps (static; the
             same derivative to rounding, tests/test_adjoint.py): "stored" and "recompute"
             run the hand-written discrete adjoint of the RK4 steps
-            (``hydrajax.adjoint``) with the substep states kept by the forward pass or
-            recomputed per period in the backward pass; "autodiff" lets JAX transpose the
+            (``hydrajax.adjoint``) with the RK4 stages' linearisation points
+            (``plant.RhsPoint``) kept by the forward pass or recomputed per period in the
+            backward pass; "autodiff" lets JAX transpose the
             substeps (needed for forward mode, ``jax.jvp``); "auto" is "stored" within
             ``ADJOINT_STORE_BUDGET_BYTES``, else "recompute".  Measured: BENCHMARKS.md.
         checkpoint_period: with ``adjoint="autodiff"`` (and for fault scenarios, which
