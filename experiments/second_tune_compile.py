@@ -9,12 +9,15 @@ interpreter, with a fresh cache folder, and sums JAX's own monitoring events in 
   when it hits (JAX times both under this event);
 * ``jaxpr_trace_duration`` + ``jaxpr_to_mlir_module_duration``: tracing and lowering
   (Python work that no cache can skip);
-* the persistent cache's hits and the compile time they saved.
+* the persistent cache's hits and the compile time they saved;
+* per program name, the backend time of the second run (``jax_log_compiles`` names each
+  compile just before its event), to show which programs the load time is spent on.
 
 Default job: ``hydrajax tune --quick`` (the built-in robust main job, shortened); pass
 other ``hydrajax tune`` arguments after ``--`` (e.g. ``-- --iterations 4``).  Writes
 experiments/results/second_tune_compile.md.
-Run:  python experiments/second_tune_compile.py [-- tune arguments]
+Run:  python experiments/second_tune_compile.py [--from-json] [-- tune arguments]
+(``--from-json``: re-render the markdown from the committed JSON, no measuring.)
 """
 
 from __future__ import annotations
@@ -27,23 +30,43 @@ import sys
 import tempfile
 
 OUT = pathlib.Path(__file__).resolve().parent / "results" / "second_tune_compile.md"
+TOP_PROGRAMS = 8
 
 DRIVER = r"""
-import json, sys, time
+import json, logging, sys, time
+import jax
 from jax import monitoring
-durations, counts = {}, {}
+durations, counts, names, loads = {}, {}, [], []
+class _Names(logging.Handler):
+    # jax_log_compiles logs "Compiling <name> ..." just before each backend compile (or cache
+    # load), so the n-th name belongs to the n-th backend_compile_duration event.
+    def emit(self, record):
+        message = record.getMessage()
+        if message.startswith("Compiling "):
+            names.append(message.split(" ")[1])
 def on_duration(event, duration, **kwargs):
     durations[event] = durations.get(event, 0.0) + duration
+    if event == "/jax/core/compile/backend_compile_duration":
+        loads.append(duration)
 def on_event(event, **kwargs):
     counts[event] = counts.get(event, 0) + 1
+jax.config.update("jax_log_compiles", True)
+logger = logging.getLogger("jax._src.interpreters.pxla")
+logger.addHandler(_Names())
+logger.propagate = False  # keep the log lines off stderr
 monitoring.register_event_duration_secs_listener(on_duration)
 monitoring.register_event_listener(on_event)
 from hydrajax import cli
 t0 = time.perf_counter()
 code = cli.main(sys.argv[2:])
 wall = time.perf_counter() - t0
+per_program = {}
+for name, d in zip(names, loads):
+    n, total = per_program.get(name, (0, 0.0))
+    per_program[name] = (n + 1, total + d)
 with open(sys.argv[1], "w") as f:
-    json.dump({"exit": code, "wall_s": wall, "durations": durations, "counts": counts}, f)
+    json.dump({"exit": code, "wall_s": wall, "durations": durations, "counts": counts,
+               "paired": len(names) == len(loads), "per_program": per_program}, f)
 """
 
 EVENTS = {
@@ -79,6 +102,7 @@ def run_twice(tune_args: list[str]) -> list[dict]:
                     **{k: d.get(v, 0.0) for k, v in EVENTS.items()},
                     "programs": c.get("/jax/compilation_cache/compile_requests_use_cache", 0),
                     "cache_hits": c.get("/jax/compilation_cache/cache_hits", 0),
+                    "per_program": r["per_program"] if r["paired"] else None,
                 }
             )
         return runs
@@ -89,7 +113,10 @@ def main() -> None:
 
     argv = sys.argv[1:]
     tune_args = argv[argv.index("--") + 1 :] if "--" in argv else ["--quick"]
-    runs = run_twice(tune_args)
+    if "--from-json" in argv[: argv.index("--") if "--" in argv else len(argv)]:
+        runs = json.loads(OUT.with_suffix(".json").read_text())  # re-render, no measuring
+    else:
+        runs = run_twice(tune_args)
     lines = [
         "# Compile time of a second `hydrajax tune`",
         "",
@@ -112,6 +139,36 @@ def main() -> None:
         f"< 5 s compiling), {second['trace_s'] + second['lower_s']:.1f} s tracing and "
         "lowering (Python, never cached).",
     ]
+    before_path = OUT.with_name("second_tune_compile_threshold_0.5s.json")
+    if before_path.exists():  # session 5's run of this script before the CLI cached everything
+        b1, b2 = json.loads(before_path.read_text())
+        lines += [
+            "",
+            "Before (the CLI's threshold then, `jax_persistent_cache_min_compile_time_secs` = "
+            f"0.5 s; this script in issue 15's session 5, raw numbers in `{before_path.name}`): "
+            f"run 1 {b1['wall_s']:.1f} s wall, {b1['backend_s']:.1f} s compile; run 2 "
+            f"{b2['wall_s']:.1f} s wall, {b2['backend_s']:.1f} s compile or load, "
+            f"{b2['cache_hits']} of {b2['programs']} programs from the cache.  Now every "
+            "program is cached (the table above).",
+        ]
+    per = second.get("per_program")
+    if per:
+        ranked = sorted(per.items(), key=lambda kv: -kv[1][1])
+        top, rest = ranked[:TOP_PROGRAMS], ranked[TOP_PROGRAMS:]
+        lines += [
+            "",
+            f"Second run, where the XLA compile / cache-load time goes (the {TOP_PROGRAMS} "
+            "programs that take longest; a name can cover several shapes):",
+            "",
+            "| program | programs | load (s) |",
+            "|---|---|---|",
+        ]
+        for name, (n, t) in top:
+            lines.append(f"| `{name}` | {n} | {t:.2f} |")
+        lines.append(
+            f"| all {sum(n for _, (n, _) in rest)} others (mostly single eager operations) "
+            f"| {sum(n for _, (n, _) in rest)} | {sum(t for _, (_, t) in rest):.2f} |"
+        )
     text = "\n".join(lines) + "\n"
     print(text)
     files.write_text(OUT, text)
