@@ -83,7 +83,7 @@ def _three_periods(period, x, u):
     return x
 
 
-@pytest.mark.parametrize(("flatten", "store"), [(False, True), (True, False)])
+@pytest.mark.parametrize(("flatten", "store"), [(False, True), (True, False), (True, True)])
 def test_period_adjoint_equals_autodiff(flatten, store):
     plant, x0 = _block([0.0, 5000.0, 11000.0])
     u = jnp.asarray([3.0, -2.0, 0.5])
