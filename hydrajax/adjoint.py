@@ -220,8 +220,7 @@ def hold_period_adjoint(
             rhs, point, vjp_at, state, inputs, params, period_s, n_substeps, store_substeps
         )
     flat0, unravel = ravel_pytree(state)
-    point_shape = jax.eval_shape(point, state)
-    unravel_point = ravel_pytree(jax.tree_util.tree_map(jnp.zeros_like, point_shape))[1]
+    unravel_point = ravel_pytree(point(state))[1]  # only its structure is used (traced: DCE)
 
     def flat_rhs(x, u, p):
         return ravel_pytree(rhs(unravel(x), u, p))[0]
