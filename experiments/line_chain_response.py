@@ -4,7 +4,8 @@
 ``hydrajax.studies.line_chain`` builds both sides: the JAX plant linearised by autodiff with
 n-mode lines, and the same linear chain with each line the exact (Bessel) eq. (1) matrix.
 The lumped coefficients are shared, so the table measures the line model inside the chain.
-The truth plant uses n = 6 lines, the controller's estimator n = 2.
+The truth plant uses n = 6 lines (``plant.DEFAULT_TRUTH_MODES``), the controller's estimator
+n = 4 (``control.model.DEFAULT_ESTIMATOR_MODES``); n = 2 is shown as the cheapest model.
 
 Writes experiments/results/line_chain_response.{md,png}.
     python experiments/line_chain_response.py
@@ -21,12 +22,13 @@ jax.config.update("jax_enable_x64", True)
 import numpy as np  # noqa: E402
 
 from hydrajax import files, plotting  # noqa: E402
-from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
+from hydrajax.control.model import DEFAULT_ESTIMATOR_MODES  # noqa: E402
+from hydrajax.physics.plant import DEFAULT_TRUTH_MODES, plant_params_at_depth  # noqa: E402
 from hydrajax.studies import line_chain as lc  # noqa: E402
 
 OUT = pathlib.Path(__file__).resolve().parent / "results"
 DEPTHS_M = (0.0, 4500.0, 11000.0)
-MODES = (2, 6, 16)
+MODES = (2, DEFAULT_ESTIMATOR_MODES, DEFAULT_TRUTH_MODES, 16)
 FREQ_HZ = np.linspace(0.5, 200.0, 4000)
 
 
@@ -38,8 +40,8 @@ def main() -> None:
         "force rate (s H(s), N/(s mA)), the plant linearised at rest (2 kN), 0.5-200 Hz in",
         "0.05 Hz steps.  Error = max_f |H_modal - H_exact| / max_f |H_exact| (complex: gain and",
         "phase together); peak = the",
-        "chain's first resonance, relative to the exact chain's.  Truth plant n = 6, estimator",
-        "n = 2.",
+        "chain's first resonance, relative to the exact chain's.  Truth plant "
+        f"n = {DEFAULT_TRUTH_MODES}, the controller's estimator n = {DEFAULT_ESTIMATOR_MODES}.",
         "",
         "| depth | exact first peak (Hz) | method | n | error | first peak |",
         "|---|---|---|---|---|---|",

@@ -22,7 +22,11 @@ jax.config.update("jax_enable_x64", True)
 
 from hydrajax import files  # noqa: E402
 from hydrajax.excitation import standard_command_ma  # noqa: E402
-from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
+from hydrajax.physics.plant import (  # noqa: E402
+    DEFAULT_TRUTH_METHOD,
+    DEFAULT_TRUTH_MODES,
+    plant_params_at_depth,
+)
 from hydrajax.simulate import (  # noqa: E402
     DEFAULT_SUBSTEPS,
     REFERENCE_SUBSTEPS,
@@ -73,7 +77,8 @@ def main() -> None:
         )
         lines.append(f"| {n}{mark} | {dt:.4f} | " + " | ".join(f"{e:.2e}" for e in errs) + " |")
     text = (
-        "20 s standard open-loop command, 6-mode `jw` lines, float64. Targets: default <= 0.4 N, "
+        f"20 s standard open-loop command, {DEFAULT_TRUTH_MODES}-mode `{DEFAULT_TRUTH_METHOD}` lines "
+        "(the truth plant's default), float64. Targets: default <= 0.4 N, "
         "reference <= 4e-3 N.\n\n" + "\n".join(lines) + "\n"
     )
     files.write_text(OUT / "substep_study.md", text)

@@ -202,9 +202,10 @@ def _prepare(
     # the behaviour before issue 14) and the oil it assumes (default: that rig's).
     model_plant = plant_params if controller_plant is None else controller_plant
     fluid = model_plant.fluid if controller_fluid is None else controller_fluid
-    models: ControllerModel = jax.vmap(lambda p, f: controller_model(p, config.ts_s, fluid=f))(
-        model_plant, fluid
-    )
+    method = ctrl_params.estimator_lines  # static: the same for every run of the batch
+    models: ControllerModel = jax.vmap(
+        lambda p, f: controller_model(p, config.ts_s, fluid=f, method=method)
+    )(model_plant, fluid)
     x0 = jax.vmap(plant_mod.equilibrium_state)(plants)
     y0 = jax.vmap(plant_mod.outputs)(x0, plants)
     active = run_sensors if run_sensors is not None else sensors

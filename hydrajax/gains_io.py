@@ -6,7 +6,8 @@ from (``provenance``) and how it performed (``metrics``)::
     schema: hydrajax.gains/v1
     controller: efabc            # pi | eabc | efabc
     partial: false               # true: an interrupted tuning run's best-so-far
-    options: {inflow_model: velocity_compression, include_line_volume: true, adapt: true}
+    options: {inflow_model: velocity_compression, estimator_lines: jw, include_line_volume: true,
+              adapt: true}
     gains: {w0_rad_per_s: 30.0, k1_per_s: 10.0, ...}
     fuzzy: {firing: product, centres_e3: [-6.0, ...], ..., k2_max_per_s: 1500.0}  # efabc only
     frontend: {dc_anchor_rad_per_s: 8.0, prefilter_tau_x_p_s: 0.002, ...}  # optional, 0 = off
@@ -43,6 +44,7 @@ from hydrajax._pytree import replace
 from hydrajax.control.backstepping import BacksteppingGains
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams, GainSchedule
 from hydrajax.control.estimator import INFLOW_MODELS
+from hydrajax.control.model import ESTIMATOR_LINE_METHODS
 from hydrajax.control.fuzzy import FIRING, U1_LIMIT, U2_LIMIT, FuzzyParams, default_fuzzy_params
 from hydrajax.control.pi import PIGains
 
@@ -54,7 +56,7 @@ _TOP_OPTIONAL = ("options", "partial", "fuzzy", "frontend")
 # Optional front-end terms (ControllerParams; 0 = off, the paper's front end).  Written only
 # when one is on, so files of gains without them are unchanged.
 _FRONTEND_KEYS = ("dc_anchor_rad_per_s", "prefilter_tau_x_p_s", "prefilter_tau_p_s")
-_OPTION_KEYS = ("inflow_model", "include_line_volume", "adapt")
+_OPTION_KEYS = ("inflow_model", "estimator_lines", "include_line_volume", "adapt")
 _PROVENANCE_REQUIRED = ("hydrajax_version", "jax_version", "created_utc")
 
 # File key -> dataclass field.  Spelled out (not read from the dataclasses) so that a field
@@ -272,6 +274,12 @@ def _parse_options(d: Mapping[str, Any]) -> dict[str, Any]:
     return {
         "inflow_model": _choice(
             opts.get("inflow_model", defaults.inflow_model), "options.inflow_model", INFLOW_MODELS
+        ),
+        # Files from before issue 18 have no key: their estimator was the paper's `jw`.
+        "estimator_lines": _choice(
+            opts.get("estimator_lines", defaults.estimator_lines),
+            "options.estimator_lines",
+            ESTIMATOR_LINE_METHODS,
         ),
         "include_line_volume": _boolean(
             opts.get("include_line_volume", defaults.include_line_volume),
@@ -500,6 +508,7 @@ def gains_to_dict(
     doc: dict[str, Any] = {"schema": SCHEMA, "controller": kind, "partial": bool(partial)}
     doc["options"] = {
         "inflow_model": str(params.inflow_model),
+        "estimator_lines": str(params.estimator_lines),
         "include_line_volume": bool(params.include_line_volume),
         "adapt": bool(params.adapt),
     }

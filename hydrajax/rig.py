@@ -6,7 +6,7 @@ nested by component with the code's own field names and SI units in every key::
     schema: hydrajax.rig/v1
     name: paper rig (Table 2)
     fluid: {beta_e_scale: 1.0, temperature_c: 2.0}
-    line: {length_m: 3.474, diameter_m: 0.004, n_modes: 6, modal_method: jw}
+    line: {length_m: 3.474, diameter_m: 0.004, n_modes: 6, modal_method: fitted}
     cylinder: {a1_m2: ..., stiffness_n_per_m: ..., f_coulomb_n: ..., ...}
     valve: {k_q: ..., tau_v_s: ..., p_supply_pa: ..., u_max_ma: ..., ...}
     sensors: {noise_p_pa: ..., quant_x_p_m: ..., filter_tau_p_s: ..., ...}
@@ -45,7 +45,8 @@ from hydrajax.physics import line as line_mod
 from hydrajax.physics.cylinder import CylinderParams
 from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.line import LineGeometry
-from hydrajax.physics.plant import DEFAULT_TRUTH_MODES, PlantParams, plant_at
+from hydrajax.control.model import DEFAULT_ESTIMATOR_METHOD, DEFAULT_ESTIMATOR_MODES
+from hydrajax.physics.plant import DEFAULT_TRUTH_METHOD, DEFAULT_TRUTH_MODES, PlantParams, plant_at
 from hydrajax.physics.valve import ValveParams
 
 SCHEMA = "hydrajax.rig/v1"
@@ -81,7 +82,7 @@ class Rig:
     temperature_c: float = 2.0
     line: LineGeometry = LineGeometry()
     n_modes: int = DEFAULT_TRUTH_MODES
-    modal_method: str = "jw"
+    modal_method: str = DEFAULT_TRUTH_METHOD
     cylinder: CylinderParams = CylinderParams()
     valve: ValveParams = ValveParams()
     sensors: SensorParams = SensorParams()
@@ -354,11 +355,21 @@ def content_hash(rig: Rig) -> str:
     return "sha256:" + hashlib.sha256(blob.encode()).hexdigest()
 
 
-def provenance(rig: Rig | None) -> dict[str, str]:
-    """What a gain file records of the rig it was tuned on (``provenance.rig``): its name
-    and :func:`content_hash`; None is the paper's rig."""
+def line_models(rig: Rig | None) -> dict[str, str]:
+    """Which line models made a result (issue 18: everything committed says so): the truth
+    plant's (the rig's ``modal_method`` and ``n_modes``) and the controller's estimator's."""
     rig = Rig() if rig is None else rig
-    return {"name": rig.name, "hash": content_hash(rig)}
+    return {
+        "truth_lines": f"{rig.modal_method}, n = {rig.n_modes}",
+        "estimator_lines": f"{DEFAULT_ESTIMATOR_METHOD}, n = {DEFAULT_ESTIMATOR_MODES}",
+    }
+
+
+def provenance(rig: Rig | None) -> dict[str, str]:
+    """What a gain file records of the rig it was tuned on (``provenance.rig``): its name,
+    :func:`content_hash` and :func:`line_models`; None is the paper's rig."""
+    rig = Rig() if rig is None else rig
+    return {"name": rig.name, "hash": content_hash(rig), **line_models(rig)}
 
 
 def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -> str | None:
@@ -371,10 +382,13 @@ def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -
     here = provenance(rig)
     if recorded["hash"] == here["hash"]:
         return None
+    # Gain files from before issue 18 record no line models: their truth lines were `jw`.
+    was = recorded.get("truth_lines", f"jw, n = {DEFAULT_TRUTH_MODES}")
+    lines = f" (truth lines {was}, here {here['truth_lines']})" if was != here["truth_lines"] else ""
     return (
         f"warning: {gains_label} was tuned on rig {recorded.get('name', '?')!r} "
         f"({str(recorded['hash'])[:19]}), not on this one ({here['name']!r}, "
-        f"{here['hash'][:19]}); its gains may not suit this rig"
+        f"{here['hash'][:19]}){lines}; its gains may not suit this rig"
     )
 
 

@@ -256,7 +256,7 @@ def test_line_runs_with_a_depth_alone_and_plots_magnitude_and_phase(capsys, tmp_
     target = tmp_path / "bode.png"
     rc, out, err = run_cli(capsys, ["line", "--depth-m", "6000", "--plot", str(target)])
     assert rc == 0 and err == "", err
-    assert "n = 6 modes, method jw" in out  # the plant's own lines are the default
+    assert "n = 6 modes, method fitted" in out  # the plant's own lines are the default
     for f in ("1.000", "10.000", "50.000", "100.000"):  # the default table
         assert f in out
     assert target.stat().st_size > 10_000

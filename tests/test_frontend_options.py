@@ -115,3 +115,30 @@ def test_bad_front_end_entries_name_the_key(tmp_path, text, key):
     with pytest.raises(gains_io.GainsFileError) as e:
         gains_io.load_gains(path)
     assert key in str(e.value)
+
+
+def test_estimator_on_fitted_lines_is_the_fitted_model_and_stays_close_to_jw():
+    # Issue 18: ControllerParams.estimator_lines picks the estimator's line model.  The
+    # closed loop must build the controller from exactly that model, and on the ideal rig
+    # the two estimators give nearly the same tracking (the line model is one part of the
+    # front end; the DC is exact in both), so a large difference would be a wiring error.
+    from hydrajax.closed_loop import simulate_closed_loop
+    from hydrajax.control.model import controller_model
+    from hydrajax.physics.plant import plant_params_at_depth
+
+    plant = plant_params_at_depth(4500.0)
+    jw = gains_io.load_preset("robust_start", "efabc")
+    fitted = replace(jw, estimator_lines="fitted")
+    ref = make_reference("sine", 1.0, TS_S)
+    runs = {}
+    for name, ctrl in (("jw", jw), ("fitted", fitted)):
+        tr = simulate_closed_loop(plant, ctrl, ref)
+        assert np.all(np.isfinite(np.asarray(tr.force_n)))
+        runs[name] = np.asarray(tr.force_n)
+    a, b = (controller_model(plant, TS_S, method=m) for m in ("jw", "fitted"))
+    assert not np.allclose(a.line_bg, b.line_bg)  # the two models differ ...
+    diff = np.max(np.abs(runs["jw"] - runs["fitted"]))
+    # ... and so do the runs (> 1 mN: not the same program), by a small fraction of the
+    # 2 kN amplitude (measured 0.23 N at 4500 m, 0.57 N at 0 m, over 1 s of sine; 5 N is
+    # 20x that and still 0.25 % of the amplitude).
+    assert 1e-3 < diff < 5.0, diff

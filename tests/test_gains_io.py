@@ -56,7 +56,9 @@ def awkward_params(kind: str, seed: int = 0) -> ControllerParams:
     def jitter(x, rel=0.3):
         return float(x) * float(np.exp(rng.uniform(-rel, rel)))
 
-    base = ControllerParams(kind=kind, inflow_model="velocity", include_line_volume=False)
+    base = ControllerParams(
+        kind=kind, inflow_model="velocity", estimator_lines="fitted", include_line_volume=False
+    )
     pi = PIGains(kp_ma_per_n=jitter(6e-4), ki_ma_per_n_s=jitter(5e-3))
     g = base.backstepping
     bs = BacksteppingGains(
@@ -198,6 +200,8 @@ def test_options_default_when_absent(tmp_path):
     loaded = gains_io.load_gains(write_doc(tmp_path, doc))
     d = ControllerParams()
     assert loaded.params.inflow_model == d.inflow_model and loaded.params.adapt == d.adapt
+    # Files from before issue 18 name no estimator lines: they ran the paper's jw.
+    assert loaded.params.estimator_lines == "jw"
     assert loaded.partial is False
 
 
@@ -393,6 +397,8 @@ REJECTIONS = [
     ("fuzzy_in_eabc", "eabc", _set(("fuzzy",), {"firing": "min"}), "fuzzy"),
     ("schema_v2", "pi", _set(("schema",), "hydrajax.gains/v2"), "schema"),
     ("unknown_inflow", "pi", _set(("options", "inflow_model"), "x"), "options.inflow_model"),
+    ("unknown_estimator_lines", "pi", _set(("options", "estimator_lines"), "exact"),
+     "options.estimator_lines"),
     ("option_not_bool", "pi", _set(("options", "adapt"), "yes"), "options.adapt"),
     ("partial_not_bool", "pi", _set(("partial",), 1), "partial"),
     ("gains_not_mapping", "pi", _set(("gains",), [1.0, 2.0]), "gains"),

@@ -2,7 +2,10 @@
 
 ``tests/reference_plant.py`` re-implements SPEC 2-3 from scratch in numpy (its own line
 matrices, with scipy's Bessel functions for the `jw` factors) and integrates it with
-adaptive DOP853 at rtol 1e-12, restarting at each ZOH command jump.
+adaptive DOP853 at rtol 1e-12, restarting at each ZOH command jump.  The reference knows only
+the paper's `jw` lines, so this check pins ``modal_method="jw"`` (issue 18: the truth plant's
+default is `fitted`; its cross-check is the linearised plant against exact lines,
+tests/test_linear_plant.py).
 """
 
 import numpy as np
@@ -16,7 +19,7 @@ from hydrajax.simulate import REFERENCE_SUBSTEPS, SimConfig, simulate_open_loop
 
 @pytest.mark.parametrize("depth_m", [0.0, 4500.0, 11000.0])
 def test_jax_plant_matches_scipy_dop853(depth_m):
-    params = plant_params_at_depth(depth_m)
+    params = plant_params_at_depth(depth_m, modal_method="jw")
     u = np.asarray(standard_command_ma(1.0, scale=3.0))  # 1 s, force swings of ~2 kN
     jax_run = simulate_open_loop(params, u, SimConfig(n_substeps=REFERENCE_SUBSTEPS))
     ref = simulate_reference(

@@ -294,6 +294,11 @@ def test_gains_from_another_rig_warn_in_one_line_and_the_same_rig_is_silent():
     assert rig.gains_rig_warning({}, None, "g.yaml") is None
     msg = rig.gains_rig_warning({}, long, "g.yaml")
     assert "g.yaml" in msg and "ten-metre lines" in msg and "\n" not in msg
+    # A file tuned on the paper's rig with the paper's `jw` truth lines (before issue 18
+    # made `fitted` the default) names the line model that differs.
+    jw_paper = rig.provenance(rig.Rig(modal_method="jw"))
+    msg = rig.gains_rig_warning({"rig": jw_paper}, None, "g.yaml")
+    assert "truth lines jw, n = 6, here fitted, n = 6" in msg and "\n" not in msg
 
 
 def test_tune_verify_reproduce_refuse_a_bad_rig_in_one_line(capsys, tmp_path):

@@ -21,10 +21,13 @@ def test_batched_sweep_equals_loop_at_three_depths():
     for i, z in enumerate(depths):
         tr = simulate_closed_loop(plant_params_at_depth(z), CTRL, make_reference("sine", 1.0))
         m = metrics.sine_metrics(tr.force_n, tr.force_ref_n)
-        # Batched vs single XLA reductions: ~1e-11 of A in force (see test_closed_loop),
-        # i.e. ~1e-9 relative on a ~50 N index.
-        np.testing.assert_allclose(res["sine"]["M_e_n"][i, 0], float(m.M_e_n), rtol=1e-8)
-        np.testing.assert_allclose(res["sine"]["sigma_n"][i, 0], float(m.sigma_n), rtol=1e-8)
+        # Batched vs single XLA programs: the plants agree to ~1e-16, and the closed loop of
+        # the paper's baseline EFABC amplifies that rounding to a few 1e-9 relative on a
+        # ~50 N index within 1 s (measured: up to 9.2e-9 with `jw` truth lines, 1.1e-8 with
+        # `fitted`, at 0 m); 5e-8 keeps a factor ~4 over the worst, far below any real
+        # difference between the batched and the single run (a wrong depth moves M_e by %).
+        np.testing.assert_allclose(res["sine"]["M_e_n"][i, 0], float(m.M_e_n), rtol=5e-8)
+        np.testing.assert_allclose(res["sine"]["sigma_n"][i, 0], float(m.sigma_n), rtol=5e-8)
 
 
 def test_second_parameter_grid_shape_and_effect():

@@ -33,7 +33,7 @@ from hydrajax.cli.common import (
     warn_if_extrapolated,
 )
 from hydrajax.physics import fluid, line
-from hydrajax.physics.plant import DEFAULT_TRUTH_MODES
+from hydrajax.physics.plant import DEFAULT_TRUTH_METHOD, DEFAULT_TRUTH_MODES
 
 # Dense grid used to locate the first resonance: the same 6001 points as tests/test_line.py,
 # so the reported peak does not depend on which frequencies the user asked for.
@@ -42,7 +42,7 @@ PEAK_GRID_START_HZ = 1.0
 # Defaults: the plant's own lines (plant.DEFAULT_TRUTH_MODES, PlantParams.modal_method) and a
 # table around the first resonance (~36-58 Hz at 0-11,000 m).
 DEFAULT_MODES = DEFAULT_TRUTH_MODES
-DEFAULT_METHOD = "jw"  # = PlantParams.modal_method (tests/test_cli.py)
+DEFAULT_METHOD = DEFAULT_TRUTH_METHOD  # = PlantParams.modal_method (tests/test_cli.py)
 DEFAULT_FREQ_HZ = "1,10,50,100"
 # Bode plot: log grid from 0.5 Hz to a few times the first resonance.
 PLOT_START_HZ = 0.5

@@ -23,7 +23,11 @@ from hydrajax.control import backstepping as bs
 from hydrajax.control import estimator as est_mod
 from hydrajax.control.backstepping import BacksteppingGains, BacksteppingState
 from hydrajax.control.fuzzy import FuzzyParams, default_fuzzy_params, fuzzy_outputs
-from hydrajax.control.model import ControllerModel
+from hydrajax.control.model import (
+    DEFAULT_ESTIMATOR_METHOD,
+    ESTIMATOR_LINE_METHODS,
+    ControllerModel,
+)
 from hydrajax.control.pi import PIGains, pi_command
 from hydrajax.control.sensors import Measurement
 
@@ -68,6 +72,8 @@ class ControllerParams:
         prefilter_tau_x_p_s, prefilter_tau_p_s: first-order low-pass on the measured
             displacement and on both measured pressures before the front end, s (0: off).
         inflow_model: estimator chamber-inflow form (static), see ``estimator``.
+        estimator_lines: modal method of the estimator's two lines (static): the paper's
+            ``"jw"`` (default) or ``"fitted"`` (issue 18; ``control.model``).
         include_line_volume: add the line oil to V1, V2 in f1, f2 (static).
         adapt: run the adaptive laws (static; False freezes theta at its initial value).
     """
@@ -82,6 +88,7 @@ class ControllerParams:
     prefilter_tau_x_p_s: jnp.ndarray = 0.0
     prefilter_tau_p_s: jnp.ndarray = 0.0
     inflow_model: str = static_field(default="velocity_compression")
+    estimator_lines: str = static_field(default=DEFAULT_ESTIMATOR_METHOD)
     include_line_volume: bool = static_field(default=True)
     adapt: bool = static_field(default=True)
 
@@ -90,6 +97,11 @@ class ControllerParams:
         if self.kind not in CONTROLLER_KINDS:
             raise ValueError(
                 f"unknown controller kind {self.kind!r}; choose one of {CONTROLLER_KINDS}"
+            )
+        if self.estimator_lines not in ESTIMATOR_LINE_METHODS:
+            raise ValueError(
+                f"unknown estimator_lines {self.estimator_lines!r}; "
+                f"choose one of {ESTIMATOR_LINE_METHODS}"
             )
         if self.inflow_model not in est_mod.INFLOW_MODELS:
             raise ValueError(

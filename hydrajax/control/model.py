@@ -16,6 +16,11 @@ from hydrajax.physics.fluid import FluidProps
 from hydrajax.physics.plant import PlantParams
 
 DEFAULT_ESTIMATOR_MODES = 4  # see estimator.py: n = 2 leaves the fused observer unstable at 0 m
+DEFAULT_ESTIMATOR_METHOD = "jw"
+"""The estimator's line method: the paper's ``jw`` (issue 18 item 3 keeps it; README, Physics:
+at the estimator's few modes neither method is accurate, and ``fitted`` is the worse one at
+11,000 m, experiments/results/line_chain_response.md)."""
+ESTIMATOR_LINE_METHODS = ("jw", "fitted")  # what ControllerParams.estimator_lines may name
 
 
 @pytree_dataclass
@@ -63,7 +68,7 @@ def controller_model(
     *,
     fluid: FluidProps | None = None,
     n_modes: int = DEFAULT_ESTIMATOR_MODES,
-    method: str = "jw",
+    method: str = DEFAULT_ESTIMATOR_METHOD,
 ) -> ControllerModel:
     """Build the controller's model from the rig's nominal data.
 

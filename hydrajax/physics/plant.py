@@ -28,6 +28,13 @@ from hydrajax.physics.line import LineGeometry, ModalLine
 from hydrajax.physics.valve import ValveParams
 
 DEFAULT_TRUTH_MODES = 6  # SPEC 2: plant lines; n = 6 places the first peak within 1.3 %
+DEFAULT_TRUTH_METHOD = "fitted"
+"""The truth plant's line method (issue 18 item 3).  ``fitted`` at n = 6 is within 1.2 % of
+the exact (Bessel) line in all four eq. (1) entries at 44-298 cSt and passive; the paper's
+``jw`` is 20-24 % off in two entries however many modes are used.  Inside the plant the
+linearised chain is 0.2-0.3 % from the exact-line chain with ``fitted`` and 14-26 % with
+``jw`` (experiments/results/line_chain_response.md).  Same state count, no feedthrough.
+The estimator keeps ``jw`` n = 2 (control/model.py)."""
 
 
 @pytree_dataclass
@@ -40,7 +47,7 @@ class PlantParams:
         valve: servo-valve data.
         cylinder: cylinder, piston and load data.
         n_modes: modes per line (static: sets array shapes).
-        modal_method: alpha/beta method of the modal lines (static).
+        modal_method: modal line method, ``"fitted"`` (default) or ``"jw"`` (static).
     """
 
     fluid: FluidProps
@@ -48,7 +55,7 @@ class PlantParams:
     valve: ValveParams = ValveParams()
     cylinder: CylinderParams = CylinderParams()
     n_modes: int = static_field(default=DEFAULT_TRUTH_MODES)
-    modal_method: str = static_field(default="jw")
+    modal_method: str = static_field(default=DEFAULT_TRUTH_METHOD)
 
 
 def plant_params_at_depth(depth_m, temperature_c=2.0, **kwargs) -> PlantParams:

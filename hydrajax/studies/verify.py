@@ -45,6 +45,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax import files, metrics, plotting
+from hydrajax import rig as rig_mod
 from hydrajax.closed_loop import Trajectory, divergence_time_s
 from hydrajax.control.controller import ControllerParams
 from hydrajax.references import make_reference
@@ -315,6 +316,7 @@ def verify(
             "specs": specs_to_dict(specs),
             "ts_s": float(config.ts_s),
             "n_substeps": config.n_substeps,
+            **rig_mod.line_models(rig),
         },
         "specs": results,
         "joint": {
@@ -458,7 +460,8 @@ def markdown(result: dict[str, Any], label: str = "") -> str:
         f"- runs: {s['n_scenarios']} scenarios x {{square, sine}} + "
         f"{len(s['grid_depths_m'])} grid depths x {{square, sine}}, {s['duration_s']:g} s "
         f"each (square indices from [0, {s['square_window_s']:g} s), SPEC 6), "
-        f"Ts = {s['ts_s']:g} s, {s['n_substeps']} RK4 substeps",
+        f"Ts = {s['ts_s']:g} s, {s['n_substeps']} RK4 substeps; truth plant lines "
+        f"{s.get('truth_lines', '?')}, the controller's estimator {s.get('estimator_lines', '?')}",
         f"- depths {'stratified' if s['stratified_depth'] else 'i.i.d. uniform'}; the "
         "controller is built from the nominal rig at the scenario's depth (oil assumed at 2 C)",
         f"- showing {100 * s['eps']:g} % with k = 0 needs "

@@ -350,6 +350,7 @@ fixed validation rigs (seed {rc.validation_seed})."""
             "Ideal rig (no noise, no mismatch): Table 3/4 indices before / after "
             "(true force, 20 s, Ts = 0.01 s)"
         )
+    lines = rig_mod.line_models(c.rig)
     text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
 
 {loss_text}
@@ -358,6 +359,7 @@ fixed validation rigs (seed {rc.validation_seed})."""
   iteration {result.best_iteration} of {result.iterations_done}
 - rejected steps: {result.n_rejected}; diverged runs seen: {n_div}
 - wall time of the job: {wall_s:.0f} s (tuning loop {result.wall_s:.0f} s)
+- line models: truth plant {lines["truth_lines"]}, the controller's estimator {lines["estimator_lines"]}
 
 {robust_text}
 ## {metrics_title}
