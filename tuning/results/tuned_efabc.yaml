@@ -8,14 +8,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 1557.9288794673826
-  k1_per_s: 61.57267633317274
-  k2_per_s: 616.426473465506
-  lambda1: 0.00036824147515969853
-  lambda2: 0.19656147801613993
-  tau_s: 0.0008085377035927685
-  kappa: 0.010091092468764771
-  gamma: 1.4295271066267122e-22
+  w0_rad_per_s: 1633.5797989169494
+  k1_per_s: 60.06020941366898
+  k2_per_s: 608.2417139462663
+  lambda1: 0.0004166491961937091
+  lambda2: 0.23771131633155634
+  tau_s: 0.0009210426434389251
+  kappa: 0.01107225991053214
+  gamma: 1.450815733473998e-22
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,44 +24,49 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 1.2357840339689151e-06
-  scale_de3_s_per_pa: 5.308976954451883e-07
-  centres_e3: [-5.358466338133538, -2.486751958329791, 0.707694348793813, 3.887964619371341, 6.813681502114026,
-    9.360922927277201, 11.884936510283767]
-  widths_e3: [0.7859910324715469, 0.3108599819964759, 4.072701848175273, 0.7279275051278347, 0.3246920078783361,
-    0.4410690976994974, 0.4741514885820093]
-  centres_de3: [-5.153679540751439, -2.4241884506907234, 0.22978904895177443, 2.8122314925240848, 4.744439777801537,
-    5.863526015661515, 7.137332129628842]
-  widths_de3: [3.306817934756653, 2.683268741449568, 1.623451484491479, 0.37072842212451074, 0.4078363874680055,
-    1.7709132045647937, 1.493788133602531]
-  centres_u1: [-3.0, -1.5123797946366926, 0.030768040520493756, 1.4987473138678729, 2.343353613166772,
-    2.8263542540243503, 3.0]
-  centres_u2: [-1.0, -0.8274540339811473, -0.6823016089324128, 0.579696364673342, 0.8655717552741942,
-    0.9333286313716955, 1.0]
-  delta_k1_per_s: 6.5612589744469965
-  delta_k2_per_s: 1000.7892882283757
+  scale_e3_per_pa: 2.615769494555697e-06
+  scale_de3_s_per_pa: 3.224250480591953e-07
+  centres_e3: [-4.852117172787937, -2.0344768650135534, 1.2678771263886786, 4.351803379481303, 7.225830187409093,
+    9.745953123283375, 12.243277751244497]
+  widths_e3: [1.4405815199028673, 0.13681990733770225, 2.5984641048388535, 0.7687832494348714, 0.3410646063967009,
+    0.4549442845416042, 0.4868767654343537]
+  centres_de3: [-5.323635746532246, -2.7738521473607975, -0.40387117514418724, 1.979342962043432, 3.7880405960074435,
+    5.080179487094449, 6.477806060842161]
+  widths_de3: [3.9844767939045087, 3.1166935854918654, 2.1293849009397476, 0.19254877102287593, 0.5366376131021391,
+    1.1501928360137876, 1.2205158982156081]
+  centres_u1: [-3.0, -1.546335999026315, -0.02148651882838104, 1.5773574662309429, 2.3739005813327134,
+    2.81093325466233, 3.0]
+  centres_u2: [-1.0, -0.8827560100395297, -0.8012656281058044, 0.4841706691587766, 0.9022788623239968,
+    0.9513881244597899, 1.0]
+  delta_k1_per_s: 6.296518542830894
+  delta_k2_per_s: 1071.25387796288
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 244.44917315351236
-  prefilter_tau_x_p_s: 0.0010857373216368873
-  prefilter_tau_p_s: 0.013242125624704459
+  dc_anchor_rad_per_s: 245.28893408829504
+  prefilter_tau_x_p_s: 0.0014603050890667425
+  prefilter_tau_p_s: 0.011081597802006033
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T18:52:44Z'
+  created_utc: '2026-12-20T09:10:16Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 1.4454203314769583
+  loss_value: 1.6702734104923935
   iterations: 160
   best_iteration: 120
   seed: 0
   optax_version: 0.2.9
+  rig:
+    name: paper rig (Table 2)
+    hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    truth_lines: fitted, n = 6
+    estimator_lines: jw, n = 4
   config:
     controller: efabc
     start: robust_start
@@ -123,160 +128,160 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 946.4710027959991
+  wall_s: 305.457417833
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.38
-        e_s_pct: 7.637368071300443e-12
-        delta_pct: 0.004698062017394022
+        e_s_pct: 7.339053809118922e-12
+        delta_pct: 5.668203619961787e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 7.641460797458422e-12
-        delta_pct: 0.005029790845560455
+        e_s_pct: 7.33530214347411e-12
+        delta_pct: 6.0671842561532685e-05
         finite: true
       sine:
-        M_e_n: 122.79537762838197
-        mu_n: -1.2661557059222366
-        sigma_n: 72.32923350656921
+        M_e_n: 121.63022752976678
+        mu_n: -1.288224651156099
+        sigma_n: 71.67416794328409
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 114.97040627348338
-        mu_n: -1.3147733043441658
-        sigma_n: 66.7458175478665
+        M_e_n: 113.32756777969746
+        mu_n: -1.336964637840503
+        sigma_n: 65.75709384761329
         finite: true
     after:
       square:
-        t_s_s: 0.06
-        e_s_pct: 3.6834535421803595e-14
-        delta_pct: 0.2743379997453417
-        finite: true
-        healthy: true
-        health_reasons: ''
-      square_estimated:
-        t_s_s: 0.06
-        e_s_pct: 4.024514055345208e-14
-        delta_pct: 0.47279506083864364
-        finite: true
-      sine:
-        M_e_n: 18.698488782915476
-        mu_n: 0.17017322678290503
-        sigma_n: 1.0387264280403667
-        finite: true
-        healthy: true
-        health_reasons: ''
-      sine_estimated:
-        M_e_n: 22.11419729278363
-        mu_n: 0.17146124824233244
-        sigma_n: 2.9695953869848366
-        finite: true
-  depth_4500_m:
-    before:
-      square:
-        t_s_s: 0.4
-        e_s_pct: 3.4874624407166267e-07
-        delta_pct: 0.006441300723736276
-        finite: true
-        healthy: true
-        health_reasons: ''
-      square_estimated:
-        t_s_s: 0.38
-        e_s_pct: 3.5993789890653715e-07
-        delta_pct: 0.006896065167086363
-        finite: true
-      sine:
-        M_e_n: 123.34379549883818
-        mu_n: -1.2698932129004572
-        sigma_n: 73.49907409247837
-        finite: true
-        healthy: true
-        health_reasons: ''
-      sine_estimated:
-        M_e_n: 106.35824940299665
-        mu_n: -1.3708328541992139
-        sigma_n: 61.37688005983994
-        finite: true
-    after:
-      square:
-        t_s_s: 0.09
-        e_s_pct: 1.348325895378366e-13
-        delta_pct: 0.3040682501132437
+        t_s_s: 0.07
+        e_s_pct: 3.8539837987627837e-14
+        delta_pct: 1.142761879722059
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.08
-        e_s_pct: 5.900346877751872e-14
-        delta_pct: 0.4173834041084433
+        e_s_pct: 1.807620719773695e-14
+        delta_pct: 1.5143274080081937
         finite: true
       sine:
-        M_e_n: 20.545609196530872
-        mu_n: 0.1585321497239597
-        sigma_n: 7.101467366014185
+        M_e_n: 21.04196086491212
+        mu_n: 0.16088630070875384
+        sigma_n: 2.883714151291916
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 17.762772702529702
-        mu_n: 0.15041803179001267
-        sigma_n: 2.6973608819296535
+        M_e_n: 21.00731682129654
+        mu_n: 0.16085783006077925
+        sigma_n: 2.8991837379349263
+        finite: true
+  depth_4500_m:
+    before:
+      square:
+        t_s_s: 0.4
+        e_s_pct: 1.6032486496442288e-07
+        delta_pct: 0.0025580228503145007
+        finite: true
+        healthy: true
+        health_reasons: ''
+      square_estimated:
+        t_s_s: 0.37
+        e_s_pct: 1.6542417142773046e-07
+        delta_pct: 0.0027383453763377475
+        finite: true
+      sine:
+        M_e_n: 122.63977030061017
+        mu_n: -1.2736410842635844
+        sigma_n: 73.1024971976566
+        finite: true
+        healthy: true
+        health_reasons: ''
+      sine_estimated:
+        M_e_n: 105.288852330047
+        mu_n: -1.3740647300383113
+        sigma_n: 60.72514339036435
+        finite: true
+    after:
+      square:
+        t_s_s: 0.09
+        e_s_pct: 9.51558831729926e-14
+        delta_pct: 0.5806309448726893
+        finite: true
+        healthy: true
+        health_reasons: ''
+      square_estimated:
+        t_s_s: 0.08
+        e_s_pct: 1.9781509763561188e-14
+        delta_pct: 0.7868638736350136
+        finite: true
+      sine:
+        M_e_n: 22.823966745474994
+        mu_n: 0.15460125371515873
+        sigma_n: 9.114627563975917
+        finite: true
+        healthy: true
+        health_reasons: ''
+      sine_estimated:
+        M_e_n: 16.89547810031826
+        mu_n: 0.14421996178852717
+        sigma_n: 2.6456433625700986
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.5
-        e_s_pct: 0.00011170617491336543
-        delta_pct: 0.0015938279472834437
+        e_s_pct: 8.56409852382285e-05
+        delta_pct: 0.0012048424737713503
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.44
-        e_s_pct: 0.00011620960023083172
-        delta_pct: 0.0017075563217190393
+        e_s_pct: 8.909041095284919e-05
+        delta_pct: 0.0012908177813756084
         finite: true
       sine:
-        M_e_n: 151.71593705524492
-        mu_n: -0.736219555824784
-        sigma_n: 95.48315244599841
+        M_e_n: 151.1131548279344
+        mu_n: -0.7357518006025148
+        sigma_n: 95.1002781949928
         finite: true
         healthy: false
-        health_reasons: error RMS 125.7 N over [19.00, 20.00) s > 100 N (2.5 % of A)
+        health_reasons: error RMS 125.1 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 96.90612786076622
-        mu_n: -1.1213407177202661
-        sigma_n: 56.14572364050465
+        M_e_n: 96.1261691653425
+        mu_n: -1.1187951732102293
+        sigma_n: 55.64175400103701
         finite: true
     after:
       square:
         t_s_s: 0.19
-        e_s_pct: 5.798028723802417e-13
-        delta_pct: 0.002916559732989299
+        e_s_pct: 7.503331289626659e-13
+        delta_pct: 0.003211401509645384
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.14
-        e_s_pct: 1.2505552149377762e-13
-        delta_pct: 5.689181195793912
+        t_s_s: 0.16
+        e_s_pct: 1.4779288903810084e-13
+        delta_pct: 6.060973339802535
         finite: true
       sine:
-        M_e_n: 48.98803475687805
-        mu_n: 0.2586252230602768
-        sigma_n: 34.38000108176477
+        M_e_n: 51.64657059714011
+        mu_n: 0.2624544779524755
+        sigma_n: 36.26780337045527
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 10.936533100640647
-        mu_n: 0.13956206753192285
-        sigma_n: 2.42071136644071
+        M_e_n: 10.731058048901852
+        mu_n: 0.13715881293335652
+        sigma_n: 2.378911844178267
         finite: true
   robust_validation:
     rigs: 32
@@ -288,19 +293,19 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 1.6700034046436485
-        worst_margin: 1.3299965953563515
-        median_value: 1.13909693041104
+        worst_value: 1.7875748312306312
+        worst_margin: 1.2124251687693688
+        median_value: 1.190342135425925
         worst_rig:
-          depth_m: 3047.0367937555293
-          temperature_c: 3.876824238118588
-          beta_scale: 1.124415438365969
-          stiffness_scale: 1.0536651778043997
-          kq_scale: 1.053631339209757
-          p_supply_pa: 15589185.437241374
+          depth_m: 369.8356602988813
+          temperature_c: 4.181275904849446
+          beta_scale: 0.7354214621573683
+          stiffness_scale: 1.726190773562545
+          kq_scale: 0.9878833293382389
+          p_supply_pa: 15137153.517107585
           line_length_m: 3.474
-          coulomb_n: 71.872338437309
-          damping_scale: 0.7954794901939529
+          coulomb_n: 231.77719813554447
+          damping_scale: 1.1548365974879915
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -335,10 +340,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.53125
-        worst_value: 76.44971608700871
-        worst_margin: -16.44971608700871
-        median_value: 59.64841649427878
+        pass_rate: 0.4375
+        worst_value: 79.40740723450745
+        worst_margin: -19.407407234507446
+        median_value: 61.28436496494712
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -355,5 +360,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.53125
+    pass_all: 0.4375
     diverged: 0
