@@ -186,8 +186,10 @@ def test_closed_loop_gradient_equals_autodiff():
     assert float(val) == float(val_ref)
     # Different backward programs: rounding amplified by the adaptive law over 0.5 s,
     # as between sharded and single-device gradients (README Findings 5); measured
-    # 1.1e-10 relative for w0 (a small gradient, -2.8e-9) and 3e-15 for k1.
-    np.testing.assert_allclose(np.asarray(grad), np.asarray(grad_ref), rtol=1e-9)
+    # 1.1e-10 relative for w0 (a small gradient, -2.8e-9) and 3e-15 for k1 with the jw
+    # truth lines, 1.6e-9 for w0 (-4.4e-10, 1e-3 of the k1 component) with fitted ones.
+    # 1e-8 keeps a factor 6; a wrong adjoint term is off at 1e-3 or worse.
+    np.testing.assert_allclose(np.asarray(grad), np.asarray(grad_ref), rtol=1e-8)
 
 
 def test_auto_adjoint_stores_within_budget_only():

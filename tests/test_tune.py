@@ -226,8 +226,11 @@ def test_staged_gradient_equals_one_program_autodiff(problem):
     # one parameter the finite-difference test above cannot check).  Two XLA programs, so
     # rounding lifted by the loop (README Findings 5): measured on this 2 s problem J 3e-10,
     # the gradient 8e-9 and its w0 element 4e-8 relative (5e-12 / 5e-11 at 0.5 s), the size
-    # of the loss's response to a 1e-15 change of its inputs.  Asserted at 1e-8 of J, 1e-7
-    # of the gradient norm and 1e-6 of w0's element; a dropped dependency would be O(1).
+    # of the loss's response to a 1e-15 change of its inputs.  With the fitted truth lines
+    # (issue 18) the w0 element is -2.2e-5 (1.5e-5 of the gradient norm) and differs by
+    # 2.7e-4 relative, while a 1e-15 relative change of z moves it by up to 1.1e-3 in either
+    # program: rounding, again.  Asserted at 1e-8 of J, 1e-7 of the gradient norm and 1e-2
+    # of w0's element (10x that sensitivity); a dropped dependency would be O(1).
     base, z0, spec, batch = problem["base"], problem["z0"], problem["spec"], problem["batch"]
     scales = jnp.ones((len(REFS), len(DEPTHS)))  # any fixed scales, the same for both
     key = jax.random.PRNGKey(0)
@@ -245,7 +248,7 @@ def test_staged_gradient_equals_one_program_autodiff(problem):
     assert np.linalg.norm(g_staged - g_fused) <= 1e-7 * np.linalg.norm(g_fused)
     i = spec.index("w0_rad_per_s", 0)
     assert g_fused[i] != 0.0
-    np.testing.assert_allclose(g_staged[i], g_fused[i], rtol=1e-6)
+    np.testing.assert_allclose(g_staged[i], g_fused[i], rtol=1e-2)
     print(
         "rel dJ",
         abs(float(j_staged) / float(j_fused) - 1),
