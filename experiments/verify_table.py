@@ -1,7 +1,8 @@
 """README's verification tables, rendered from the committed ``hydrajax verify`` JSON files.
 
 Each row reads one ``verify --json`` result: the scenario rows give the pass rates of
-overshoot <= 5 %, t_s <= 0.3 s, both, sine M_e <= 60 N and <= 80 N, the M_e median / 95th
+verify's specs (overshoot <= 5 %, t_s <= 0.3 s, both, sine M_e <= 60 N: each run's margin
+>= 0) and of sine M_e <= 80 N, the M_e median / 95th
 percentile / worst and the worst overshoot; the grid rows (noise-free, ideal sensors) give the
 worst overshoot and t_s and the M_e range over depth.  Every row states the truth plant's and
 the estimator's line models that the JSON records (files from before issue 18 record none:
@@ -23,7 +24,7 @@ RESULTS = ROOT / "experiments" / "results"
 
 # (label, JSON) of README's realistic-rig table, in its order.
 ROWS = (
-    ("nominal-tuned EFABC (before issue 14)", "verify_tuned_efabc_issue14_baseline/verify.json"),
+    ("nominal-tuned EFABC (the ideal-rig job)", "verify_tuned_efabc_issue14_baseline/verify.json"),
     ("robust EFABC (`tuned_efabc.yaml`)", "verify_robust_efabc.json"),
     ("robust EABC (`tuned_eabc.yaml`)", "verify_robust_eabc.json"),
     ("robust PI (`tuned_pi.yaml`)", "verify_robust_pi.json"),
@@ -31,7 +32,7 @@ ROWS = (
 )
 GRID_ROWS = ROWS[1:4]
 
-OVERSHOOT_PCT, SETTLING_S, ME_TUNED_N, ME_ASKED_N = 5.0, 0.3, 60.0, 80.0
+ME_ASKED_N = 80.0  # issue 14's acceptance; the other columns are verify's own specs
 
 
 def _lines(settings: dict) -> str:
@@ -62,14 +63,19 @@ def summary_row(label: str, path: pathlib.Path | str) -> str:
     """One realistic-rig row from a ``verify --json`` file."""
     d = json.loads(pathlib.Path(path).read_text())
     runs = d["runs"]
+    # Pass / fail as verify judges it: its margins (a never-settled square fails overshoot
+    # too, since its overshoot is not measured within the settling window).
+    ok = {
+        n: np.array([r["margins"][n] is not None and r["margins"][n] >= 0.0 for r in runs])
+        for n in runs[0]["margins"]
+    }  # None: -inf (never settled or diverged), a violation
     ov = np.array([_value(r["delta_pct"]) for r in runs])
-    ts = np.array([_value(r["t_s_s"]) for r in runs])
     me = np.array([_value(r["M_e_n"]) for r in runs])
     pct = lambda m: f"{100.0 * np.mean(m):.1f} %"  # noqa: E731
     return (
-        f"| {label} | {_lines(d['settings'])} | {pct(ov <= OVERSHOOT_PCT)} | "
-        f"{pct(ts <= SETTLING_S)} | {pct((ov <= OVERSHOOT_PCT) & (ts <= SETTLING_S))} | "
-        f"{pct(me <= ME_TUNED_N)} | {pct(me <= ME_ASKED_N)} | "
+        f"| {label} | {_lines(d['settings'])} | {pct(ok['overshoot_pct'])} | "
+        f"{pct(ok['settling_time_s'])} | {pct(ok['overshoot_pct'] & ok['settling_time_s'])} | "
+        f"{pct(ok['sine_max_error_n'])} | {pct(me <= ME_ASKED_N)} | "
         f"{np.median(me):.1f} / {np.percentile(me, 95):.1f} / {me.max():.1f} | "
         f"{ov.max():.1f} % | {d['diverged']} / {d['never_settled']} |"
     )

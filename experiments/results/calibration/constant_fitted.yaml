@@ -9,7 +9,7 @@ line:
   diameter_m: 0.004
   length_m: 3.474
   n_modes: 6
-  modal_method: jw
+  modal_method: fitted
 cylinder:
   a1_m2: 0.002375
   a2_m2: 0.001885
@@ -46,12 +46,12 @@ calibration:
   depth_m: 0.0
   logs:
   - file: /work/main/experiments/results/calibration/constant.csv
-    hash: sha256:6d7de2f36014f53a714f9a04c47614e42105058ea3320f1fe8dca53666e5b372
+    hash: sha256:fb65e3cd436159af50f85c019a5c89c92a7f9df00141ea99d896e49c618b1d3e
   fitted:
     fluid.beta_e_scale:
       start: 1.0
       value: 1.0
-      standard_error: 65756810855.59416
+      standard_error: 2973580924.917795
       identifiable: false
     valve.k_q:
       start: 0.000466
@@ -61,50 +61,50 @@ calibration:
     cylinder.f_coulomb_n:
       start: 10.0
       value: 10.0
-      standard_error: 3714640116549022.5
+      standard_error: 4136999235830816.5
       identifiable: false
     cylinder.stiffness_n_per_m:
       start: 50000000.0
       value: 50000000.0
-      standard_error: 7.380886376114289e+19
+      standard_error: 7.515323211188229e+19
       identifiable: false
   correlation:
   - - 1.0
     - null
-    - 0.008206826662023468
-    - 0.036572678011298196
+    - 0.005163059398991384
+    - 0.14317887210519223
   - - null
     - 1.0
     - null
     - null
-  - - 0.008206826662027907
+  - - 0.005163059398999763
     - null
     - 1.0
-    - 0.03988649447603289
-  - - 0.03657267801129798
+    - 0.04438635662986344
+  - - 0.1431788721073012
     - null
-    - 0.03988649447598356
+    - 0.044386356629735814
     - 1.0
-  cost_before: 0.9999999999999999
-  cost_after: 0.9999999999999999
+  cost_before: 1.0
+  cost_after: 1.0
   residual_rms:
     x_p_m:
     - 5.637410753173836e-07
     - 5.637410753173836e-07
     p1s_pa:
-    - 10880.122245126111
-    - 10880.122245126111
+    - 10880.122245126271
+    - 10880.122245126271
     p2s_pa:
-    - 10657.110782355026
-    - 10657.110782355026
+    - 10657.110782354079
+    - 10657.110782354079
     force_n:
     - 11.645222351700783
     - 11.645222351700783
   problems:
-  - 'fluid.beta_e_scale: standard error 6.6e+10 times the value: not identifiable
-    from these logs'
+  - 'fluid.beta_e_scale: standard error 3e+09 times the value: not identifiable from
+    these logs'
   - 'valve.k_q: the logs do not depend on it (zero sensitivity)'
-  - 'cylinder.f_coulomb_n: standard error 3.7e+14 times the value: not identifiable
+  - 'cylinder.f_coulomb_n: standard error 4.1e+14 times the value: not identifiable
     from these logs'
   - 'cylinder.stiffness_n_per_m: standard error 1.5e+12 times the value: not identifiable
     from these logs'

@@ -8,7 +8,7 @@ line:
   diameter_m: 0.004
   length_m: 3.474
   n_modes: 6
-  modal_method: jw
+  modal_method: fitted
 cylinder:
   a1_m2: 0.002375
   a2_m2: 0.001885

@@ -5,17 +5,18 @@ controller: efabc
 partial: false
 options:
   inflow_model: velocity_compression
+  estimator_lines: jw
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 23.176157544177425
-  k1_per_s: 43.59382470925121
-  k2_per_s: 1070.590175963669
-  lambda1: 0.003621245251239969
-  lambda2: 0.13180224901673213
-  tau_s: 0.0014895483567186549
-  kappa: 0.9884239056112722
-  gamma: 3.722954147342896e-22
+  w0_rad_per_s: 98.55336277030041
+  k1_per_s: 35.876601857370545
+  k2_per_s: 1137.3032528434715
+  lambda1: 0.0023804952018580587
+  lambda2: 2.6684308899783726
+  tau_s: 0.003264412857836239
+  kappa: 0.999674495003383
+  gamma: 3.175275467432401e-24
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,22 +25,22 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 2.8103825892049854e-06
-  scale_de3_s_per_pa: 1.9972006015380366e-07
-  centres_e3: [-6.414901888098629, -4.674107444738281, -2.3879817879060172, -1.2842683130885253, 1.9357993312188877,
-    4.489474286658261, 7.141959162555144]
-  widths_e3: [0.4671266428932317, 0.20227921184573405, 4.1585475557739136, 0.4133509453735577, 0.21570440243249114,
-    0.4762978002519594, 0.4211308990203414]
-  centres_de3: [-5.0780277364531665, -2.353364423958258, 0.2594840225674373, 2.779097258433182, 5.558731429603512,
-    7.581895991156124, 9.339363985882192]
-  widths_de3: [0.13100810058642837, 0.4160799240766936, 2.7340133792115564, 1.667058856420355, 0.381938361391364,
-    0.23380570902148687, 0.6148023957991877]
-  centres_u1: [-3.0, -1.5462765892207204, 0.23142971138444413, 1.9566322326427548, 2.4072498559291304,
-    2.722768089824508, 3.0]
-  centres_u2: [-1.0, -0.26671467512426605, 0.3685607259473904, 0.664810337443805, 0.7498578620466483,
-    0.8734910700997673, 1.0]
-  delta_k1_per_s: 11.9712398146581
-  delta_k2_per_s: 157.53363075656495
+  scale_e3_per_pa: 6.112150059901474e-06
+  scale_de3_s_per_pa: 2.04071921671612e-07
+  centres_e3: [-6.530568871445252, -4.782718328036549, -2.8051174423344785, -1.0022037721165087, 1.2833420057034908,
+    3.0134364328170418, 5.068621952418957]
+  widths_e3: [0.24772447310783371, 1.6374871072586683, 2.6420002161104508, 0.4735664551589258, 0.4038427963127946,
+    0.8076412926155838, 0.8309316895987618]
+  centres_de3: [-6.342964200354845, -4.594544761430392, -2.7966528615757134, -0.7502250765780181, 1.5769541096083706,
+    3.33901740180505, 5.155876691690674]
+  widths_de3: [0.3131156975112628, 0.2803295313961098, 0.39120139462458187, 2.2896696680617317, 0.3862668122505761,
+    0.5138113791451387, 0.8720786479865428]
+  centres_u1: [-3.0, -1.3043174706799747, 0.09056956742592304, 1.847421631354404, 2.272026870187185, 2.635215656753342,
+    3.0]
+  centres_u2: [-1.0, -0.3803906923893122, 0.2065527028812848, 0.6561512462335064, 0.7644042393815291,
+    0.8823523319219262, 1.0]
+  delta_k1_per_s: 7.067104898008617
+  delta_k2_per_s: 311.2670905854034
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
@@ -47,17 +48,22 @@ fuzzy:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T05:22:38Z'
+  created_utc: '2026-12-20T09:29:47Z'
   source: hydrajax tune
   start: baseline
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.02182556558607971
+  loss_value: 0.09813297703273152
   iterations: 275
-  best_iteration: 272
+  best_iteration: 275
   seed: 0
   optax_version: 0.2.9
+  rig:
+    name: paper rig (Table 2)
+    hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    truth_lines: fitted, n = 6
+    estimator_lines: jw, n = 4
   config:
     controller: efabc
     start: baseline
@@ -86,134 +92,158 @@ provenance:
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
-  wall_s: 203.43225615099982
+  wall_s: 268.22645863599996
 metrics:
   depth_0_m:
     before:
       square:
-        t_s_s: 0.52
-        e_s_pct: 0.04700601464298972
-        delta_pct: 21.504353273377614
+        t_s_s: 0.73
+        e_s_pct: 0.024469342268291706
+        delta_pct: 26.321421266854937
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
-        t_s_s: 0.52
-        e_s_pct: 0.04533730919823665
-        delta_pct: 21.502657239693168
+        t_s_s: 0.73
+        e_s_pct: 0.023600567862768346
+        delta_pct: 26.320941397928344
         finite: true
       sine:
-        M_e_n: 68.63498588242126
-        mu_n: -0.8811610875726854
-        sigma_n: 13.355157145341174
+        M_e_n: 63.058194499515324
+        mu_n: -0.6774610974927918
+        sigma_n: 8.122590877904884
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 68.64837740653518
-        mu_n: -0.875685760579071
-        sigma_n: 13.348553810816371
+        M_e_n: 63.0666243174761
+        mu_n: -0.6747880778578426
+        sigma_n: 8.115933171623764
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 0.002878852462676264
-        delta_pct: 25.339938528932
+        t_s_s: 0.3
+        e_s_pct: 0.0074568490983417625
+        delta_pct: 30.016638120572704
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
-        t_s_s: 0.19
-        e_s_pct: 0.002094224151397043
-        delta_pct: 22.768890229622933
+        t_s_s: 0.3
+        e_s_pct: 0.006302933168217578
+        delta_pct: 29.407189554959974
         finite: true
       sine:
-        M_e_n: 14.07247620490606
-        mu_n: -0.14503782514557953
-        sigma_n: 0.755516485276617
+        M_e_n: 22.065941457522406
+        mu_n: -0.2794036843480308
+        sigma_n: 1.6827522114039681
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 13.766130875028693
-        mu_n: -0.14286968255881127
-        sigma_n: 0.747628846809799
+        M_e_n: 21.974881678096658
+        mu_n: -0.24703844313613024
+        sigma_n: 1.6461539541505938
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.67
-        e_s_pct: 0.011084182717380486
-        delta_pct: 27.17604481593873
+        e_s_pct: 0.006626416659510483
+        delta_pct: 29.913939959463253
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
         t_s_s: 0.67
-        e_s_pct: 0.010265762232751854
-        delta_pct: 27.173085126908653
+        e_s_pct: 0.006137187526260391
+        delta_pct: 29.90962595152928
         finite: true
       sine:
-        M_e_n: 53.59000785190433
-        mu_n: -0.4525442033070559
-        sigma_n: 5.377045470629621
+        M_e_n: 51.82661975160478
+        mu_n: -0.39725613362449863
+        sigma_n: 5.555359906166721
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 53.59097940978471
-        mu_n: -0.4512546381529319
-        sigma_n: 5.365638275777116
+        M_e_n: 51.81973019663785
+        mu_n: -0.3964619509473533
+        sigma_n: 5.54750698915895
         finite: true
     after:
       square:
-        t_s_s: 0.07
-        e_s_pct: 0.000737204201873169
-        delta_pct: 20.44043843676725
+        t_s_s: 0.32
+        e_s_pct: 0.008012886969866372
+        delta_pct: 41.093165212910364
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
-        t_s_s: 0.07
-        e_s_pct: 0.00017539176996046992
-        delta_pct: 21.872529898525205
+        t_s_s: 0.32
+        e_s_pct: 0.005730339471227921
+        delta_pct: 40.84842235189819
         finite: true
       sine:
-        M_e_n: 11.31071902714289
-        mu_n: -0.02300766051247357
-        sigma_n: 0.45578954314978937
+        M_e_n: 16.89208485010043
+        mu_n: -0.11831291915680472
+        sigma_n: 1.212606779723697
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 11.363952308745711
-        mu_n: -0.022489588487452954
-        sigma_n: 0.45169685879418586
+        M_e_n: 16.97333558813102
+        mu_n: -0.09363190920051097
+        sigma_n: 1.1352026586329897
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.64
-        e_s_pct: 0.0011967113106943544
-        delta_pct: 35.28632384539312
+        e_s_pct: 0.0009468053291826664
+        delta_pct: 36.59438553622376
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
         t_s_s: 0.64
-        e_s_pct: 0.0009477657296251892
-        delta_pct: 35.27874238983259
+        e_s_pct: 0.0007498562132268489
+        delta_pct: 36.58701934773994
         finite: true
       sine:
-        M_e_n: 46.73619909568819
-        mu_n: -0.2777585798885807
-        sigma_n: 8.511809725703493
+        M_e_n: 46.65057177286013
+        mu_n: -0.2680848877037263
+        sigma_n: 9.1574137732211
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 46.71884284996045
-        mu_n: -0.27750584336055634
-        sigma_n: 8.508238219355594
+        M_e_n: 46.633314266801065
+        mu_n: -0.2678603743470494
+        sigma_n: 9.15454426086698
         finite: true
     after:
       square:
-        t_s_s: 0.18
-        e_s_pct: 0.00048776022462084266
-        delta_pct: 56.54952341067171
+        t_s_s: 0.44
+        e_s_pct: 0.0042390503789179095
+        delta_pct: 60.483059456583334
         finite: true
+        healthy: true
+        health_reasons: ''
       square_estimated:
-        t_s_s: 0.18
-        e_s_pct: 0.00013272647885332844
-        delta_pct: 56.09762486911356
+        t_s_s: 0.44
+        e_s_pct: 0.0018315500629790904
+        delta_pct: 60.44685292853453
         finite: true
       sine:
-        M_e_n: 10.827569893514525
-        mu_n: 0.05085771114048866
-        sigma_n: 0.5220509929544986
+        M_e_n: 15.633121832902308
+        mu_n: -0.023903482479367428
+        sigma_n: 1.9419914229908617
         finite: true
+        healthy: true
+        health_reasons: ''
       sine_estimated:
-        M_e_n: 10.719510395199444
-        mu_n: 0.051031959236297324
-        sigma_n: 0.5164663574452841
+        M_e_n: 15.570565459511023
+        mu_n: -0.016939446160964083
+        sigma_n: 1.9209661300295475
         finite: true
