@@ -108,7 +108,8 @@ def main() -> None:
                 {"source": "robust_start preset, options.estimator_lines: fitted"},
             )
             cfg = yaml.safe_load((ROOT / "tuning" / "robust.yaml").read_text())
-            cfg["controller"] = kind
+            # The file keeps its controller (efabc): `--controller` below switches it and
+            # drops the freeze entries that are not the other controller's tunables (CLI).
             cfg["start"] = str(start.relative_to(ROOT))
             config.write_text(
                 "# tuning/robust.yaml with the start gains' estimator on fitted lines "

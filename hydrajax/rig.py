@@ -355,21 +355,26 @@ def content_hash(rig: Rig) -> str:
     return "sha256:" + hashlib.sha256(blob.encode()).hexdigest()
 
 
-def line_models(rig: Rig | None) -> dict[str, str]:
+def line_models(
+    rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD
+) -> dict[str, str]:
     """Which line models made a result (issue 18: everything committed says so): the truth
-    plant's (the rig's ``modal_method`` and ``n_modes``) and the controller's estimator's."""
+    plant's (the rig's ``modal_method`` and ``n_modes``) and the controller's estimator's
+    (``ControllerParams.estimator_lines``, with ``DEFAULT_ESTIMATOR_MODES`` modes)."""
     rig = Rig() if rig is None else rig
     return {
         "truth_lines": f"{rig.modal_method}, n = {rig.n_modes}",
-        "estimator_lines": f"{DEFAULT_ESTIMATOR_METHOD}, n = {DEFAULT_ESTIMATOR_MODES}",
+        "estimator_lines": f"{estimator_method}, n = {DEFAULT_ESTIMATOR_MODES}",
     }
 
 
-def provenance(rig: Rig | None) -> dict[str, str]:
+def provenance(
+    rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD
+) -> dict[str, str]:
     """What a gain file records of the rig it was tuned on (``provenance.rig``): its name,
     :func:`content_hash` and :func:`line_models`; None is the paper's rig."""
     rig = Rig() if rig is None else rig
-    return {"name": rig.name, "hash": content_hash(rig), **line_models(rig)}
+    return {"name": rig.name, "hash": content_hash(rig), **line_models(rig, estimator_method)}
 
 
 def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -> str | None:

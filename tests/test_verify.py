@@ -168,6 +168,17 @@ def test_verification_statistics_on_synthetic_runs(monkeypatch, tmp_path):
     assert "2 violations in 12 scenarios" in (tmp_path / "report.md").read_text(encoding="utf-8")
 
 
+def test_report_states_the_truth_and_the_estimator_line_models(monkeypatch):
+    # Issue 18: every result says which line models made it; the estimator's is the gain
+    # file's option, not the library default.
+    monkeypatch.setattr(v, "run_rows", _fake_rows(2, 0))
+    for method in ("jw", "fitted"):
+        res = v.verify(ControllerParams(estimator_lines=method), n_scenarios=2, grid_depths_m=[])
+        assert res["settings"]["truth_lines"] == "fitted, n = 6"  # the plant's default
+        assert res["settings"]["estimator_lines"] == f"{method}, n = 4"
+        assert f"the controller's estimator {method}, n = 4" in v.markdown(res)
+
+
 def test_divergence_and_a_never_settled_grid_fail_the_verification(monkeypatch):
     n, g = 12, 2  # the same n as above: one compile of the sampler
     monkeypatch.setattr(v, "run_rows", _fake_rows(n, g, diverged=[2], grid_never=[1]))

@@ -316,7 +316,7 @@ def verify(
             "specs": specs_to_dict(specs),
             "ts_s": float(config.ts_s),
             "n_substeps": config.n_substeps,
-            **rig_mod.line_models(rig),
+            **rig_mod.line_models(rig, ctrl.estimator_lines),
         },
         "specs": results,
         "joint": {

@@ -350,7 +350,7 @@ fixed validation rigs (seed {rc.validation_seed})."""
             "Ideal rig (no noise, no mismatch): Table 3/4 indices before / after "
             "(true force, 20 s, Ts = 0.01 s)"
         )
-    lines = rig_mod.line_models(c.rig)
+    lines = rig_mod.line_models(c.rig, result.base.estimator_lines)
     text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
 
 {loss_text}
@@ -408,7 +408,7 @@ def provenance(result, loss_value: float, wall_s: float | None = None) -> dict[s
         "best_iteration": int(result.best_iteration),
         "seed": int(c.seed),
         "optax_version": optax.__version__,
-        "rig": rig_mod.provenance(c.rig),
+        "rig": rig_mod.provenance(c.rig, result.base.estimator_lines),
         "config": c.to_dict(),
     }
     if wall_s is not None:
