@@ -5,30 +5,36 @@ controller: pi
 partial: false
 options:
   inflow_model: velocity_compression
+  estimator_lines: jw
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 324.7501769314611
-  kp_ma_per_n: 0.0004319712736393535
-  ki_ma_per_n_s: 0.0031114265126887487
+  w0_rad_per_s: 503.5955962632251
+  kp_ma_per_n: 0.00047073147798585164
+  ki_ma_per_n_s: 0.0035321816954220434
 frontend:
-  dc_anchor_rad_per_s: 83.56061432861503
-  prefilter_tau_x_p_s: 0.007381077216653031
-  prefilter_tau_p_s: 0.0009430666363967911
+  dc_anchor_rad_per_s: 88.41284568181564
+  prefilter_tau_x_p_s: 0.00665126255943399
+  prefilter_tau_p_s: 0.000922601598730152
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T19:46:08Z'
+  created_utc: '2026-12-20T10:03:10Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 10.169055392348785
+  loss_value: 10.199144223335825
   iterations: 40
-  best_iteration: 30
+  best_iteration: 40
   seed: 0
   optax_version: 0.2.9
+  rig:
+    name: paper rig (Table 2)
+    hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    truth_lines: fitted, n = 6
+    estimator_lines: jw, n = 4
   config:
     controller: pi
     start: robust_start
@@ -90,160 +96,161 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 820.7363616500006
+  wall_s: 211.74158555899976
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.1073097994085402e-13
-        delta_pct: 6.0139171861215575
+        e_s_pct: 3.376499080331996e-14
+        delta_pct: 6.079797498285347
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.17
-        e_s_pct: 1.0231815394945442e-14
-        delta_pct: 9.675460037705761
+        e_s_pct: 6.332356861094013e-14
+        delta_pct: 9.64919113114845
         finite: true
       sine:
-        M_e_n: 20.71942631615277
-        mu_n: -0.10853955354900649
-        sigma_n: 5.95195127839068
+        M_e_n: 21.29659397745801
+        mu_n: -0.10871188120269736
+        sigma_n: 6.283279951465464
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.873671377478775
-        mu_n: -0.1292436922654237
-        sigma_n: 1.346947434842633
+        M_e_n: 18.8085056742399
+        mu_n: -0.12836292197992727
+        sigma_n: 1.3391502794848595
         finite: true
     after:
       square:
-        t_s_s: 0.24
-        e_s_pct: 8.844835974741727e-14
-        delta_pct: 9.416013609678272
+        t_s_s: 0.22
+        e_s_pct: 1.297166818403639e-13
+        delta_pct: 9.22976947656648
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.23
-        e_s_pct: 6.821210263296962e-14
-        delta_pct: 10.391845881790482
+        t_s_s: 0.22
+        e_s_pct: 8.878942026058211e-14
+        delta_pct: 11.644170348825856
         finite: true
       sine:
-        M_e_n: 29.368101054138563
-        mu_n: -0.1961683885329664
-        sigma_n: 6.352569173199661
+        M_e_n: 28.266369381120654
+        mu_n: -0.17159255849554847
+        sigma_n: 6.577424931659848
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 23.296429898064233
-        mu_n: -0.20755373543279462
-        sigma_n: 2.030434166539863
+        M_e_n: 21.60102923349342
+        mu_n: -0.1816212168500915
+        sigma_n: 1.8084212947454978
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.06
-        e_s_pct: 2.4407351588706663e-08
-        delta_pct: 3.916899952327731
+        e_s_pct: 1.930050189002941e-08
+        delta_pct: 3.948063117942547
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.16
-        e_s_pct: 9.60167199082207e-11
-        delta_pct: 7.52272549359718
+        e_s_pct: 7.550863756478066e-11
+        delta_pct: 7.478989245120737
         finite: true
       sine:
-        M_e_n: 26.278420612908775
-        mu_n: -0.0786461980670067
-        sigma_n: 12.463991523905985
+        M_e_n: 26.69709120122569
+        mu_n: -0.0790542111369885
+        sigma_n: 12.72097164115471
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.635074696298744
-        mu_n: -0.12440280663553804
-        sigma_n: 1.2577762231727674
+        M_e_n: 16.724863987951338
+        mu_n: -0.12381892434037997
+        sigma_n: 1.2537011004286216
         finite: true
     after:
       square:
-        t_s_s: 0.25
-        e_s_pct: 4.051331984555872e-09
-        delta_pct: 7.531595772520859
+        t_s_s: 0.23
+        e_s_pct: 8.753886504564434e-14
+        delta_pct: 7.298705655162234
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.24
-        e_s_pct: 3.7035192690382244e-11
-        delta_pct: 8.376079303585628
+        t_s_s: 0.22
+        e_s_pct: 1.1823431123048068e-14
+        delta_pct: 8.126110388475126
         finite: true
       sine:
-        M_e_n: 35.60974671425038
-        mu_n: -0.1728944492567775
-        sigma_n: 12.7755787149986
+        M_e_n: 34.5339648820795
+        mu_n: -0.14995989629433445
+        sigma_n: 12.96468649747528
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 20.491396551339427
-        mu_n: -0.1997792509149034
-        sigma_n: 1.9086913076447114
+        M_e_n: 18.788426132746196
+        mu_n: -0.17519256032744698
+        sigma_n: 1.7017463415958072
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.6792991553870706e-05
-        delta_pct: 1.1541738082289044
+        e_s_pct: 1.5620597745964914e-05
+        delta_pct: 1.1538777604711754
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.03
-        e_s_pct: 5.267901428851474e-09
-        delta_pct: 11.088051708006878
+        e_s_pct: 4.8801880438986696e-09
+        delta_pct: 13.47359848926278
         finite: true
       sine:
-        M_e_n: 59.40697424520593
-        mu_n: 0.10320038885145755
-        sigma_n: 39.8720775705236
+        M_e_n: 59.5796105638685
+        mu_n: 0.10281800682566485
+        sigma_n: 39.99316651793959
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.566349943718958
-        mu_n: -0.11974835060210356
-        sigma_n: 1.1045746034263553
+        M_e_n: 12.566349943462534
+        mu_n: -0.11928533902737153
+        sigma_n: 1.1015408970122054
         finite: true
     after:
       square:
         t_s_s: 0.14
-        e_s_pct: 4.723502989349982e-06
-        delta_pct: 3.7022130938950792
+        e_s_pct: 0.02282169703233592
+        delta_pct: 4.215424733175951
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.24
-        e_s_pct: 3.281826479906158e-09
-        delta_pct: 29.449351019805864
+        t_s_s: .inf
+        e_s_pct: 2.054261949524516e-08
+        delta_pct: 44.170594264069855
         finite: true
       sine:
-        M_e_n: 67.09546439491018
-        mu_n: -0.027999464678204165
-        sigma_n: 40.16901071666142
+        M_e_n: 79.30853446301154
+        mu_n: -2.798617297539202
+        sigma_n: 42.60186602319611
         finite: true
-        healthy: true
-        health_reasons: ''
+        healthy: false
+        health_reasons: 'estimated force departs from the true one: RMS 399.5 N over [19.00, 20.00) s
+          > 100 N (2.5 % of A)'
       sine_estimated:
-        M_e_n: 17.713888816986625
-        mu_n: -0.19230552251773408
-        sigma_n: 1.7190074452811401
+        M_e_n: 459.90620565004383
+        mu_n: -0.14473218399856466
+        sigma_n: 317.11968834686144
         finite: true
   robust_validation:
     rigs: 32
@@ -255,9 +262,9 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 0.875
-        worst_value: 11.335068810490203
-        worst_margin: -1.3350688104902027
-        median_value: 6.905518183504364
+        worst_value: 11.677323211652448
+        worst_margin: -1.677323211652448
+        median_value: 6.502739233702698
         worst_rig:
           depth_m: 108.77504502940873
           temperature_c: 4.078532185642554
@@ -278,10 +285,10 @@ metrics:
         limit: 0.3
         unit: s
         run: square
-        pass_rate: 0.71875
-        worst_value: 0.35000000000000003
-        worst_margin: -0.050000000000000044
-        median_value: 0.215
+        pass_rate: 0.9375
+        worst_value: 0.34
+        worst_margin: -0.040000000000000036
+        median_value: 0.195
         worst_rig:
           depth_m: 5758.79167357623
           temperature_c: 12.325639441129015
@@ -303,9 +310,9 @@ metrics:
         unit: N
         run: sine
         pass_rate: 0.0
-        worst_value: 82.13292452447092
-        worst_margin: -42.13292452447092
-        median_value: 63.975641972615755
+        worst_value: 81.45681395074598
+        worst_margin: -41.45681395074598
+        median_value: 65.23703694431435
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774

@@ -5,30 +5,36 @@ controller: pi
 partial: false
 options:
   inflow_model: velocity_compression
+  estimator_lines: jw
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 135.60087293193706
-  kp_ma_per_n: 0.0004677017144677096
-  ki_ma_per_n_s: 0.0013043674313298688
+  w0_rad_per_s: 206.18042626840995
+  kp_ma_per_n: 0.0005034369944733435
+  ki_ma_per_n_s: 0.0015279636988699274
 frontend:
-  dc_anchor_rad_per_s: 69.9065228687516
-  prefilter_tau_x_p_s: 0.0012278642706801722
-  prefilter_tau_p_s: 0.000857978862707526
+  dc_anchor_rad_per_s: 79.47264100743608
+  prefilter_tau_x_p_s: 0.0011128742519148293
+  prefilter_tau_p_s: 0.0008721331218655411
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T19:58:27Z'
+  created_utc: '2026-12-20T10:05:54Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 5.312210332315981
+  loss_value: 5.356350977998276
   iterations: 40
-  best_iteration: 40
+  best_iteration: 25
   seed: 0
   optax_version: 0.2.9
+  rig:
+    name: paper rig (Table 2)
+    hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    truth_lines: fitted, n = 6
+    estimator_lines: jw, n = 4
   config:
     controller: pi
     start: robust_start
@@ -90,160 +96,161 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 684.7246436620007
+  wall_s: 147.42908284399937
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.1073097994085402e-13
-        delta_pct: 6.0139171861215575
+        e_s_pct: 3.376499080331996e-14
+        delta_pct: 6.079797498285347
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.17
-        e_s_pct: 1.0231815394945442e-14
-        delta_pct: 9.675460037705761
+        e_s_pct: 6.332356861094013e-14
+        delta_pct: 9.64919113114845
         finite: true
       sine:
-        M_e_n: 20.71942631615277
-        mu_n: -0.10853955354900649
-        sigma_n: 5.95195127839068
+        M_e_n: 21.29659397745801
+        mu_n: -0.10871188120269736
+        sigma_n: 6.283279951465464
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.873671377478775
-        mu_n: -0.1292436922654237
-        sigma_n: 1.346947434842633
+        M_e_n: 18.8085056742399
+        mu_n: -0.12836292197992727
+        sigma_n: 1.3391502794848595
         finite: true
     after:
       square:
-        t_s_s: 0.07
-        e_s_pct: 1.5029994909809828e-06
-        delta_pct: 4.501702658768477
+        t_s_s: 0.06
+        e_s_pct: 3.6544000749927363e-09
+        delta_pct: 4.6119075117320785
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.05
-        e_s_pct: 4.975829369868734e-09
-        delta_pct: 4.759184144467827
+        t_s_s: 0.15
+        e_s_pct: 7.641290267201839e-11
+        delta_pct: 5.9497338161570035
         finite: true
       sine:
-        M_e_n: 31.109032209409946
-        mu_n: -0.47589684177503216
-        sigma_n: 7.4564950999371336
+        M_e_n: 29.939022385210308
+        mu_n: -0.4042890938581217
+        sigma_n: 7.444873269306826
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 23.791121846641204
-        mu_n: -0.4882999032824457
-        sigma_n: 3.47993511541294
+        M_e_n: 22.33130079022417
+        mu_n: -0.41495541341136516
+        sigma_n: 3.0291637724168172
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.06
-        e_s_pct: 2.4407351588706663e-08
-        delta_pct: 3.916899952327731
+        e_s_pct: 1.930050189002941e-08
+        delta_pct: 3.948063117942547
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.16
-        e_s_pct: 9.60167199082207e-11
-        delta_pct: 7.52272549359718
+        e_s_pct: 7.550863756478066e-11
+        delta_pct: 7.478989245120737
         finite: true
       sine:
-        M_e_n: 26.278420612908775
-        mu_n: -0.0786461980670067
-        sigma_n: 12.463991523905985
+        M_e_n: 26.69709120122569
+        mu_n: -0.0790542111369885
+        sigma_n: 12.72097164115471
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.635074696298744
-        mu_n: -0.12440280663553804
-        sigma_n: 1.2577762231727674
+        M_e_n: 16.724863987951338
+        mu_n: -0.12381892434037997
+        sigma_n: 1.2537011004286216
         finite: true
     after:
       square:
-        t_s_s: 0.09
-        e_s_pct: 4.711647994099621e-06
-        delta_pct: 3.916984935672576
+        t_s_s: 0.08
+        e_s_pct: 5.894391973697566e-07
+        delta_pct: 3.958546712920838
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.05
-        e_s_pct: 2.8364169111227965e-09
-        delta_pct: 4.096123776613217
+        t_s_s: 0.07
+        e_s_pct: 1.8031249737759934e-09
+        delta_pct: 4.160166014695323
         finite: true
       sine:
-        M_e_n: 38.1678053929335
-        mu_n: -0.44103920247695555
-        sigma_n: 13.627536709406483
+        M_e_n: 36.995829526413516
+        mu_n: -0.37370944287343494
+        sigma_n: 13.644362324038035
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.824557347512993
-        mu_n: -0.46993207439540663
-        sigma_n: 3.325807235396839
+        M_e_n: 20.20692558781232
+        mu_n: -0.4002105460751171
+        sigma_n: 2.898844115639673
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.6792991553870706e-05
-        delta_pct: 1.1541738082289044
+        e_s_pct: 1.5620597745964914e-05
+        delta_pct: 1.1538777604711754
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.03
-        e_s_pct: 5.267901428851474e-09
-        delta_pct: 11.088051708006878
+        e_s_pct: 4.8801880438986696e-09
+        delta_pct: 13.47359848926278
         finite: true
       sine:
-        M_e_n: 59.40697424520593
-        mu_n: 0.10320038885145755
-        sigma_n: 39.8720775705236
+        M_e_n: 59.5796105638685
+        mu_n: 0.10281800682566485
+        sigma_n: 39.99316651793959
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.566349943718958
-        mu_n: -0.11974835060210356
-        sigma_n: 1.1045746034263553
+        M_e_n: 12.566349943462534
+        mu_n: -0.11928533902737153
+        sigma_n: 1.1015408970122054
         finite: true
     after:
       square:
-        t_s_s: 0.17
-        e_s_pct: 3.99498751255578e-06
-        delta_pct: 2.666487453175955
+        t_s_s: 0.16
+        e_s_pct: 0.010051379557587666
+        delta_pct: 3.1329221551048474
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.09
-        e_s_pct: 2.0331560790509687e-10
-        delta_pct: 28.489020851868602
+        t_s_s: 2.2800000000000002
+        e_s_pct: 2.053678158517869e-07
+        delta_pct: 46.45974462321442
         finite: true
       sine:
-        M_e_n: 72.08001152696835
-        mu_n: -0.28130157829403074
-        sigma_n: 40.836071711015585
+        M_e_n: 71.6005104511272
+        mu_n: -1.419586418390661
+        sigma_n: 42.175870780121485
         finite: true
-        healthy: true
-        health_reasons: ''
+        healthy: false
+        health_reasons: 'estimated force departs from the true one: RMS 225.8 N over [19.00, 20.00) s
+          > 100 N (2.5 % of A)'
       sine_estimated:
-        M_e_n: 18.679170545461687
-        mu_n: -0.4520634237190119
-        sigma_n: 3.1303900682982113
+        M_e_n: 224.31111694447384
+        mu_n: -0.27231818427759713
+        sigma_n: 140.20328237319285
         finite: true
   robust_validation:
     rigs: 32
@@ -254,10 +261,10 @@ metrics:
         limit: 5.0
         unit: '%'
         run: square
-        pass_rate: 0.8125
-        worst_value: 5.697981367583384
-        worst_margin: -0.6979813675833837
-        median_value: 3.95242181877893
+        pass_rate: 0.78125
+        worst_value: 5.998209449140108
+        worst_margin: -0.9982094491401083
+        median_value: 3.9253998750771872
         worst_rig:
           depth_m: 108.77504502940873
           temperature_c: 4.078532185642554
@@ -278,10 +285,10 @@ metrics:
         limit: 0.3
         unit: s
         run: square
-        pass_rate: 0.875
+        pass_rate: 0.9375
         worst_value: 0.33
         worst_margin: -0.030000000000000027
-        median_value: 0.09
+        median_value: 0.1
         worst_rig:
           depth_m: 2389.689541036555
           temperature_c: 9.123343472322416
@@ -302,10 +309,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.28125
-        worst_value: 93.55703225823098
-        worst_margin: -33.557032258230976
-        median_value: 68.22520296176549
+        pass_rate: 0.25
+        worst_value: 95.6681883847163
+        worst_margin: -35.6681883847163
+        median_value: 67.26624366204715
         worst_rig:
           depth_m: 9841.977103168556
           temperature_c: 14.369688457382734
@@ -322,5 +329,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.1875
+    pass_all: 0.125
     diverged: 0

@@ -5,30 +5,36 @@ controller: pi
 partial: false
 options:
   inflow_model: velocity_compression
+  estimator_lines: jw
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 137.42157819606388
-  kp_ma_per_n: 0.0005333799017034322
-  ki_ma_per_n_s: 0.0013691017609959494
+  w0_rad_per_s: 154.6072478762868
+  kp_ma_per_n: 0.0005260124152917951
+  ki_ma_per_n_s: 0.0013562404885685028
 frontend:
-  dc_anchor_rad_per_s: 73.58520981704388
-  prefilter_tau_x_p_s: 0.0009471984606596656
-  prefilter_tau_p_s: 0.0008641667522478427
+  dc_anchor_rad_per_s: 77.45435776002753
+  prefilter_tau_x_p_s: 0.0009493426609573994
+  prefilter_tau_p_s: 0.0008585028690303193
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-17T20:07:54Z'
+  created_utc: '2026-12-20T10:08:18Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 14.120800083601686
+  loss_value: 14.255165896305648
   iterations: 40
   best_iteration: 25
   seed: 0
   optax_version: 0.2.9
+  rig:
+    name: paper rig (Table 2)
+    hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    truth_lines: fitted, n = 6
+    estimator_lines: jw, n = 4
   config:
     controller: pi
     start: robust_start
@@ -90,161 +96,163 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 551.7773555989988
+  wall_s: 140.5286972040003
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.1073097994085402e-13
-        delta_pct: 6.0139171861215575
+        e_s_pct: 3.376499080331996e-14
+        delta_pct: 6.079797498285347
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.17
-        e_s_pct: 1.0231815394945442e-14
-        delta_pct: 9.675460037705761
+        e_s_pct: 6.332356861094013e-14
+        delta_pct: 9.64919113114845
         finite: true
       sine:
-        M_e_n: 20.71942631615277
-        mu_n: -0.10853955354900649
-        sigma_n: 5.95195127839068
+        M_e_n: 21.29659397745801
+        mu_n: -0.10871188120269736
+        sigma_n: 6.283279951465464
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.873671377478775
-        mu_n: -0.1292436922654237
-        sigma_n: 1.346947434842633
+        M_e_n: 18.8085056742399
+        mu_n: -0.12836292197992727
+        sigma_n: 1.3391502794848595
         finite: true
     after:
       square:
         t_s_s: 0.06
-        e_s_pct: 1.4006777367967517e-06
-        delta_pct: 3.772624241685776
+        e_s_pct: 3.0695589532570013e-07
+        delta_pct: 3.887551352706669
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.1
-        e_s_pct: 4.832682520827802e-09
-        delta_pct: 8.457181752274915
+        t_s_s: 0.12
+        e_s_pct: 1.8554127336756208e-09
+        delta_pct: 5.654559688254813
         finite: true
       sine:
-        M_e_n: 28.54544838612611
-        mu_n: -0.45182549718414566
-        sigma_n: 7.326399327758482
+        M_e_n: 29.38852086035223
+        mu_n: -0.45439056360708674
+        sigma_n: 7.647398083527919
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.76690382324204
-        mu_n: -0.4639300917114105
-        sigma_n: 3.2352897852327747
+        M_e_n: 21.78613560608673
+        mu_n: -0.465215590895855
+        sigma_n: 3.248813995003304
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.06
-        e_s_pct: 2.4407351588706663e-08
-        delta_pct: 3.916899952327731
+        e_s_pct: 1.930050189002941e-08
+        delta_pct: 3.948063117942547
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.16
-        e_s_pct: 9.60167199082207e-11
-        delta_pct: 7.52272549359718
+        e_s_pct: 7.550863756478066e-11
+        delta_pct: 7.478989245120737
         finite: true
       sine:
-        M_e_n: 26.278420612908775
-        mu_n: -0.0786461980670067
-        sigma_n: 12.463991523905985
+        M_e_n: 26.69709120122569
+        mu_n: -0.0790542111369885
+        sigma_n: 12.72097164115471
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.635074696298744
-        mu_n: -0.12440280663553804
-        sigma_n: 1.2577762231727674
+        M_e_n: 16.724863987951338
+        mu_n: -0.12381892434037997
+        sigma_n: 1.2537011004286216
         finite: true
     after:
       square:
         t_s_s: 0.08
-        e_s_pct: 4.500375730799533e-06
-        delta_pct: 3.293311545775441
+        e_s_pct: 2.5281955311129423e-06
+        delta_pct: 3.379866067037051
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.05
-        e_s_pct: 2.7886959514944466e-09
-        delta_pct: 3.471980274190969
+        t_s_s: 0.07
+        e_s_pct: 2.5928379727702123e-09
+        delta_pct: 3.522366975475893
         finite: true
       sine:
-        M_e_n: 35.919548077384434
-        mu_n: -0.4181843063313477
-        sigma_n: 13.551204500958887
+        M_e_n: 36.63596624504443
+        mu_n: -0.4218580183933866
+        sigma_n: 13.814532681067286
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.55373329038322
-        mu_n: -0.4464705688491809
-        sigma_n: 3.093901212821306
+        M_e_n: 19.724269141360864
+        mu_n: -0.4486663599558591
+        sigma_n: 3.1139065672293365
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.6792991553870706e-05
-        delta_pct: 1.1541738082289044
+        e_s_pct: 1.5620597745964914e-05
+        delta_pct: 1.1538777604711754
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.03
-        e_s_pct: 5.267901428851474e-09
-        delta_pct: 11.088051708006878
+        e_s_pct: 4.8801880438986696e-09
+        delta_pct: 13.47359848926278
         finite: true
       sine:
-        M_e_n: 59.40697424520593
-        mu_n: 0.10320038885145755
-        sigma_n: 39.8720775705236
+        M_e_n: 59.5796105638685
+        mu_n: 0.10281800682566485
+        sigma_n: 39.99316651793959
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.566349943718958
-        mu_n: -0.11974835060210356
-        sigma_n: 1.1045746034263553
+        M_e_n: 12.566349943462534
+        mu_n: -0.11928533902737153
+        sigma_n: 1.1015408970122054
         finite: true
     after:
       square:
         t_s_s: 0.16
-        e_s_pct: 0.010375188536145628
-        delta_pct: 2.4133498909235187
-        finite: true
-        healthy: true
-        health_reasons: ''
-      square_estimated:
-        t_s_s: 1.9000000000000001
-        e_s_pct: 3.019331326186148e-07
-        delta_pct: 47.66384516794428
-        finite: true
-      sine:
-        M_e_n: 70.65481306376063
-        mu_n: -1.4791170704521717
-        sigma_n: 41.89521921635811
+        e_s_pct: 0.04362087034971205
+        delta_pct: 3.1036504540093572
         finite: true
         healthy: false
-        health_reasons: 'estimated force departs from the true one: RMS 211.2 N over [19.00, 20.00) s
+        health_reasons: 'estimated force departs from the true one: RMS 235.7 N over [19.00, 20.00) s
           > 100 N (2.5 % of A)'
+      square_estimated:
+        t_s_s: .inf
+        e_s_pct: 5.02706484439841e-09
+        delta_pct: 49.87048676196098
+        finite: true
+      sine:
+        M_e_n: 98.88753090641296
+        mu_n: -9.066181924084468
+        sigma_n: 46.09692903393227
+        finite: true
+        healthy: false
+        health_reasons: 'oscillation of 42.09 N at 50 Hz over [19.00, 20.00) s (> 40 N = 1 % of A, at
+          >= 10 x 0.05 Hz); estimated force departs from the true one: RMS 632.1 N over [19.00, 20.00)
+          s > 100 N (2.5 % of A)'
       sine_estimated:
-        M_e_n: 214.92972947758346
-        mu_n: -0.28958206700938083
-        sigma_n: 135.98261310126344
+        M_e_n: 721.7963756366607
+        mu_n: 0.06316160424303781
+        sigma_n: 547.4643536267333
         finite: true
   robust_validation:
     rigs: 32
@@ -256,19 +264,19 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 0.0
-        worst_value: 4.962422317641972
-        worst_margin: -2.9624223176419724
-        median_value: 3.5107273003446835
+        worst_value: 5.1163545844891365
+        worst_margin: -3.1163545844891365
+        median_value: 3.4676649767856134
         worst_rig:
-          depth_m: 1310.148293151136
-          temperature_c: 18.911094869001364
-          beta_scale: 1.163451534622923
-          stiffness_scale: 1.0666543924009115
-          kq_scale: 0.9156339242095483
-          p_supply_pa: 15243914.265373087
-          line_length_m: 3.474
-          coulomb_n: 241.37862796335776
-          damping_scale: 0.5002212761541801
+          depth_m: 108.77504502940873
+          temperature_c: 4.078532185642554
+          beta_scale: 0.87577300871756
+          stiffness_scale: 0.7475580149207491
+          kq_scale: 0.9648005270165224
+          p_supply_pa: 15264429.371288657
+          line_length_m: 3.747
+          coulomb_n: 53.98180055109194
+          damping_scale: 1.974754634793202
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -280,19 +288,19 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.18
-        worst_margin: 0.12
+        worst_value: 0.22
+        worst_margin: 0.07999999999999999
         median_value: 0.09
         worst_rig:
-          depth_m: 10626.479577585633
-          temperature_c: 2.0309824830908774
-          beta_scale: 0.8725423520100366
-          stiffness_scale: 0.9264961169733424
-          kq_scale: 0.9057806006157633
-          p_supply_pa: 15064565.26473075
-          line_length_m: 3.474
-          coulomb_n: 197.41441744971132
-          damping_scale: 0.7490650603753833
+          depth_m: 108.77504502940873
+          temperature_c: 4.078532185642554
+          beta_scale: 0.87577300871756
+          stiffness_scale: 0.7475580149207491
+          kq_scale: 0.9648005270165224
+          p_supply_pa: 15264429.371288657
+          line_length_m: 3.747
+          coulomb_n: 53.98180055109194
+          damping_scale: 1.974754634793202
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -304,9 +312,9 @@ metrics:
         unit: N
         run: sine
         pass_rate: 0.9375
-        worst_value: 96.4371232767179
-        worst_margin: -6.437123276717898
-        median_value: 70.70255356318182
+        worst_value: 97.85156227451071
+        worst_margin: -7.851562274510712
+        median_value: 67.72600572176245
         worst_rig:
           depth_m: 9841.977103168556
           temperature_c: 14.369688457382734
