@@ -28,6 +28,6 @@ frontend:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:50:28Z'
+  created_utc: '2026-12-20T10:09:22Z'
   source: 'robust_start preset, options.estimator_lines: fitted'
 metrics: {}

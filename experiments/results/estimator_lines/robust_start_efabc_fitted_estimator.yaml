@@ -47,6 +47,6 @@ frontend:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:38:46Z'
+  created_utc: '2026-12-20T10:06:28Z'
   source: 'robust_start preset, options.estimator_lines: fitted'
 metrics: {}

@@ -17,6 +17,6 @@ frontend:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:56:28Z'
+  created_utc: '2026-12-20T10:11:41Z'
   source: 'robust_start preset, options.estimator_lines: fitted'
 metrics: {}

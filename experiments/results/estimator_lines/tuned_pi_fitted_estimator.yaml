@@ -19,7 +19,7 @@ frontend:
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T10:01:17Z'
+  created_utc: '2026-12-20T10:14:07Z'
   source: hydrajax tune
   start: experiments/results/estimator_lines/robust_start_pi_fitted_estimator.yaml
   depths_m: [0.0, 4500.0, 11000.0]
@@ -34,7 +34,7 @@ provenance:
     name: paper rig (Table 2)
     hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
     truth_lines: fitted, n = 6
-    estimator_lines: jw, n = 4
+    estimator_lines: fitted, n = 4
   config:
     controller: pi
     start: experiments/results/estimator_lines/robust_start_pi_fitted_estimator.yaml
@@ -96,7 +96,7 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 269.6704017950001
+  wall_s: 142.14379604100031
 metrics:
   depth_0_m:
     before:
