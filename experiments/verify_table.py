@@ -33,6 +33,8 @@ ROWS = (
 GRID_ROWS = ROWS[1:4]
 
 ME_ASKED_N = 80.0  # issue 14's acceptance; the other columns are verify's own specs
+# The limits the header names; a file judged against others would be mislabelled.
+HEADER_SPECS = {"overshoot_pct": 5.0, "settling_time_s": 0.3, "sine_max_error_n": 60.0}
 
 
 def _lines(settings: dict) -> str:
@@ -62,6 +64,9 @@ def summary_header() -> str:
 def summary_row(label: str, path: pathlib.Path | str) -> str:
     """One realistic-rig row from a ``verify --json`` file."""
     d = json.loads(pathlib.Path(path).read_text())
+    limits = {k: d["settings"]["specs"][k] for k in HEADER_SPECS}
+    if limits != HEADER_SPECS:
+        raise ValueError(f"{path}: judged against {limits}, the table's header says {HEADER_SPECS}")
     runs = d["runs"]
     # Pass / fail as verify judges it: its margins (a never-settled square fails overshoot
     # too, since its overshoot is not measured within the settling window).

@@ -439,16 +439,31 @@ def _plain_key(k: Any, key: str) -> str:
     return k
 
 
+def _float64(leaf: Any, key: str) -> np.ndarray:
+    """A leaf as a numpy array, refusing float32: a gain file's numbers are float64, and
+    writing float32 values would pass rounded gains off as exact ones.  It happens when a
+    file is loaded with JAX in its float32 default and saved again (found in issue 18: an
+    experiment rounded every gain to 7 digits that way)."""
+    a = np.asarray(leaf)
+    if np.issubdtype(a.dtype, np.floating) and a.dtype != np.float64:
+        raise GainsFileError(
+            f"a {a.dtype} value; gain files hold float64: run "
+            '`jax.config.update("jax_enable_x64", True)` before loading or building gains',
+            key,
+        )
+    return a
+
+
 def _scalar(leaf: Any, key: str) -> float:
     """A 0-d leaf as a Python float (exact); batched parameters cannot be one file."""
-    a = np.asarray(leaf)
+    a = _float64(leaf, key)
     if a.shape != ():
         raise GainsFileError(f"expected a scalar, got shape {a.shape} (save one gain set)", key)
     return float(a)
 
 
 def _row(leaf: Any, key: str) -> list[float]:
-    a = np.asarray(leaf)
+    a = _float64(leaf, key)
     if a.shape != (_N_TERMS,):
         raise GainsFileError(f"expected shape ({_N_TERMS},), got {a.shape}", key)
     return [float(x) for x in a]

@@ -312,6 +312,15 @@ def test_save_refuses_invalid_gains_and_writes_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_save_refuses_float32_gains_naming_the_key(tmp_path):
+    # A file loaded with JAX in float32 and saved again would write 7-digit gains as if
+    # they were the tuned float64 ones; the writer refuses and says how to enable x64.
+    p = replace(ControllerParams(), w0_rad_per_s=np.float32(30.0))
+    with pytest.raises(gains_io.GainsFileError, match=r"gains\.w0_rad_per_s.*float32.*x64"):
+        gains_io.save_gains(tmp_path / "g.yaml", p)
+    assert not (tmp_path / "g.yaml").exists()
+
+
 def test_save_refuses_batched_params(tmp_path):
     from hydrajax._pytree import broadcast_batch
 

@@ -34,7 +34,8 @@ the exact (Bessel) line in all four eq. (1) entries at 44-298 cSt and passive; t
 ``jw`` is 20-24 % off in two entries however many modes are used.  Inside the plant the
 linearised chain is 0.2-0.3 % from the exact-line chain with ``fitted`` and 14-26 % with
 ``jw`` (experiments/results/line_chain_response.md).  Same state count, no feedthrough.
-The estimator keeps ``jw`` n = 2 (control/model.py)."""
+The estimator keeps ``jw`` n = 4 (control/model.py).  Stiffness and the Dn range the
+sampled rigs reach: experiments/results/fitted_stiffness.md."""
 
 
 @pytree_dataclass
