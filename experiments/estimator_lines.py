@@ -30,12 +30,19 @@ import pathlib
 import subprocess
 import sys
 
+import jax
 import yaml
+
+# Gain files hold float64; loading one in JAX's float32 default would round every gain.
+jax.config.update("jax_enable_x64", True)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "experiments"))
 
 from verify_table import summary_header, summary_row  # noqa: E402
+
+from hydrajax import gains_io  # noqa: E402
+from hydrajax._pytree import replace  # noqa: E402
 
 OUT = ROOT / "experiments" / "results" / "estimator_lines"
 SEED = 914014
@@ -45,8 +52,11 @@ SCENARIOS = 299
 def _run(argv: list[str], stdout: pathlib.Path | None = None) -> None:
     """Run a hydrajax CLI command from the repository root; stop on failure."""
     print("$", " ".join(argv), flush=True)
-    with open(stdout, "w") if stdout else open("/dev/null", "w") as out:
-        rc = subprocess.run(argv, cwd=ROOT, stdout=out if stdout else None).returncode
+    if stdout is None:
+        rc = subprocess.run(argv, cwd=ROOT).returncode
+    else:
+        with open(stdout, "w") as out:
+            rc = subprocess.run(argv, cwd=ROOT, stdout=out).returncode
     # verify exits 1 when a spec does not hold at the stated level: that is a result.
     if rc not in (0, 1):
         raise SystemExit(f"{argv[:2]} failed with exit code {rc}")
@@ -54,9 +64,6 @@ def _run(argv: list[str], stdout: pathlib.Path | None = None) -> None:
 
 def _with_fitted_estimator(src: pathlib.Path, dst: pathlib.Path, note: str) -> None:
     """Copy a gain file with ``options.estimator_lines: fitted``, gains untouched."""
-    from hydrajax import gains_io
-    from hydrajax._pytree import replace
-
     g = gains_io.load_gains(src)
     params = replace(g.params, estimator_lines="fitted")
     prov = {**g.provenance, "estimator_lines_experiment": note}
@@ -98,9 +105,6 @@ def main() -> None:
         config = OUT / f"robust_{kind}_fitted_estimator_config.yaml"
         tuned = OUT / f"tuned_{kind}_fitted_estimator.yaml"
         if args.force or not tuned.exists():
-            from hydrajax import gains_io
-            from hydrajax._pytree import replace
-
             preset = gains_io.load_preset("robust_start", kind)
             gains_io.save_gains(
                 start,

@@ -7,14 +7,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 1846.347412109375
-  k1_per_s: 119.28692626953125
-  k2_per_s: 237.6875762939453
-  lambda1: 0.00034775861422531307
-  lambda2: 0.14665928483009338
-  tau_s: 0.0009477462153881788
-  kappa: 0.009928268380463123
-  gamma: 1.9313558480224818e-23
+  w0_rad_per_s: 1846.347427750226
+  k1_per_s: 119.28692482140274
+  k2_per_s: 237.68757127327186
+  lambda1: 0.00034775861475566666
+  lambda2: 0.1466592821590444
+  tau_s: 0.0009477462407273098
+  kappa: 0.009928268432662432
+  gamma: 1.9313558586953827e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -22,9 +22,9 @@ gains:
   theta5_min: 279600.0
   theta5_max: 838800.0
 frontend:
-  dc_anchor_rad_per_s: 240.8090362548828
-  prefilter_tau_x_p_s: 0.0027472644578665495
-  prefilter_tau_p_s: 0.01926543191075325
+  dc_anchor_rad_per_s: 240.8090414430559
+  prefilter_tau_x_p_s: 0.00274726434378108
+  prefilter_tau_p_s: 0.019265432524589864
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2

@@ -7,13 +7,13 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 44.1182746887207
-  kp_ma_per_n: 0.0005020132521167397
-  ki_ma_per_n_s: 0.0006951270042918622
+  w0_rad_per_s: 44.11827608470479
+  kp_ma_per_n: 0.0005020132739171374
+  ki_ma_per_n_s: 0.0006951269776541668
 frontend:
-  dc_anchor_rad_per_s: 71.56940460205078
-  prefilter_tau_x_p_s: 0.0007535780896432698
-  prefilter_tau_p_s: 0.0006240695947781205
+  dc_anchor_rad_per_s: 71.56940500745488
+  prefilter_tau_x_p_s: 0.0007535780755161209
+  prefilter_tau_p_s: 0.0006240695947727748
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2

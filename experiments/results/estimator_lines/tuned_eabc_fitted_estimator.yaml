@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2037.8407055710106
-  k1_per_s: 117.3839232142718
-  k2_per_s: 257.3602581785787
-  lambda1: 0.0003539836718675783
-  lambda2: 0.14983734084649414
-  tau_s: 0.0009483424401053932
-  kappa: 0.009810680297226329
-  gamma: 1.8442847405146176e-23
+  w0_rad_per_s: 2037.8407286947688
+  k1_per_s: 117.3838542684096
+  k2_per_s: 257.35935464900365
+  lambda1: 0.00035398365174641057
+  lambda2: 0.14983727411247114
+  tau_s: 0.0009483422267784446
+  kappa: 0.009810680368977429
+  gamma: 1.8442813960914575e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,19 +24,19 @@ gains:
   theta5_min: 279600.0
   theta5_max: 838800.0
 frontend:
-  dc_anchor_rad_per_s: 193.96228629099184
-  prefilter_tau_x_p_s: 0.0024434755911612784
-  prefilter_tau_p_s: 0.01740330957517538
+  dc_anchor_rad_per_s: 193.96252728207912
+  prefilter_tau_x_p_s: 0.002443475026477944
+  prefilter_tau_p_s: 0.017403300756335404
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T10:11:39Z'
+  created_utc: '2026-12-20T10:59:03Z'
   source: hydrajax tune
   start: experiments/results/estimator_lines/robust_start_eabc_fitted_estimator.yaml
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.9074069661135155
+  loss_value: 0.9074069418363753
   iterations: 160
   best_iteration: 150
   seed: 0
@@ -107,160 +107,160 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 132.8160942909999
+  wall_s: 149.1818693389996
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.43
-        e_s_pct: 9.620748642191757e-12
-        delta_pct: -6.275513442233205e-12
+        e_s_pct: 9.362679520563689e-12
+        delta_pct: -5.559286364587024e-12
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.42
-        e_s_pct: 9.650761967350264e-12
-        delta_pct: -6.093614501878619e-12
+        e_s_pct: 9.408267942490056e-12
+        delta_pct: -5.4569682106375694e-12
         finite: true
       sine:
-        M_e_n: 123.02005309477954
-        mu_n: -1.9132122985904594
-        sigma_n: 71.69155547926105
+        M_e_n: 123.02005331452199
+        mu_n: -1.9132123038705975
+        sigma_n: 71.69155559947279
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 114.70220555645517
-        mu_n: -1.9608898749873582
-        sigma_n: 65.774295666635
+        M_e_n: 114.70220575612018
+        mu_n: -1.9608898804099508
+        sigma_n: 65.77429577258933
         finite: true
     after:
       square:
         t_s_s: 0.07
-        e_s_pct: 5.661604518536478e-14
-        delta_pct: 1.5916157281026246e-13
+        e_s_pct: 1.2289547157706692e-13
+        delta_pct: 1.3642420526593923e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.09
-        e_s_pct: 3.2059688237495724e-14
-        delta_pct: 2.5011104298755524e-13
+        e_s_pct: 1.149373929365538e-13
+        delta_pct: 1.4779288903810084e-13
         finite: true
       sine:
-        M_e_n: 15.438372882913411
-        mu_n: -0.013627101482919648
-        sigma_n: 0.6494877793639484
+        M_e_n: 15.438385804914496
+        mu_n: -0.013627012440362364
+        sigma_n: 0.6494891195775832
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.634764151610295
-        mu_n: -0.005221403539774599
-        sigma_n: 5.469588925988785
+        M_e_n: 19.634771334868468
+        mu_n: -0.005221323995682681
+        sigma_n: 5.46959124786462
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.45
-        e_s_pct: 2.4689404415312314e-07
-        delta_pct: -1.2348299378572846e-07
+        e_s_pct: 2.468939970867723e-07
+        delta_pct: -1.234829028362583e-07
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.43
-        e_s_pct: 2.547316591972048e-07
-        delta_pct: -1.2740309784931014e-07
+        e_s_pct: 2.547316266827693e-07
+        delta_pct: -1.2740293868773734e-07
         finite: true
       sine:
-        M_e_n: 124.0174995783185
-        mu_n: -1.8122379623258595
-        sigma_n: 73.1222598231556
+        M_e_n: 124.01749978605949
+        mu_n: -1.8122379684689898
+        sigma_n: 73.12225993894803
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 106.66451610773981
-        mu_n: -1.9124078833776008
-        sigma_n: 60.747605996718285
+        M_e_n: 106.66451629562346
+        mu_n: -1.9124078897197418
+        sigma_n: 60.747606098236794
         finite: true
     after:
       square:
         t_s_s: 0.1
-        e_s_pct: 2.944489096989855e-14
-        delta_pct: 2.0463630789890883e-13
+        e_s_pct: 2.955857780762017e-13
+        delta_pct: 5.684341886080802e-14
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.1
-        e_s_pct: 4.7066350816749034e-14
-        delta_pct: 1.9326762412674727e-13
+        e_s_pct: 2.2737367544323206e-13
+        delta_pct: 1.1368683772161603e-13
         finite: true
       sine:
-        M_e_n: 16.686750423077203
-        mu_n: -0.007392956866690753
-        sigma_n: 6.169119787892545
+        M_e_n: 16.68677124848422
+        mu_n: -0.007392868900644672
+        sigma_n: 6.169129495253952
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 15.652798347093626
-        mu_n: -0.008458032668688035
-        sigma_n: 5.020618132370097
+        M_e_n: 15.652806347445612
+        mu_n: -0.008457956736342552
+        sigma_n: 5.02062025957893
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.54
-        e_s_pct: 1.9043693312710276e-05
-        delta_pct: -1.5643803226339515e-05
+        e_s_pct: 1.9043693142975827e-05
+        delta_pct: -1.5643803385501085e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.48
-        e_s_pct: 1.9809090962667143e-05
-        delta_pct: -1.6272553841645278e-05
+        e_s_pct: 1.9809090749049574e-05
+        delta_pct: -1.6272553932594746e-05
         finite: true
       sine:
-        M_e_n: 152.3483648390253
-        mu_n: -1.1917329626213744
-        sigma_n: 95.10175989478232
+        M_e_n: 152.34836503242173
+        mu_n: -1.19173296920753
+        sigma_n: 95.10176000557884
         finite: true
         healthy: false
         health_reasons: error RMS 125.8 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 97.38787070339936
-        mu_n: -1.5759560603536626
-        sigma_n: 55.65328070047925
+        M_e_n: 97.38787087728588
+        mu_n: -1.575956067391914
+        sigma_n: 55.65328079701638
         finite: true
     after:
       square:
         t_s_s: 0.19
-        e_s_pct: 9.549694368615747e-13
-        delta_pct: -8.981260180007667e-13
+        e_s_pct: 7.958078640513123e-13
+        delta_pct: -7.958078640513123e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.12
-        e_s_pct: 3.2969182939268653e-13
-        delta_pct: -1.7053025658242404e-13
+        e_s_pct: 2.7284841053187846e-13
+        delta_pct: -7.958078640513123e-14
         finite: true
       sine:
-        M_e_n: 48.24222867090299
-        mu_n: 0.1111387152768192
-        sigma_n: 33.09921491638335
+        M_e_n: 48.24224183131031
+        mu_n: 0.11113881200100331
+        sigma_n: 33.09922439754282
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 9.286761568420692
-        mu_n: 0.00020705134844287444
-        sigma_n: 4.557971314661128
+        M_e_n: 9.286770697570017
+        mu_n: 0.00020712498909294653
+        sigma_n: 4.5579732122196175
         finite: true
   robust_validation:
     rigs: 32
@@ -272,9 +272,9 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 1.6079097092941197
-        worst_margin: 1.3920902907058803
-        median_value: 1.0906780574602353
+        worst_value: 1.6079089344566797
+        worst_margin: 1.3920910655433203
+        median_value: 1.090677819685908
         worst_rig:
           depth_m: 3047.0367937555293
           temperature_c: 3.876824238118588
@@ -320,9 +320,9 @@ metrics:
         unit: N
         run: sine
         pass_rate: 0.78125
-        worst_value: 73.44641570537215
-        worst_margin: -13.446415705372146
-        median_value: 57.119126216668406
+        worst_value: 73.44642532351963
+        worst_margin: -13.446425323519634
+        median_value: 57.11912649582371
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774

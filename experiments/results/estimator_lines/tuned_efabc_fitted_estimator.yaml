@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2143.861629404105
-  k1_per_s: 85.7634228222994
-  k2_per_s: 547.201160707025
-  lambda1: 0.0004069084597287001
-  lambda2: 0.22810408742190952
-  tau_s: 0.0007699737734392769
-  kappa: 0.009622327817509968
-  gamma: 9.327207066545467e-23
+  w0_rad_per_s: 2143.970119419004
+  k1_per_s: 85.76341859397633
+  k2_per_s: 547.2789317918334
+  lambda1: 0.0004069079833015266
+  lambda2: 0.22809791988270095
+  tau_s: 0.0007700064363534128
+  kappa: 0.00962230985274801
+  gamma: 9.329646803731446e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -25,40 +25,40 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 9.382638295382902e-07
-  scale_de3_s_per_pa: 3.5874014001903905e-07
-  centres_e3: [-5.422035225586866, -2.7732880019482558, 0.4192868481509997, 3.6060922530515693, 6.538191154269269,
-    9.090599327995164, 11.619083256445341]
-  widths_e3: [0.7513325300913858, 0.23197853113944583, 5.959071923269972, 0.7103359571176675, 0.3211194545413412,
-    0.4381457530230287, 0.4704424795526748]
-  centres_de3: [-5.075702933726717, -2.260591532048136, 0.4322459452399081, 3.052534062001189, 4.855350883695188,
-    5.968595964332096, 7.162041629108208]
-  widths_de3: [3.454129943319447, 2.8685510506494003, 1.7730821990120997, 0.23136474182375388, 0.3909785172171034,
-    1.254757847492148, 1.509300639176056]
-  centres_u1: [-3.0, -1.4605685391540124, 0.15697711018762517, 1.7409777485148403, 2.4706847716399603,
-    2.856004188541542, 3.0]
-  centres_u2: [-1.0, -0.8783105128884865, -0.7876667772656218, 0.6155449793226371, 0.8843739832668565,
-    0.9425747217949989, 1.0]
-  delta_k1_per_s: 8.363382986280879
-  delta_k2_per_s: 811.286702527386
+  scale_e3_per_pa: 9.382660722316623e-07
+  scale_de3_s_per_pa: 3.5886555739319017e-07
+  centres_e3: [-5.422034727486463, -2.7732888593581726, 0.41928520832407123, 3.606090610857805, 6.538189511825047,
+    9.090597689942411, 11.619081617061799]
+  widths_e3: [0.7513419184481396, 0.23197527786318944, 5.959079244532781, 0.7103359357207, 0.321119464026564,
+    0.43814576419592266, 0.4704424888143292]
+  centres_de3: [-5.075941861757296, -2.2610482025991896, 0.43156999725246026, 3.0516440341984223, 4.854329185552845,
+    5.967415310595399, 7.160728157781255]
+  widths_de3: [3.4526366256270298, 2.8681141373680967, 1.7727694505098983, 0.23131914515181534, 0.3909903153269858,
+    1.2551427173345213, 1.509595493632583]
+  centres_u1: [-3.0, -1.4605685536019792, 0.15697707591635712, 1.7409777401737179, 2.4706847706494415,
+    2.856004187361954, 3.0]
+  centres_u2: [-1.0, -0.8782913335596007, -0.7876366539469832, 0.6155813615970678, 0.8843855555378655,
+    0.9425804485339937, 1.0]
+  delta_k1_per_s: 8.363382858751057
+  delta_k2_per_s: 811.2051645540237
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 183.43001600471308
-  prefilter_tau_x_p_s: 0.0019318243074280294
-  prefilter_tau_p_s: 0.01477155740720901
+  dc_anchor_rad_per_s: 183.43458101864223
+  prefilter_tau_x_p_s: 0.0019317955478466771
+  prefilter_tau_p_s: 0.014770932118875799
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T10:09:20Z'
+  created_utc: '2026-12-20T10:55:38Z'
   source: hydrajax tune
   start: experiments/results/estimator_lines/robust_start_efabc_fitted_estimator.yaml
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.945420047037707
+  loss_value: 0.9454640843467605
   iterations: 160
   best_iteration: 100
   seed: 0
@@ -129,160 +129,160 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 168.32663486
+  wall_s: 171.88643710900033
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.38
-        e_s_pct: 9.267637324228418e-12
-        delta_pct: -6.161826604511589e-12
+        e_s_pct: 9.258315003535244e-12
+        delta_pct: -6.207301339600235e-12
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 9.324367056251502e-12
-        delta_pct: -6.048139766789973e-12
+        e_s_pct: 9.303562364948449e-12
+        delta_pct: -6.2527760746888824e-12
         finite: true
       sine:
-        M_e_n: 121.17468697792049
-        mu_n: -1.2688703721736396
-        sigma_n: 71.63254918748059
+        M_e_n: 121.17468716087467
+        mu_n: -1.2688703654918858
+        sigma_n: 71.63254930055594
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 112.85007009677861
-        mu_n: -1.3161438078064194
-        sigma_n: 65.71272384567544
+        M_e_n: 112.85007025990456
+        mu_n: -1.3161438012552409
+        sigma_n: 65.71272394445691
         finite: true
     after:
       square:
         t_s_s: 0.07
-        e_s_pct: 2.1600499167107046e-14
-        delta_pct: 0.7518477996776142
+        e_s_pct: 8.799361239653081e-14
+        delta_pct: 0.7522846293600196
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.07
-        e_s_pct: 3.0809133022557946e-14
-        delta_pct: 0.38453365014220253
+        e_s_pct: 8.560618880437687e-14
+        delta_pct: 0.38510831147076485
         finite: true
       sine:
-        M_e_n: 20.891855492630217
-        mu_n: 0.19245578503520705
-        sigma_n: 1.1463457568423756
+        M_e_n: 20.89144729773428
+        mu_n: 0.19244060458018164
+        sigma_n: 1.1462287098930661
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 23.7985891765963
-        mu_n: 0.19665141080473136
-        sigma_n: 3.923108873109731
+        M_e_n: 23.797956626301165
+        mu_n: 0.19663533350315932
+        sigma_n: 3.922453334661546
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.39
-        e_s_pct: 2.371887403569417e-07
-        delta_pct: -1.1862888413816109e-07
+        e_s_pct: 2.3718881129752845e-07
+        delta_pct: -1.1862894098157994e-07
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 2.4472853181123354e-07
-        delta_pct: -1.2239992202012219e-07
+        e_s_pct: 2.447285751259187e-07
+        delta_pct: -1.2240005844432745e-07
         finite: true
       sine:
-        M_e_n: 122.42291145679235
-        mu_n: -1.260213717582875
-        sigma_n: 73.06864151581748
+        M_e_n: 122.42291162948254
+        mu_n: -1.2602137127298605
+        sigma_n: 73.06864162502502
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 105.05924517126584
-        mu_n: -1.3596786711878737
-        sigma_n: 60.68905648990382
+        M_e_n: 105.05924532400013
+        mu_n: -1.3596786665129699
+        sigma_n: 60.68905658476398
         finite: true
     after:
       square:
         t_s_s: 0.09
-        e_s_pct: 1.7053025658242404e-13
-        delta_pct: 0.31728750199986283
+        e_s_pct: 1.3642420526593923e-13
+        delta_pct: 0.31743320322420915
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.08
-        e_s_pct: 1.2096279533579946e-13
-        delta_pct: 0.3597404251477997
+        e_s_pct: 6.821210263296962e-14
+        delta_pct: 0.35991775928251857
         finite: true
       sine:
-        M_e_n: 22.188649647665237
-        mu_n: 0.17924858807472768
-        sigma_n: 6.965235601080658
+        M_e_n: 22.188344833644077
+        mu_n: 0.1792342696281616
+        sigma_n: 6.96515498316338
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.06967340628871
-        mu_n: 0.1737079646317332
-        sigma_n: 3.593228331152981
+        M_e_n: 19.068843135847935
+        mu_n: 0.1736928442950777
+        sigma_n: 3.5926217879080524
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.5
-        e_s_pct: 1.837771247312503e-05
-        delta_pct: -1.5096721517693369e-05
+        e_s_pct: 1.8377712250867264e-05
+        delta_pct: -1.5096721188001537e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.44
-        e_s_pct: 1.9117131039365634e-05
-        delta_pct: -1.57041309989836e-05
+        e_s_pct: 1.9117130835411444e-05
+        delta_pct: -1.5704130476024147e-05
         finite: true
       sine:
-        M_e_n: 151.0322027811851
-        mu_n: -0.7274934742910307
-        sigma_n: 95.06427743337822
+        M_e_n: 151.0322029426644
+        mu_n: -0.7274934710983473
+        sigma_n: 95.0642775382584
         finite: true
         healthy: false
         health_reasons: error RMS 125.1 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 96.03982732051179
-        mu_n: -1.1098796920373861
-        sigma_n: 55.60396138867011
+        M_e_n: 96.03982746207157
+        mu_n: -1.109879689239179
+        sigma_n: 55.60396147908542
         finite: true
     after:
       square:
         t_s_s: 0.17
-        e_s_pct: 7.617018127348274e-13
-        delta_pct: 0.057057121638968054
+        e_s_pct: 7.730704965069891e-13
+        delta_pct: 0.05705112767988112
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.09
-        e_s_pct: 2.2737367544323206e-13
-        delta_pct: 0.44121459985817635
+        e_s_pct: 2.5011104298755524e-13
+        delta_pct: 0.44144420367016435
         finite: true
       sine:
-        M_e_n: 48.509570342770246
-        mu_n: 0.2756462688435025
-        sigma_n: 34.01809036240031
+        M_e_n: 48.50912229595474
+        mu_n: 0.27563047336004365
+        sigma_n: 34.018070464099246
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 11.159129717385408
-        mu_n: 0.15834793133068825
-        sigma_n: 3.24239924662136
+        M_e_n: 11.159079223552347
+        mu_n: 0.15833150735171972
+        sigma_n: 3.2418443083823774
         finite: true
   robust_validation:
     rigs: 32
@@ -294,9 +294,9 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 0.96875
-        worst_value: 3.0214936834587207
-        worst_margin: -0.021493683458720714
-        median_value: 1.1058533178565653
+        worst_value: 3.023051825295238
+        worst_margin: -0.023051825295238082
+        median_value: 1.105879343027067
         worst_rig:
           depth_m: 2005.3591287900385
           temperature_c: 4.2894788228411995
@@ -342,9 +342,9 @@ metrics:
         unit: N
         run: sine
         pass_rate: 0.75
-        worst_value: 75.27533087283928
-        worst_margin: -15.275330872839277
-        median_value: 56.58951886114119
+        worst_value: 75.27544495049733
+        worst_margin: -15.27544495049733
+        median_value: 56.59145991749892
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774

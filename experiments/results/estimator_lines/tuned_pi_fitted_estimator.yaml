@@ -9,23 +9,23 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 49.826194782619964
-  kp_ma_per_n: 0.0005009555517860652
-  ki_ma_per_n_s: 0.0006829125388357036
+  w0_rad_per_s: 49.731437276114605
+  kp_ma_per_n: 0.0005010056099085043
+  ki_ma_per_n_s: 0.0006825609854139207
 frontend:
-  dc_anchor_rad_per_s: 70.28704248420452
-  prefilter_tau_x_p_s: 0.0007376353105805285
-  prefilter_tau_p_s: 0.000620346928321645
+  dc_anchor_rad_per_s: 70.2884616163223
+  prefilter_tau_x_p_s: 0.0007376374888463954
+  prefilter_tau_p_s: 0.0006203495210535391
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T10:14:07Z'
+  created_utc: '2026-12-20T11:01:58Z'
   source: hydrajax tune
   start: experiments/results/estimator_lines/robust_start_pi_fitted_estimator.yaml
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 5.946961851682773
+  loss_value: 5.946601111002084
   iterations: 160
   best_iteration: 100
   seed: 0
@@ -96,160 +96,160 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 142.14379604100031
+  wall_s: 127.7100409679997
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 8.981260180007666e-15
-        delta_pct: 6.075806611871599
+        e_s_pct: 6.502887117676436e-14
+        delta_pct: 6.075807228853182
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.17
-        e_s_pct: 4.9681148084346205e-14
-        delta_pct: 9.581510108862814
+        e_s_pct: 2.2851054382044817e-14
+        delta_pct: 9.581509057185963
         finite: true
       sine:
-        M_e_n: 21.34687103887923
-        mu_n: -0.110173766864096
-        sigma_n: 6.287400590942344
+        M_e_n: 21.346871551734957
+        mu_n: -0.1101737640217601
+        sigma_n: 6.287400599624176
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.810315565199055
-        mu_n: -0.12836321558945896
-        sigma_n: 1.3388396088389902
+        M_e_n: 18.81031585524942
+        mu_n: -0.1283632127632752
+        sigma_n: 1.3388396174976906
         finite: true
     after:
       square:
         t_s_s: 0.07
-        e_s_pct: 5.45796229721418e-06
-        delta_pct: 2.409973394478084
+        e_s_pct: 5.496132503594708e-06
+        delta_pct: 2.4084720186991264
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.05
-        e_s_pct: 5.095276842439489e-06
-        delta_pct: 2.713650060444934
+        e_s_pct: 5.134903254202072e-06
+        delta_pct: 2.7125266029521526
         finite: true
       sine:
-        M_e_n: 31.606754764552562
-        mu_n: -0.8752767326972032
-        sigma_n: 9.646918636739915
+        M_e_n: 31.605697158559266
+        mu_n: -0.875673788920257
+        sigma_n: 9.648984317708056
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 23.617234801470545
-        mu_n: -0.886825676545936
-        sigma_n: 5.4287581856317235
+        M_e_n: 23.615941559377262
+        mu_n: -0.8872232088514488
+        sigma_n: 5.430699213163921
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.06
-        e_s_pct: 2.4319355134139186e-09
-        delta_pct: 3.947532310741349
+        e_s_pct: 2.4319108433701333e-09
+        delta_pct: 3.9475325873446994
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.16
-        e_s_pct: 9.48875822359696e-12
-        delta_pct: 7.799433600076963
+        e_s_pct: 9.494783625996205e-12
+        delta_pct: 7.7994334613233605
         finite: true
       sine:
-        M_e_n: 26.719557157397276
-        mu_n: -0.0799959701484637
-        sigma_n: 12.723549113787522
+        M_e_n: 26.719557391254313
+        mu_n: -0.07999596740116136
+        sigma_n: 12.723549121583979
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.6993308668578
-        mu_n: -0.12381910562701069
-        sigma_n: 1.2536058706391697
+        M_e_n: 16.699331253707975
+        mu_n: -0.12381910290159036
+        sigma_n: 1.2536058761820335
         finite: true
     after:
       square:
         t_s_s: 0.09
-        e_s_pct: 5.086321444991882e-06
-        delta_pct: 2.1621609347788877
+        e_s_pct: 5.126804371684556e-06
+        delta_pct: 2.160914645888386
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.07
-        e_s_pct: 5.061630985892407e-06
-        delta_pct: 2.296487421042991
+        e_s_pct: 5.100905520407651e-06
+        delta_pct: 2.2951205256111393
         finite: true
       sine:
-        M_e_n: 39.178894858213425
-        mu_n: -0.8265136159230422
-        sigma_n: 15.490394944106955
+        M_e_n: 39.1782647017059
+        mu_n: -0.8268958661003405
+        sigma_n: 15.492249989303833
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.9136439642035
-        mu_n: -0.8550659311467043
-        sigma_n: 5.223763152622472
+        M_e_n: 21.912608205851427
+        mu_n: -0.855448957271519
+        sigma_n: 5.225642930455261
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 9.849398127244056e-06
-        delta_pct: 1.154234490894123
+        e_s_pct: 9.849396866911774e-06
+        delta_pct: 1.154234480072546
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.03
-        e_s_pct: 3.0765685323785878e-09
-        delta_pct: 13.238661641866113
+        e_s_pct: 3.0765692144996134e-09
+        delta_pct: 13.238661482611496
         finite: true
       sine:
-        M_e_n: 59.58629206678688
-        mu_n: 0.10226923135606342
-        sigma_n: 39.9956689448099
+        M_e_n: 59.586291925607014
+        mu_n: 0.10226923402581042
+        sigma_n: 39.9956689523684
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
         M_e_n: 12.566349954866423
-        mu_n: -0.11928543678339106
-        sigma_n: 1.1015194634891885
+        mu_n: -0.11928543416057806
+        sigma_n: 1.1015194612445183
         finite: true
     after:
       square:
         t_s_s: 0.18
-        e_s_pct: 5.514479291150564e-06
-        delta_pct: 1.7020149709306338
+        e_s_pct: 5.558334716965874e-06
+        delta_pct: 1.7012094933348862
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.13
-        e_s_pct: 5.245468226462435e-06
-        delta_pct: 36.434668520044674
+        e_s_pct: 5.286119854076787e-06
+        delta_pct: 36.44776752237008
         finite: true
       sine:
-        M_e_n: 74.47516962714306
-        mu_n: -0.6503185586129625
-        sigma_n: 42.29530338404782
+        M_e_n: 74.47586142507501
+        mu_n: -0.6506834180871713
+        sigma_n: 42.296902507119135
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 20.742789725384398
-        mu_n: -0.8223587135727713
-        sigma_n: 4.998313437825074
+        M_e_n: 20.747098161472962
+        mu_n: -0.8227260318978625
+        sigma_n: 5.0001668217459745
         finite: true
   robust_validation:
     rigs: 32
@@ -261,9 +261,9 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 0.78125
-        worst_value: 3.4005630701168688
-        worst_margin: -0.40056307011686876
-        median_value: 2.5506574500132957
+        worst_value: 3.3991199374486767
+        worst_margin: -0.3991199374486767
+        median_value: 2.5484743424367027
         worst_rig:
           depth_m: 2389.689541036555
           temperature_c: 9.123343472322416
@@ -309,9 +309,9 @@ metrics:
         unit: N
         run: sine
         pass_rate: 0.15625
-        worst_value: 99.01449234394742
-        worst_margin: -39.014492343947424
-        median_value: 68.2485383759267
+        worst_value: 99.01930187784043
+        worst_margin: -39.019301877840434
+        median_value: 68.25027383902162
         worst_rig:
           depth_m: 9841.977103168556
           temperature_c: 14.369688457382734
