@@ -5,7 +5,8 @@
 Both versions time the same forward run: EFABC ``baseline`` gains on a 2 s sine, batch 64
 depths 0-11,000 m, ``simulate_closed_loop_batch`` sharded over 2 CPU devices (and on 1),
 from their own ``git worktree`` in fresh interpreters (``PYTHONPATH`` points at the
-worktree; the worker checks which ``hydrajax`` it imported).  Each worker reports the
+worktree; the worker checks which ``hydrajax`` it imported), each with the XLA options its
+own CLI uses (``hydrajax.xla_flags`` where the version has it; the table says which).  Each worker reports the
 median of 5 timed calls after a warm-up; the versions alternate (old, new, old, new, ...)
 for ``--rounds`` rounds, and the ratio is of the medians over rounds, so that both are
 measured under the same machine conditions.  Writes
@@ -36,6 +37,12 @@ OUT = REPO / "experiments" / "results" / "forward_speedup.md"
 _WORKER = """
 import json, os, statistics, sys, time
 os.environ["XLA_FLAGS"] = "--xla_force_host_platform_device_count=2"
+try:  # the compiler options the version's CLI runs with (issue 15), if it has them
+    from hydrajax.xla_flags import use_fast_cpu_loops
+except ImportError:
+    pass
+else:
+    use_fast_cpu_loops()
 import jax, jax.numpy as jnp
 jax.config.update("jax_enable_x64", True)
 import hydrajax
@@ -59,6 +66,7 @@ for devices in (2, 1):
         jax.block_until_ready(run())
         times.append(time.perf_counter() - t0)
     out[str(devices)] = statistics.median(times)
+out["xla_flags"] = os.environ["XLA_FLAGS"]
 print("RESULT " + json.dumps(out))
 """
 
@@ -130,6 +138,9 @@ def main() -> int:
         for d in ("2", "1"):
             m = med[name][d]
             lines.append(f"| {name} | {rev} | {d} | {m:.3f} | {steps / m / 1e6:.2f} |")
+    lines += [""]
+    for name, rev in (("old", old), ("new", new)):
+        lines.append(f"XLA_FLAGS of {name} ({rev}): `{times[name][0]['xla_flags']}`.")
     lines += [
         "",
         f"Speed-up old / new: **{med['old']['2'] / med['new']['2']:.2f}x** on 2 devices, "

@@ -22,6 +22,12 @@ if _CACHE != "off":
     # Unbounded (a bound needs the ``filelock`` package): one suite writes a few hundred
     # MB; delete the folder to reclaim it.
 
+# The CLI's compiler options (time loops compiled as one function, issue 15), so the suite
+# tests the programs users run; set before JAX starts, inherited by subprocesses.
+from hydrajax.xla_flags import use_fast_cpu_loops  # noqa: E402
+
+use_fast_cpu_loops()
+
 import jax  # noqa: E402
 import pytest  # noqa: E402
 

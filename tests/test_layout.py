@@ -23,6 +23,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax.schema",
         "hydrajax.logs",
         "hydrajax.sharding",  # batch-axis utilities on jax alone (the open loop uses them too)
+        "hydrajax.xla_flags",  # compiler options, on the standard library alone
     ),
     ("hydrajax.physics",),
     ("hydrajax.integrate", "hydrajax.adjoint", "hydrajax.faults", "hydrajax.simulate"),

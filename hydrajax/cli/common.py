@@ -413,29 +413,34 @@ costs time, not the job.  Set either flag in XLA_FLAGS to choose your own."""
 
 
 def cpu_cores_as_devices() -> None:
-    """Let JAX's CPU backend start with one host device per usable core (the CLI's default).
+    """Start JAX's CPU backend with one host device per usable core and with the fast-loop
+    compiler options (the CLI's default).
 
     ``tune`` and ``sweep`` shard their independent runs over the local devices
     (``--devices``, default: as many as useful), so on a CPU each core runs its share of
     the trajectories: measured 2.5x on the main job's value-and-grad on 2 cores
-    (``experiments/main_job_speedup.py``).  Nothing changes if XLA_FLAGS already sets
-    ``--xla_force_host_platform_device_count`` (``=1`` turns this off) or if a backend
-    has already started (the flag is read once, when JAX creates its CPU client).  Other
-    platforms (GPU) ignore the flag.  With the devices come :data:`COLLECTIVE_TIMEOUT_FLAGS`
-    (unless XLA_FLAGS sets them), so a starved core does not abort a sharded job.
+    (``experiments/main_job_speedup.py``).  No device flag is added if XLA_FLAGS already
+    sets ``--xla_force_host_platform_device_count`` (``=1`` turns this off) or on a
+    one-core machine.  With the devices come :data:`COLLECTIVE_TIMEOUT_FLAGS` (unless
+    XLA_FLAGS sets them), so a starved core does not abort a sharded job.  Always added
+    (unless XLA_FLAGS sets the same options): ``hydrajax.xla_flags.FAST_CPU_LOOP_FLAGS``,
+    which compile each time loop as one function (issue 15).  Nothing changes if a backend
+    has already started (the flags are read once, when JAX creates its CPU client); other
+    platforms (GPU) ignore them.
     """
+    from hydrajax.xla_flags import with_fast_cpu_loops
+
     flags = os.environ.get("XLA_FLAGS")
-    if "xla_force_host_platform_device_count" in (flags or ""):
-        return
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cores = os.cpu_count() or 1
-    if cores <= 1:
-        return
-    added = [f"--xla_force_host_platform_device_count={cores}"]
-    added += [f for f in COLLECTIVE_TIMEOUT_FLAGS if f.split("=")[0] not in (flags or "")]
-    os.environ["XLA_FLAGS"] = " ".join([flags or "", *added]).strip()
+    added: list[str] = []
+    if "xla_force_host_platform_device_count" not in (flags or ""):
+        try:
+            cores = len(os.sched_getaffinity(0))
+        except AttributeError:  # not on Linux
+            cores = os.cpu_count() or 1
+        if cores > 1:
+            added = [f"--xla_force_host_platform_device_count={cores}"]
+            added += [f for f in COLLECTIVE_TIMEOUT_FLAGS if f.split("=")[0] not in (flags or "")]
+    os.environ["XLA_FLAGS"] = with_fast_cpu_loops(" ".join([flags or "", *added]).strip())
     try:
         import jax
 

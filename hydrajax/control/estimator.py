@@ -200,8 +200,17 @@ def frontend_step(
 ) -> tuple[FrontEndState, FrontEndEstimate]:
     """One sample: update with the newest measurement, then read the estimates."""
     w = _inputs(meas)
-    z = mats.phi @ state.z + mats.gamma_prev @ state.w_prev + mats.gamma_now @ w
+    z = _matvec(mats.phi, state.z) + _matvec(mats.gamma_prev, state.w_prev)
+    z = z + _matvec(mats.gamma_now, w)
     return FrontEndState(z=z, w_prev=w), frontend_estimate(z, mats, model)
+
+
+def _matvec(a: jnp.ndarray, x: jnp.ndarray) -> jnp.ndarray:
+    """``a @ x`` as a multiply and a sum.  Under ``vmap`` a matrix product becomes a batched
+    dot, which XLA:CPU hands to a library (Eigen) call; a loop holding one cannot be
+    compiled into a single function (``hydrajax.xla_flags``), and this product runs once
+    per sample inside the closed loop.  At 19 x 19 the multiply-sum costs no more."""
+    return jnp.sum(a * x[..., None, :], axis=-1)
 
 
 def valve_port_force_n(meas: Measurement, model: ControllerModel) -> jnp.ndarray:

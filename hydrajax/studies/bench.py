@@ -60,6 +60,7 @@ from hydrajax.closed_loop import simulate_closed_loop_batch
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
+from hydrajax.xla_flags import with_fast_cpu_loops
 
 TS_S = SimConfig().ts_s  # the rig's sampling period; every run here uses the defaults
 REPO = pathlib.Path(__file__).resolve().parents[2]  # hydrajax/studies/bench.py -> the checkout
@@ -314,8 +315,12 @@ def one_tuning_iteration(
 
 
 def _in_fresh_interpreter(code: str, *args: Any) -> tuple[dict[str, Any] | None, str]:
-    """Run ``code`` in a new Python (x64 off unless it turns it on); (its JSON, stderr tail)."""
+    """Run ``code`` in a new Python (x64 off unless it turns it on); (its JSON, stderr tail).
+
+    It gets the CLI's compiler options (``hydrajax.xla_flags``), which this process's
+    backend started with and does not leave in the environment (``cli.common``)."""
     env = {k: v for k, v in os.environ.items() if k != "JAX_ENABLE_X64"}
+    env["XLA_FLAGS"] = with_fast_cpu_loops(env.get("XLA_FLAGS"))
     proc = subprocess.run(
         [sys.executable, "-c", code, *map(str, args)],
         capture_output=True,
