@@ -45,6 +45,18 @@ def _rule_indices() -> tuple[np.ndarray, np.ndarray]:
 
 
 RULES_U1, RULES_U2 = _rule_indices()
+# (7, 7, 7) one-hot: ONE_HOT_U1[i, j, k] = 1 where rule (i, j) has u1 term k.
+ONE_HOT_U1, ONE_HOT_U2 = ((r[..., None] == np.arange(7)).astype(np.float64) for r in _rule_indices())
+
+
+def _rule_centres(centres: jnp.ndarray, one_hot: np.ndarray) -> jnp.ndarray:
+    """(7, 7) consequent centre of every rule, ``centres[RULES]``, as a multiply-sum.
+
+    Indexing would do the same forwards, but its reverse mode is a scatter-add, and a
+    loop holding a scatter cannot be compiled as one function by XLA:CPU
+    (``hydrajax.xla_flags``): this runs once per sample in the transposed time loop.
+    """
+    return jnp.sum(jnp.asarray(one_hot, centres.dtype) * centres[None, None, :], axis=-1)
 
 _CROSS_HALF_SIGMA = 1.0 / np.sqrt(2.0 * np.log(2.0))  # neighbours 2 apart cross at 0.5
 
@@ -118,6 +130,6 @@ def fuzzy_outputs(e3_pa: jnp.ndarray, de3_pa_per_s: jnp.ndarray, fp: FuzzyParams
     # A floor keeps the average defined if every grade underflows (inputs far outside
     # the centres); 1e-300 cannot change any realistic result.
     total = jnp.sum(w) + 1e-300 if w.dtype == jnp.float64 else jnp.sum(w) + 1e-30
-    u1 = jnp.sum(w * fp.centres_u1[RULES_U1]) / total
-    u2 = jnp.sum(w * fp.centres_u2[RULES_U2]) / total
+    u1 = jnp.sum(w * _rule_centres(fp.centres_u1, ONE_HOT_U1)) / total
+    u2 = jnp.sum(w * _rule_centres(fp.centres_u2, ONE_HOT_U2)) / total
     return u1, u2
