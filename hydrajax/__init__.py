@@ -20,6 +20,7 @@ The public Python face (README, "Python API"); each name is imported on first us
 - ``FaultScenario``, ``parse_fault``: sensor and plant faults.
 - ``Health``: the verdict type (``hydrajax.health.health(traj, ...)`` makes one).
 - ``read_log``, ``write_log``, ``Log``, ``LogError``: rig-log CSV files.
+- ``use_fast_cpu_loops``: the CLI's XLA:CPU options (call before JAX's first computation).
 
 Submodules (``hydrajax.metrics``, ``hydrajax.health``, ...) are reachable as attributes too.
 Layers (imports only point downward): physics -> integrate / simulate -> control ->
@@ -56,6 +57,7 @@ _EXPORTS: dict[str, str] = {
     "write_log": "hydrajax.logs",
     "Log": "hydrajax.logs",
     "LogError": "hydrajax.logs",
+    "use_fast_cpu_loops": "hydrajax.xla_flags",
 }
 
 __all__ = ["__version__", *_EXPORTS]

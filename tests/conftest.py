@@ -203,7 +203,7 @@ SLOW_TESTS: dict[str, str] = {
     "test_reference.py::test_jax_plant_matches_scipy_dop853[4500.0]": "(8 s); 0 m stays",
     "test_reference.py::test_jax_plant_matches_scipy_dop853[11000.0]": "(7 s)",
     "test_faults.py::test_simulate_cli_reports_faults_and_rejects_bad_ones": "(15 s)",
-    "test_faults.py::test_default_scenario_is_the_healthy_rig_bit_for_bit": (
+    "test_faults.py::test_default_scenario_is_the_healthy_rig_to_rounding": (
         "(11 s); all-off = nominal bit for bit stays (test_scenarios.py)"
     ),
     "test_health.py::test_issue_limit_cycle_is_unhealthy": "20 s EFABC runs (25 s)",

@@ -32,14 +32,22 @@ SURFACE = plant_params_at_depth(0.0)
 TS = 0.01
 
 
-def test_default_scenario_is_the_healthy_rig_bit_for_bit():
+def test_default_scenario_is_the_healthy_rig_to_rounding():
     ref = make_reference("sine", 1.0)
     a = simulate_closed_loop(SURFACE, EFABC, ref)
     b = simulate_closed_loop(SURFACE, EFABC, ref, faults=FaultScenario())
     # Every fault is off (onsets +inf, clips +-inf, drift 0): the same arithmetic on the
-    # same numbers, so equality is exact, not approximate.
+    # same numbers.  The two are separate XLA programs, each time loop compiled as one
+    # function (hydrajax.xla_flags), whose sums may round differently: measured 1.6e-12 N
+    # on forces of ~1e2 N over 1 s, so 1e-11 of each channel's scale is rounding, while a
+    # fault that were not off would move a channel by percent.  Flags must be equal.
     for name, x, y in zip(a._fields, a, b, strict=True):
-        np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=name)
+        x, y = np.asarray(x), np.asarray(y)
+        if x.dtype == bool:
+            np.testing.assert_array_equal(x, y, err_msg=name)
+        else:
+            scale = max(float(np.max(np.abs(y))), 1e-300)
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-11 * scale, err_msg=name)
 
 
 def test_dropout_is_held_and_flagged_and_never_reaches_the_command():
