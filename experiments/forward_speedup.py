@@ -35,14 +35,14 @@ OUT = REPO / "experiments" / "results" / "forward_speedup.md"
 
 # Only functions every version since issue 5 has (simulate_closed_loop_batch with devices).
 _WORKER = """
-import json, os, statistics, sys, time
+import importlib, json, os, statistics, sys, time
 os.environ["XLA_FLAGS"] = "--xla_force_host_platform_device_count=2"
-try:  # the compiler options the version's CLI runs with (issue 15), if it has them
-    from hydrajax.xla_flags import use_fast_cpu_loops
-except ImportError:
-    pass
-else:
-    use_fast_cpu_loops()
+# The compiler options the version's CLI runs with (issue 15), if it has them.  Checked by
+# file: an editable install of another checkout would otherwise supply the module.
+import importlib.util
+spec = importlib.util.find_spec("hydrajax.xla_flags")
+if spec is not None and spec.origin.startswith(sys.argv[1]):
+    importlib.import_module("hydrajax.xla_flags").use_fast_cpu_loops()
 import jax, jax.numpy as jnp
 jax.config.update("jax_enable_x64", True)
 import hydrajax
