@@ -77,8 +77,9 @@ def markdown(r: dict) -> str:
         lay = pol["forward_traj_steps_per_s_by_layout"]
         lines += [
             "Forward closed loop, M trajectory-steps/s, by how a block of plant states is held"
-            " in the RK4 substeps (`SimConfig.state_layout`; default `auto` = flat up to"
-            " 16 trajectories per block, leaves above):",
+            " in the RK4 substeps (`SimConfig.state_layout`; default `auto` at this run = flat"
+            f" up to {pol.get('flat_state_max_block', 16)} trajectories per block, leaves"
+            " above):",
             "",
             "| batch | leaves | flat |",
             "|---|---|---|",

@@ -25,11 +25,15 @@ DEFAULT_SUBSTEPS = 40
 """RK4 substeps per 10 ms period (0.25 ms).  Chosen by ``experiments/substep_study.py``:
 the force stays within 1e-4 * 4000 N of a 4x finer run over 20 s at all three depths."""
 
-FLAT_STATE_MAX_BLOCK = 16
+FLAT_STATE_MAX_BLOCK = 1
 """Blocks of at most this many trajectories integrate the plant state as one flat vector
-(``integrate.hold_period(flatten=True)``), larger ones leaf by leaf.  Measured on 2 cores
-(plant alone, M trajectory-steps/s, leaves vs flat): B = 8: 0.98 vs 1.70; 32: ~3.0 vs 2.7;
-64: 4.0 vs 3.4; the tuning loss (B = 6) value-and-grad 3.6 s vs 2.6 s (BENCHMARKS.md)."""
+(``integrate.hold_period(flatten=True)``), larger ones leaf by leaf.  It was 16 while XLA
+ran every fused operation as its own kernel (flat = fewer, larger kernels; B = 6 tuning
+loss value-and-grad 2.6 s flat vs 3.6 s leaves).  With the CLI's loop options
+(``hydrajax.xla_flags``: each loop one function) leaves win from B = 3, measured in one
+process, interleaved, 2 s forward EFABC: B = 1: flat 6.7 ms vs leaves 8.6 ms; B = 3:
+19.1 vs 12.2 ms; B = 16: 70 vs 32 ms; the B = 6 nominal loss value-and-grad 0.56-0.85 s
+flat vs 0.45-0.51 s leaves (BENCHMARKS.md "Layout" has the bench's own run)."""
 
 OPEN_LOOP_CHUNK = 128
 """Trajectories per batch-last block of :func:`simulate_open_loop_batch` (as the closed

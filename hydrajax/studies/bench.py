@@ -479,7 +479,13 @@ def layout_and_adjoint(
                 ),
             }
         )
-    return {"forward_traj_steps_per_s_by_layout": layout, "adjoint_alternatives": alternatives}
+    from hydrajax.simulate import FLAT_STATE_MAX_BLOCK
+
+    return {
+        "forward_traj_steps_per_s_by_layout": layout,
+        "adjoint_alternatives": alternatives,
+        "flat_state_max_block": FLAT_STATE_MAX_BLOCK,  # the "auto" layout of this run
+    }
 
 
 def _open_loop_commands(b: int, horizon_s: float) -> np.ndarray:
