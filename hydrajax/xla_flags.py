@@ -13,8 +13,9 @@ A loop cannot be hoisted if it holds a library call.  XLA:CPU hands multiply-and
 patterns to YNNPACK ("ynn" custom fusions), which puts such a call inside the sample loop
 (the front end's 19 x 19 product, ``control.estimator._matvec``); the second flag turns
 that off.  Measured in ``experiments/results/xla_flags.md`` (forward and value-and-grad,
-with and without) and ``BENCHMARKS.md``: never slower, 1.3-2x faster at the batches the
-tuner runs.  The results are the same to rounding: compiled differently, the sums may
+with and without, two runs) and ``BENCHMARKS.md``: the robust tuning loss's value-and-grad
+1.44-1.49x faster, the forward 1.2-2x at batch 1-64; at batch 1024 0.94-1.23x (noise as
+large as the effect).  The results are the same to rounding: compiled differently, the sums may
 round differently (tests compare with tolerances, as between any two XLA programs).
 
 XLA reads ``XLA_FLAGS`` once, when JAX starts its CPU backend, so these must be in the
