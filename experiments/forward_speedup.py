@@ -6,10 +6,10 @@ Both versions time the same forward run: EFABC ``baseline`` gains on a 2 s sine,
 depths 0-11,000 m, ``simulate_closed_loop_batch`` sharded over 2 CPU devices (and on 1),
 from their own ``git worktree`` in fresh interpreters (``PYTHONPATH`` points at the
 worktree; the worker checks which ``hydrajax`` it imported), each with the XLA options its
-own CLI uses (``hydrajax.xla_flags`` where the version has it; the table says which).  Each worker reports the
-median of 5 timed calls after a warm-up; the versions alternate (old, new, old, new, ...)
-for ``--rounds`` rounds, and the ratio is of the medians over rounds, so that both are
-measured under the same machine conditions.  Writes
+own CLI uses (``hydrajax.xla_flags`` where the version has it; the table says which).  Each
+worker reports the median of 5 timed calls after a warm-up; the versions alternate (old,
+new, old, new, ...) for ``--rounds`` rounds, and the ratio is of the medians over rounds,
+so that both are measured under the same machine conditions.  Writes
 ``experiments/results/forward_speedup.md``.
 
 Issue 15 asks for >= 2x at batch 64 on 2 cores against the commit it was filed on; the
@@ -35,11 +35,10 @@ OUT = REPO / "experiments" / "results" / "forward_speedup.md"
 
 # Only functions every version since issue 5 has (simulate_closed_loop_batch with devices).
 _WORKER = """
-import importlib, json, os, statistics, sys, time
+import importlib.util, json, os, statistics, sys, time
 os.environ["XLA_FLAGS"] = "--xla_force_host_platform_device_count=2"
 # The compiler options the version's CLI runs with (issue 15), if it has them.  Checked by
 # file: an editable install of another checkout would otherwise supply the module.
-import importlib.util
 spec = importlib.util.find_spec("hydrajax.xla_flags")
 if spec is not None and spec.origin.startswith(sys.argv[1]):
     importlib.import_module("hydrajax.xla_flags").use_fast_cpu_loops()

@@ -77,7 +77,8 @@ def main() -> None:
         )
         lines.append(f"| {n}{mark} | {dt:.4f} | " + " | ".join(f"{e:.2e}" for e in errs) + " |")
     text = (
-        f"20 s standard open-loop command, {DEFAULT_TRUTH_MODES}-mode `{DEFAULT_TRUTH_METHOD}` lines "
+        f"20 s standard open-loop command, {DEFAULT_TRUTH_MODES}-mode "
+        f"`{DEFAULT_TRUTH_METHOD}` lines "
         "(the truth plant's default), float64. Targets: default <= 0.4 N, "
         "reference <= 4e-3 N.\n\n" + "\n".join(lines) + "\n"
     )

@@ -111,7 +111,8 @@ def main() -> None:
         "",
         "Noise-free depth grid 0:11000:500 m (ideal sensors, nominal rig):",
         "",
-        "| gains | truth / estimator lines | overshoot worst | t_s worst | sine M_e over the grid |",
+        "| gains | truth / estimator lines | overshoot worst | t_s worst "
+        "| sine M_e over the grid |",
         "|---|---|---|---|---|",
         *(grid_row(label, RESULTS / rel) for label, rel in GRID_ROWS),
     ]

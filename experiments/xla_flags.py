@@ -103,8 +103,11 @@ def render(data: dict) -> str:
         "a median of 5 calls after a warm-up; 2 host devices).",
         "",
         f"Machine: {data['machine']}.  Settings (`hydrajax/xla_flags.py`): "
-        "`default` = none; `loops` = `" + SETTINGS["loops"][0] + "`; `fast` = `loops` + `"
-        + SETTINGS["fast"][1] + "` (the CLI's).",
+        "`default` = none; `loops` = `"
+        + SETTINGS["loops"][0]
+        + "`; `fast` = `loops` + `"
+        + SETTINGS["fast"][1]
+        + "` (the CLI's).",
         "",
         "## Forward closed loop (EFABC baseline, 2 s sine), seconds per call",
         "",

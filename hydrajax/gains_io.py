@@ -44,8 +44,8 @@ from hydrajax._pytree import replace
 from hydrajax.control.backstepping import BacksteppingGains
 from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams, GainSchedule
 from hydrajax.control.estimator import INFLOW_MODELS
-from hydrajax.control.model import ESTIMATOR_LINE_METHODS
 from hydrajax.control.fuzzy import FIRING, U1_LIMIT, U2_LIMIT, FuzzyParams, default_fuzzy_params
+from hydrajax.control.model import ESTIMATOR_LINE_METHODS
 from hydrajax.control.pi import PIGains
 
 SCHEMA = "hydrajax.gains/v1"

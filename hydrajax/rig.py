@@ -40,12 +40,12 @@ import jax.numpy as jnp
 import yaml
 
 from hydrajax import files, schema
+from hydrajax.control.model import DEFAULT_ESTIMATOR_METHOD, DEFAULT_ESTIMATOR_MODES
 from hydrajax.control.sensors import SensorParams
 from hydrajax.physics import line as line_mod
 from hydrajax.physics.cylinder import CylinderParams
 from hydrajax.physics.fluid import fluid_at_depth
 from hydrajax.physics.line import LineGeometry
-from hydrajax.control.model import DEFAULT_ESTIMATOR_METHOD, DEFAULT_ESTIMATOR_MODES
 from hydrajax.physics.plant import DEFAULT_TRUTH_METHOD, DEFAULT_TRUTH_MODES, PlantParams, plant_at
 from hydrajax.physics.valve import ValveParams
 
@@ -368,9 +368,7 @@ def line_models(
     }
 
 
-def provenance(
-    rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD
-) -> dict[str, str]:
+def provenance(rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD) -> dict[str, str]:
     """What a gain file records of the rig it was tuned on (``provenance.rig``): its name,
     :func:`content_hash` and :func:`line_models`; None is the paper's rig."""
     rig = Rig() if rig is None else rig
@@ -389,7 +387,8 @@ def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -
         return None
     # Gain files from before issue 18 record no line models: their truth lines were `jw`.
     was = recorded.get("truth_lines", f"jw, n = {DEFAULT_TRUTH_MODES}")
-    lines = f" (truth lines {was}, here {here['truth_lines']})" if was != here["truth_lines"] else ""
+    same = was == here["truth_lines"]
+    lines = "" if same else f" (truth lines {was}, here {here['truth_lines']})"
     return (
         f"warning: {gains_label} was tuned on rig {recorded.get('name', '?')!r} "
         f"({str(recorded['hash'])[:19]}), not on this one ({here['name']!r}, "

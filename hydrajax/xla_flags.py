@@ -31,8 +31,10 @@ from __future__ import annotations
 import os
 
 LOOP_THRESHOLD_BYTES = 10**15
-"""Bytes a while loop may touch (summed over its iterations, XLA's cost analysis) and still
-be compiled as one function: large enough for a 1024-run, 20 s loop."""
+"""Bytes a while loop may touch (XLA's cost analysis of the loop) and still be compiled as
+one function: set far above any loop here, so that only a library call or a scatter inside
+keeps a loop kernel by kernel (``tests/test_xla_flags.py`` checks that the sample loop is
+hoisted)."""
 
 FAST_CPU_LOOP_FLAGS: tuple[str, ...] = (
     f"--xla_backend_extra_options=xla_cpu_small_while_loop_byte_threshold={LOOP_THRESHOLD_BYTES}",

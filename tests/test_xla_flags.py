@@ -4,6 +4,7 @@ that the compiled closed loop they produce is what they promise.
 Their speed is measured in experiments/xla_flags.py, never asserted here.
 """
 
+import os
 import re
 
 import jax
@@ -33,8 +34,6 @@ def test_flags_are_added_once_and_a_users_own_option_wins():
 def test_use_fast_cpu_loops_sets_the_environment(monkeypatch):
     monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_enable_fast_math=false")
     value = xla_flags.use_fast_cpu_loops()
-    import os
-
     assert os.environ["XLA_FLAGS"] == value
     assert value.split()[0] == "--xla_cpu_enable_fast_math=false"
     assert set(xla_flags.FAST_CPU_LOOP_FLAGS) <= set(value.split())
@@ -45,8 +44,6 @@ def test_the_suite_runs_with_the_flags_and_the_whole_time_loop_is_one_function()
     the compiled closed loop then holds its sample loop (and the substep loop inside it)
     as one 'small call', and no YNNPACK fusion (a library call that would block it).
     A compiler change that stops honouring the options fails here, not silently slower."""
-    import os
-
     assert set(xla_flags.FAST_CPU_LOOP_FLAGS) <= set(os.environ["XLA_FLAGS"].split())
     b = 4
     plants = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, b))
@@ -62,3 +59,14 @@ def test_the_suite_runs_with_the_flags_and_the_whole_time_loop_is_one_function()
     # The sample loop of the time loop (run_from_start's scan) is hoisted whole.
     assert any(name.endswith("run_from_start)/while") for name in hoisted), hoisted
     assert "ynn" not in hlo
+
+
+def test_rule_centres_multiply_sum_equals_indexing_exactly():
+    """The one-hot multiply-sum that replaced ``centres[RULES]`` (so that reverse mode has
+    no scatter) adds one centre and six exact zeros per rule: equal to the bit."""
+    from hydrajax.control import fuzzy
+
+    centres = jnp.asarray([-2.9, -1.7, -0.4, 0.05, 0.9, 2.2, 3.0])
+    for one_hot, rules in ((fuzzy.ONE_HOT_U1, fuzzy.RULES_U1), (fuzzy.ONE_HOT_U2, fuzzy.RULES_U2)):
+        got = fuzzy._rule_centres(centres, one_hot)
+        assert jnp.array_equal(got, centres[rules])

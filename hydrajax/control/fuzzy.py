@@ -46,7 +46,7 @@ def _rule_indices() -> tuple[np.ndarray, np.ndarray]:
 
 RULES_U1, RULES_U2 = _rule_indices()
 # (7, 7, 7) one-hot: ONE_HOT_U1[i, j, k] = 1 where rule (i, j) has u1 term k.
-ONE_HOT_U1, ONE_HOT_U2 = ((r[..., None] == np.arange(7)).astype(np.float64) for r in _rule_indices())
+ONE_HOT_U1, ONE_HOT_U2 = np.eye(7)[RULES_U1], np.eye(7)[RULES_U2]
 
 
 def _rule_centres(centres: jnp.ndarray, one_hot: np.ndarray) -> jnp.ndarray:
@@ -57,6 +57,7 @@ def _rule_centres(centres: jnp.ndarray, one_hot: np.ndarray) -> jnp.ndarray:
     (``hydrajax.xla_flags``): this runs once per sample in the transposed time loop.
     """
     return jnp.sum(jnp.asarray(one_hot, centres.dtype) * centres[None, None, :], axis=-1)
+
 
 _CROSS_HALF_SIGMA = 1.0 / np.sqrt(2.0 * np.log(2.0))  # neighbours 2 apart cross at 0.5
 

@@ -59,7 +59,7 @@ from hydrajax._pytree import broadcast_batch
 from hydrajax.closed_loop import simulate_closed_loop_batch
 from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.references import make_reference
-from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig
+from hydrajax.simulate import DEFAULT_SUBSTEPS, FLAT_STATE_MAX_BLOCK, SimConfig
 from hydrajax.xla_flags import with_fast_cpu_loops
 
 TS_S = SimConfig().ts_s  # the rig's sampling period; every run here uses the defaults
@@ -479,8 +479,6 @@ def layout_and_adjoint(
                 ),
             }
         )
-    from hydrajax.simulate import FLAT_STATE_MAX_BLOCK
-
     return {
         "forward_traj_steps_per_s_by_layout": layout,
         "adjoint_alternatives": alternatives,

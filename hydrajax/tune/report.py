@@ -351,6 +351,7 @@ fixed validation rigs (seed {rc.validation_seed})."""
             "(true force, 20 s, Ts = 0.01 s)"
         )
     lines = rig_mod.line_models(c.rig, result.base.estimator_lines)
+    truth_lines, estimator_lines = lines["truth_lines"], lines["estimator_lines"]
     text = f"""# Tuned {c.controller} gains: `{yaml_path.name}`
 
 {loss_text}
@@ -359,7 +360,7 @@ fixed validation rigs (seed {rc.validation_seed})."""
   iteration {result.best_iteration} of {result.iterations_done}
 - rejected steps: {result.n_rejected}; diverged runs seen: {n_div}
 - wall time of the job: {wall_s:.0f} s (tuning loop {result.wall_s:.0f} s)
-- line models: truth plant {lines["truth_lines"]}, the controller's estimator {lines["estimator_lines"]}
+- line models: truth plant {truth_lines}, the controller's estimator {estimator_lines}
 
 {robust_text}
 ## {metrics_title}
