@@ -6,8 +6,10 @@ happens is ``inf``; a run that diverged is reported by ``finite`` = False, never
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
+import jax
 import jax.numpy as jnp
 
 SETTLING_BAND = 0.05  # SPEC 6: |F - r| <= 5 % of A
@@ -112,6 +114,10 @@ DEFINITIONS: dict[str, str] = {
 """One line per index (SPEC 6), for help texts and JSON output."""
 
 
+# Jitted: called eagerly (reports, the API), these few dozen operations would each be a
+# program of their own, compiled once and loaded from the persistent cache by every later
+# run (about 3 ms each, issue 15's second-run budget); inside another jit this inlines.
+@functools.partial(jax.jit, static_argnames=("reference", "force", "amplitude_n", "frequency_hz"))
 def indices(
     traj,
     reference: str,

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
+import jax
 import jax.numpy as jnp
 
 REFERENCES: tuple[str, ...] = ("square", "sine")
@@ -50,9 +52,18 @@ def make_reference(
     n = int(round(duration_s / ts_s))
     if n < 1:
         raise ValueError(f"duration_s = {duration_s} gives no sample at ts_s = {ts_s}")
+    if name not in ("square", "sine"):
+        raise ValueError(f"unknown reference {name!r}; choose one of {REFERENCES}")
+    return _sampled(name, n, ts_s, amplitude_n, frequency_hz)
+
+
+# One program per reference and length: eager, its ten operations would be ten programs to
+# compile (or load from the persistent cache, ~3 ms each) in every process that builds a
+# batch.  The numbers are arguments, not constants, so XLA folds none of the products and
+# the samples are bit for bit the eager ones.
+@functools.partial(jax.jit, static_argnums=(0, 1))
+def _sampled(name: str, n: int, ts_s, amplitude_n, frequency_hz):
     t = jnp.arange(n) * ts_s
     if name == "square":
         return square_wave(t, amplitude_n, frequency_hz)
-    if name == "sine":
-        return sine_wave(t, amplitude_n, frequency_hz)
-    raise ValueError(f"unknown reference {name!r}; choose one of {REFERENCES}")
+    return sine_wave(t, amplitude_n, frequency_hz)

@@ -32,6 +32,7 @@ and the base parameters are closed over or passed as pytrees).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Sequence
 
 import jax
@@ -193,6 +194,15 @@ def _get(params: ControllerParams, group: str, field: str) -> jnp.ndarray:
     return jnp.asarray(getattr(obj, field))
 
 
+def _get_host(params: ControllerParams, group: str, field: str) -> np.ndarray:
+    """``_get`` on the host (concrete values only): a numpy value, no device operation."""
+    obj = params if not group else getattr(params, group)
+    if field.endswith("]"):
+        attr, i = field[:-1].split("[")
+        return np.asarray(getattr(obj, attr))[int(i)]
+    return np.asarray(getattr(obj, field))
+
+
 def _lower(params: ControllerParams, group: str, transform: str) -> jnp.ndarray | None:
     """The bound an ``above:<field>`` tunable stays over (None for other transforms)."""
     if not transform.startswith("above:"):
@@ -228,28 +238,44 @@ def _forward(
     return jnp.concatenate([lo[None], inner, hi[None]])
 
 
-def _inverse(
-    transform: str, v: jnp.ndarray, name: str, lower: jnp.ndarray | None = None
-) -> jnp.ndarray:
+def _check_inverse(
+    transform: str, v: np.ndarray, name: str, lower: np.ndarray | None = None
+) -> None:
+    """Raise if ``v`` is outside the constraint of ``transform`` (no inverse exists)."""
     if transform.startswith("above:"):
-        gap = np.asarray(v) - np.asarray(lower)
-        if not np.all(gap > 0):
+        if not np.all(v - lower > 0):
             raise ValueError(f"{name} must be above {transform[6:]} ({lower}), got {v}")
+    elif transform == "log":
+        if not np.all(v > 0):
+            raise ValueError(f"{name} must be > 0 to be tuned on a log scale, got {v}")
+    elif transform != "logit" and not np.all(np.diff(v) > 0):
+        raise ValueError(f"{name} must be strictly increasing, got {v}")
+
+
+def _inverse(transform: str, v: jnp.ndarray, lower: jnp.ndarray | None = None) -> jnp.ndarray:
+    if transform.startswith("above:"):
         return jnp.log(v - lower)
     if transform == "log":
-        if not np.all(np.asarray(v) > 0):
-            raise ValueError(f"{name} must be > 0 to be tuned on a log scale, got {v}")
         return jnp.log(v)
     if transform == "logit":
         k = jnp.clip(v, KAPPA_MARGIN, 1.0 - KAPPA_MARGIN)
         return jnp.log(k) - jnp.log1p(-k)
     gaps = jnp.diff(v)
-    if not np.all(np.asarray(gaps) > 0):
-        raise ValueError(f"{name} must be strictly increasing, got {np.asarray(v)}")
     if transform == "ordered":
         return jnp.concatenate([v[:1], _softplus_inv(gaps)])
     # simplex: softplus(z) = gap makes the normalisation the identity.
     return _softplus_inv(gaps)
+
+
+# One program for the whole vector: eager, its few dozen operations would each be a program
+# to compile, or to load from the persistent cache in every later run (issue 15).
+@functools.partial(jax.jit, static_argnums=0)
+def _vector_of(transforms: tuple[str, ...], values: list, lowers: list) -> jnp.ndarray:
+    parts = [
+        jnp.atleast_1d(_inverse(t, v, lo))
+        for t, v, lo in zip(transforms, values, lowers, strict=True)
+    ]
+    return jnp.concatenate(parts) if parts else jnp.zeros((0,))
 
 
 # --- public maps ---------------------------------------------------------------------
@@ -288,14 +314,18 @@ def to_unconstrained(
         raise ValueError(f"params are {params.kind!r}, asked to tune {kind!r}")
     freeze = off_frontend(params, () if freeze is None else tuple(freeze))
     spec = make_spec(kind, freeze)
-    parts = []
+    transforms, values, lowers = [], [], []
     for name in spec.names:
         _, group, field, transform = _row(name, kind)
-        v = _get(params, group, field)
-        lower = _lower(params, group, transform)
-        parts.append(jnp.atleast_1d(_inverse(transform, v, name, lower)))
-    z = jnp.concatenate(parts) if parts else jnp.zeros((0,))
-    return z, spec
+        v = _get_host(params, group, field)
+        lower = None
+        if transform.startswith("above:"):
+            lower = _get_host(params, group, transform[len("above:") :])
+        _check_inverse(transform, v, name, lower)
+        transforms.append(transform)
+        values.append(jnp.asarray(v))
+        lowers.append(None if lower is None else jnp.asarray(lower))
+    return _vector_of(tuple(transforms), values, lowers), spec
 
 
 def from_unconstrained(

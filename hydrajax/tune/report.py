@@ -56,6 +56,12 @@ def _metric_dict(traj: Trajectory, name: str, force: str) -> dict[str, Any]:
     return out
 
 
+@jax.jit
+def _run_of(traj: Trajectory, r, d) -> Trajectory:
+    """Run (reference r, depth d) of a (R, D, K) batch: one program, not one per leaf."""
+    return jax.tree_util.tree_map(lambda x: x[r, d], traj)
+
+
 def simulate_report(
     params: ControllerParams, depths_m: Sequence[float], seed: int = 0, rig: Any = None
 ) -> Trajectory:
@@ -81,7 +87,7 @@ def depth_metrics(
     for d, depth in enumerate(depths_m):
         entry: dict[str, Any] = {}
         for r, name in enumerate(REPORT_REFERENCES):
-            one = jax.tree_util.tree_map(lambda x, r=r, d=d: x[r, d], traj)
+            one = _run_of(traj, r, d)
             entry[name] = _metric_dict(one, name, "force_n")
             entry[f"{name}_estimated"] = _metric_dict(one, name, "force_pipeline_n")
         out[depth_key(depth)] = entry

@@ -149,12 +149,21 @@ def training_problem(
     return TrainingProblem(z0, base, batch, scales, spec, robust_settings(config, devices))
 
 
+# The host-side helpers of the loop are jitted: eager, each of their operations would be a
+# program of its own, compiled once and loaded from the persistent cache by every later run
+# (~3 ms each; issue 15's "a second run spends < 5 s compiling").
+@jax.jit
 def _concat(a: Scenario, b: Scenario) -> Scenario:
     return jax.tree_util.tree_map(lambda x, y: jnp.concatenate([x, y]), a, b)
 
 
 def _take(s: Scenario, idx: np.ndarray) -> Scenario:
-    return jax.tree_util.tree_map(lambda x: x[jnp.asarray(idx)], s)
+    return _take_jit(s, jnp.asarray(idx))
+
+
+@jax.jit
+def _take_jit(s: Scenario, idx: jnp.ndarray) -> Scenario:
+    return jax.tree_util.tree_map(lambda x: x[idx], s)
 
 
 def _spans(config: TuneConfig) -> dict[str, float]:
@@ -282,18 +291,31 @@ def _prefix(traj, k: int):
     return jax.tree_util.tree_map(lambda x: x[..., :k], traj)
 
 
-def _scales(traj, settings: rb.RobustSettings) -> jnp.ndarray:
-    """(2,) mean raw ISE of square and sine over the rigs that did not diverge."""
+@functools.partial(jax.jit, static_argnames=("settings", "samples"))
+def _scales(traj, settings: rb.RobustSettings, samples: int | None = None) -> jnp.ndarray:
+    """(2,) mean raw ISE of square and sine over the rigs that did not diverge, on the
+    first ``samples`` samples of every run (default: all)."""
+    if samples is not None:
+        traj = _prefix(traj, samples)
     _, performance, diverged = rb.spec_violations(traj, settings)
     keep = ~diverged
     total = jnp.sum(jnp.where(keep[None, :], performance, 0.0), axis=-1)
     return total / jnp.maximum(jnp.sum(keep), 1)
 
 
+_decode = jax.jit(from_unconstrained, static_argnums=1)
+_terms = jax.jit(rb.robust_terms, static_argnames=("settings",))
+
+
 def _training_scales(scales: jnp.ndarray, rc) -> jnp.ndarray:
     """The validation runs' (square, sine) scales for the training references: the falling
     sine takes the sine's (the same signal, sign flipped)."""
-    return jnp.concatenate([scales, scales[1:2]]) if rc.falling_sine else scales
+    return _with_falling_sine(scales) if rc.falling_sine else scales
+
+
+@jax.jit
+def _with_falling_sine(scales: jnp.ndarray) -> jnp.ndarray:
+    return jnp.concatenate([scales, scales[1:2]])
 
 
 def _pass_rates(violations: np.ndarray, diverged: np.ndarray) -> tuple[float, np.ndarray]:
@@ -339,16 +361,16 @@ def optimise_robust(
     traj0 = simulate_validation(base, val_batch, devices)
     val_scales = _scales(traj0, settings)
     stage_scales = [
-        _training_scales(_scales(_prefix(traj0, opt_mod.n_samples(s.horizon_s)), settings), rc)
+        _training_scales(_scales(traj0, settings, opt_mod.n_samples(s.horizon_s)), rc)
         for s in config.stages
     ]
     if not np.all(np.isfinite(np.asarray(val_scales)) & (np.asarray(val_scales) > 0)):
         raise ValueError("the start parameters diverge on every validation rig")
 
     def validate_point(x: np.ndarray) -> tuple[float, np.ndarray, rb.RobustAux]:
-        params = from_unconstrained(jnp.asarray(x), spec, base)
+        params = _decode(jnp.asarray(x), spec, base)
         traj = simulate_validation(params, val_batch, devices)
-        _, aux = rb.robust_terms(traj, val_scales, settings)
+        _, aux = _terms(traj, val_scales, settings)
         v = np.asarray(aux.violations)
         _, per_spec = _pass_rates(v, np.asarray(aux.diverged))
         return float(aux.risk), per_spec, aux
@@ -510,7 +532,7 @@ def optimise_robust(
                 + ("" if val_pass is None else f"  val pass {val_pass:.2f}")
             )
             if _stage_end(config, i) and n_worst and rc.worst_case_steps >= 0:
-                best = from_unconstrained(jnp.asarray(state.best_x), spec, base)
+                best = _decode(jnp.asarray(state.best_x), spec, base)
                 _, _, v_aux = validate_point(state.best_x)
                 order = np.argsort(-np.asarray(v_aux.per_scenario))[:n_worst]
                 # The first stage's windows for every search: one compiled program, and the
