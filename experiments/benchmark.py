@@ -26,6 +26,10 @@ from hydrajax.studies.bench import run_benchmark  # noqa: E402
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
+def _flat_up_to(n: int) -> str:
+    return " for single-trajectory blocks" if n == 1 else f" up to {n} trajectories per block"
+
+
 def markdown(r: dict) -> str:
     m, t = r["machine"], r["tuning_loss"]
     fmt = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
@@ -78,8 +82,8 @@ def markdown(r: dict) -> str:
         lines += [
             "Forward closed loop, M trajectory-steps/s, by how a block of plant states is held"
             " in the RK4 substeps (`SimConfig.state_layout`; default `auto` at this run = flat"
-            f" up to {pol.get('flat_state_max_block', 16)} trajectories per block, leaves"
-            " above):",
+            + _flat_up_to(pol.get("flat_state_max_block", 16))
+            + ", leaves above):",
             "",
             "| batch | leaves | flat |",
             "|---|---|---|",
