@@ -14,9 +14,12 @@ interpreter, with a fresh cache folder, and sums JAX's own monitoring events in 
   compile just before its event), to show which programs the load time is spent on.
 
 Default job: ``hydrajax tune --quick`` (the built-in robust main job, shortened); pass
-other ``hydrajax tune`` arguments after ``--`` (e.g. ``-- --iterations 4``).  Writes
-experiments/results/second_tune_compile.md.
-Run:  python experiments/second_tune_compile.py [--from-json] [-- tune arguments]
+other ``hydrajax tune`` arguments after ``--`` (e.g. ``-- --iterations 4``).  ``--old REV``
+also measures commit REV in the same call, from its own ``git worktree`` and cache folder,
+alternating (REV's pair, this tree's pair; ``--pairs N`` times), so the two can be compared
+on one machine state.  Writes experiments/results/second_tune_compile.md (+ .json).
+Run:  python experiments/second_tune_compile.py [--old REV [--pairs N]] [--from-json]
+      [-- tune arguments]
 (``--from-json``: re-render the markdown from the committed JSON, no measuring.)
 """
 
@@ -25,6 +28,7 @@ from __future__ import annotations
 import json
 import os
 import pathlib
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -66,7 +70,8 @@ for name, d in zip(names, loads):
     per_program[name] = (n + 1, total + d)
 with open(sys.argv[1], "w") as f:
     json.dump({"exit": code, "wall_s": wall, "durations": durations, "counts": counts,
-               "paired": len(names) == len(loads), "per_program": per_program}, f)
+               "paired": len(names) == len(loads), "per_program": per_program,
+               "hydrajax": cli.__file__}, f)
 """
 
 EVENTS = {
@@ -77,10 +82,17 @@ EVENTS = {
 }
 
 
-def run_twice(tune_args: list[str]) -> list[dict]:
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def run_twice(tune_args: list[str], tree: pathlib.Path | None = None) -> list[dict]:
+    """Two runs of ``hydrajax tune`` with one fresh cache folder; ``tree``: import
+    ``hydrajax`` from that checkout (``PYTHONPATH``) instead of the installed one."""
     with tempfile.TemporaryDirectory(prefix="hydrajax-second-tune-") as tmp:
         env = dict(os.environ, HYDRAJAX_CACHE=os.path.join(tmp, "cache"))
         env.pop("JAX_COMPILATION_CACHE_DIR", None)  # JAX's own variable would win
+        if tree is not None:
+            env["PYTHONPATH"] = str(tree)
         runs = []
         for i in (1, 2):
             report = os.path.join(tmp, f"run{i}.json")
@@ -92,8 +104,11 @@ def run_twice(tune_args: list[str]) -> list[dict]:
                 env=env,
                 check=True,
                 stdout=subprocess.DEVNULL,
+                cwd=tmp,  # not this checkout: an old tree's PYTHONPATH must win
             )
             r = json.loads(pathlib.Path(report).read_text())
+            if tree is not None and not r["hydrajax"].startswith(str(tree)):
+                raise RuntimeError(f"imported {r['hydrajax']}, not the tree at {tree}")
             d, c = r["durations"], r["counts"]
             runs.append(
                 {
@@ -108,13 +123,74 @@ def run_twice(tune_args: list[str]) -> list[dict]:
         return runs
 
 
+def _git(*args: str) -> str:
+    return subprocess.run(
+        ["git", *args], cwd=REPO, check=True, capture_output=True, text=True
+    ).stdout.strip()
+
+
+def compare_with(old: str, tune_args: list[str], pairs: int) -> dict:
+    """``pairs`` x (old commit's two runs, this tree's two runs), alternating."""
+    rev = _git("rev-parse", "--short", old)
+    work = pathlib.Path(tempfile.mkdtemp(prefix="hydrajax-second-tune-old-"))
+    tree = work / rev
+    _git("worktree", "add", "--detach", str(tree), rev)
+    out: dict = {"old": rev, "new": _git("rev-parse", "--short", "HEAD"), "pairs": []}
+    try:
+        for i in range(pairs):
+            print(f"pair {i + 1}/{pairs}: {rev}", file=sys.stderr, flush=True)
+            old_runs = run_twice(tune_args, tree)
+            print(f"pair {i + 1}/{pairs}: this tree", file=sys.stderr, flush=True)
+            out["pairs"].append({"old": old_runs, "new": run_twice(tune_args)})
+    finally:
+        subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=REPO)
+    return out
+
+
+def _comparison_lines(cmp: dict) -> list[str]:
+    lines = [
+        "",
+        f"Against {cmp['old']} in the same call (`--old {cmp['old']}`; this tree was "
+        f"{cmp['new']} plus any uncommitted change; alternating, each version its own fresh "
+        "cache folder), second run:",
+        "",
+        "| pair | version | XLA compile or cache load (s) | trace + lower (s) | programs | "
+        "wall (s) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for i, pair in enumerate(cmp["pairs"], 1):
+        for label in ("old", "new"):
+            r = pair[label][1]
+            name = cmp["old"] if label == "old" else "this tree"
+            lines.append(
+                f"| {i} | {name} | {r['backend_s']:.2f} | {r['trace_s'] + r['lower_s']:.1f} | "
+                f"{r['programs']} | {r['wall_s']:.1f} |"
+            )
+    med = {k: statistics.median(p[k][1]["backend_s"] for p in cmp["pairs"]) for k in ("old", "new")}
+    lines += [
+        "",
+        f"Median second-run load: {med['old']:.2f} s ({cmp['old']}) against {med['new']:.2f} s "
+        f"(this tree), {med['old'] / med['new']:.2f}x.",
+    ]
+    return lines
+
+
 def main() -> None:
     from hydrajax import files
 
     argv = sys.argv[1:]
     tune_args = argv[argv.index("--") + 1 :] if "--" in argv else ["--quick"]
-    if "--from-json" in argv[: argv.index("--") if "--" in argv else len(argv)]:
+    own = argv[: argv.index("--") if "--" in argv else len(argv)]
+    old = own[own.index("--old") + 1] if "--old" in own else None
+    pairs = int(own[own.index("--pairs") + 1]) if "--pairs" in own else 1
+    cmp_path = OUT.with_name("second_tune_compile_vs_old.json")
+    cmp = None
+    if "--from-json" in own:
         runs = json.loads(OUT.with_suffix(".json").read_text())  # re-render, no measuring
+        cmp = json.loads(cmp_path.read_text()) if cmp_path.exists() else None
+    elif old is not None:
+        cmp = compare_with(old, tune_args, pairs)
+        runs = cmp["pairs"][-1]["new"]  # this tree's last pair is the main table
     else:
         runs = run_twice(tune_args)
     lines = [
@@ -169,10 +245,14 @@ def main() -> None:
             f"| all {sum(n for _, (n, _) in rest)} others (mostly single eager operations) "
             f"| {sum(n for _, (n, _) in rest)} | {sum(t for _, (_, t) in rest):.2f} |"
         )
+    if cmp is not None:
+        lines += _comparison_lines(cmp)
     text = "\n".join(lines) + "\n"
     print(text)
     files.write_text(OUT, text)
     files.write_text(OUT.with_suffix(".json"), json.dumps(runs, indent=1) + "\n")
+    if cmp is not None and "--from-json" not in own:
+        files.write_text(cmp_path, json.dumps(cmp, indent=1) + "\n")
 
 
 if __name__ == "__main__":
