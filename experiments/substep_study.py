@@ -35,7 +35,7 @@ from hydrajax.simulate import (  # noqa: E402
 )
 
 DEPTHS_M = (0.0, 4500.0, 11000.0)
-CANDIDATES = (20, 25, 30, 40, 60, 80, 120, 160)
+CANDIDATES = (20, 25, 30, 32, 35, 40, 60, 80, 120, 160)
 OUT = pathlib.Path(__file__).parent / "results"
 
 
