@@ -65,6 +65,19 @@ for devices in (2, 1):
         jax.block_until_ready(run())
         times.append(time.perf_counter() - t0)
     out[str(devices)] = statistics.median(times)
+# A version with SimConfig.plant_precision (issue 15) also runs its float32 plant, 2 devices.
+import dataclasses
+from hydrajax.simulate import SimConfig
+if "plant_precision" in {f.name for f in dataclasses.fields(SimConfig)}:
+    cfg = SimConfig(plant_precision="float32")
+    run = lambda: simulate_closed_loop_batch(plants, ctrl, ref, config=cfg, devices=2).force_n
+    jax.block_until_ready(run())
+    times = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        jax.block_until_ready(run())
+        times.append(time.perf_counter() - t0)
+    out["2 float32 plant"] = statistics.median(times)
 out["xla_flags"] = os.environ["XLA_FLAGS"]
 print("RESULT " + json.dumps(out))
 """
@@ -115,8 +128,9 @@ def main() -> int:
         for tree in trees.values():
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=REPO)
         shutil.rmtree(work, ignore_errors=True)
+    keys = ("2", "1", "2 float32 plant")
     med = {
-        name: {d: statistics.median(t[d] for t in runs) for d in ("2", "1")}
+        name: {d: statistics.median(t[d] for t in runs) for d in keys if d in runs[0]}
         for name, runs in times.items()
     }
     steps = 64 * 200 * 40  # trajectory-steps per call: 64 runs x 200 samples x 40 substeps
@@ -134,9 +148,9 @@ def main() -> int:
         "|---|---|---|---|---|",
     ]
     for name, rev in (("old", old), ("new", new)):
-        for d in ("2", "1"):
-            m = med[name][d]
-            lines.append(f"| {name} | {rev} | {d} | {m:.3f} | {steps / m / 1e6:.2f} |")
+        for d, m in med[name].items():
+            shown = d.replace(" float32 plant", ' (`plant_precision="float32"`)')
+            lines.append(f"| {name} | {rev} | {shown} | {m:.3f} | {steps / m / 1e6:.2f} |")
     lines += [""]
     for name, rev in (("old", old), ("new", new)):
         lines.append(f"XLA_FLAGS of {name} ({rev}): `{times[name][0]['xla_flags']}`.")
@@ -145,6 +159,12 @@ def main() -> int:
         f"Speed-up old / new: **{med['old']['2'] / med['new']['2']:.2f}x** on 2 devices, "
         f"{med['old']['1'] / med['new']['1']:.2f}x on 1 (issue 15 asks >= 2x on 2).",
     ]
+    if "2 float32 plant" in med["new"]:
+        lines.append(
+            "With the new version's float32 plant (controller and trajectory in float64; "
+            "`experiments/results/plant_float32.md` for its accuracy): "
+            f"**{med['old']['2'] / med['new']['2 float32 plant']:.2f}x** on 2 devices."
+        )
     text = "\n".join(lines) + "\n"
     print(text)
     files.write_text(OUT, text)

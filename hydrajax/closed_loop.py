@@ -225,6 +225,13 @@ def _prepare(
     return LoopStart(plants, models, x0, c0, frozen0, sample_keys, run_sensors, filter0)
 
 
+def _floats_as(tree, dtype):
+    """``tree`` with every floating leaf cast to ``dtype`` (others unchanged)."""
+    return jax.tree_util.tree_map(
+        lambda v: v.astype(dtype) if jnp.issubdtype(v.dtype, jnp.floating) else v, tree
+    )
+
+
 def _time_loop(
     start: LoopStart,
     ctrl_params: ControllerParams,
@@ -251,6 +258,15 @@ def _time_loop(
     t = jnp.arange(n) * config.ts_s
     models = start.models
     plant = batch_last(start.plants)
+    x0 = batch_last(start.x0)
+    low = config.plant_precision == "float32"
+    if low:
+        if faults is not None:
+            raise ValueError("plant_precision='float32' is for runs without fault scenarios")
+        # The plant (its matrices and state) in float32 for the RK4 substeps; what the
+        # controller sees, and the trajectory, in the default float (SimConfig).
+        plant, x0 = _floats_as(plant, jnp.float32), _floats_as(x0, jnp.float32)
+    high = jnp.result_type(float)
     # Per-run sensor settings travel in the start (split with it into blocks and devices).
     per_run = start.sensors is not None
     active = start.sensors if per_run else sensors
@@ -260,7 +276,6 @@ def _time_loop(
         sense_all = _sense_all(active, per_run, config.ts_s)
     sensed_all = jax.vmap(sensed, in_axes=(0, 0, None, None))
     step_controllers = jax.vmap(controller_step)
-    x0 = batch_last(start.x0)
     if faults is None:
         # Reverse mode: the hand-written RK4 adjoint unless config.adjoint says otherwise
         # (``simulate.plant_period_step``, ``hydrajax.adjoint``).
@@ -280,11 +295,13 @@ def _time_loop(
         x, c, frozen, diverged, z = carry
         r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)  # (C,) leaves
+        if low:
+            y = _floats_as(y, high)
         meas, z = sense_all(y, k, z)
         if faults is not None:
             meas, frozen = sensed_all(meas, frozen, t_k, faults)
         c, u, diag = step_controllers(c, meas, r, r_dot, ctrl_params, models)
-        x_next = period(x, u, t_k)
+        x_next = period(x, u.astype(jnp.float32) if low else u, t_k)
         finite = jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa)
         # |F| <= limit is False for NaN too; the flag latches.
         diverged = diverged | ~(finite & (jnp.abs(y.force_n) <= DIVERGENCE_FORCE_N))

@@ -46,6 +46,7 @@ REFERENCE_SUBSTEPS = 160
 STATE_LAYOUTS: tuple[str, ...] = ("auto", "leaves", "flat")
 
 ADJOINTS: tuple[str, ...] = ("auto", "stored", "recompute", "autodiff")
+PLANT_PRECISIONS: tuple[str, ...] = ("default", "float32")
 
 ADJOINT_STORE_BUDGET_BYTES = 512 * 2**20
 """``adjoint="auto"`` keeps the RK4 stages' linearisation points (``plant.RhsPoint``: 4 x 9
@@ -82,6 +83,14 @@ class SimConfig:
             vector of all of them, ``integrate.hold_period(flatten=True)``) or "auto"
             (flat for blocks of at most ``FLAT_STATE_MAX_BLOCK`` trajectories).
             Same arithmetic; the speed differs (BENCHMARKS.md).
+        plant_precision: the closed loop's plant arithmetic (static): "default" (JAX's
+            default float, float64 where x64 is on) or "float32" (the RK4 substeps, where
+            nearly all the time goes, in float32; the controller, the sensors and the
+            trajectory stay in the default float; issue 15's "float32 forward with
+            float64 where it matters").  Measured at batch 64, 2 s sine, 0-11,000 m: the
+            force within 0.12 N of float64's (the 40-substep discretisation error is
+            0.10-0.15 N, the budget 0.4 N) and the forward about 1.9x faster
+            (``experiments/plant_float32.py``).  The open-loop plant is unaffected.
     """
 
     ts_s: float = 0.01
@@ -89,8 +98,14 @@ class SimConfig:
     checkpoint_period: bool = static_field(default=True)
     state_layout: str = static_field(default="auto")
     adjoint: str = static_field(default="auto")
+    plant_precision: str = static_field(default="default")
 
     def __post_init__(self):
+        if self.plant_precision not in PLANT_PRECISIONS:
+            raise ValueError(
+                f"unknown plant_precision {self.plant_precision!r}; choose one of "
+                f"{PLANT_PRECISIONS}"
+            )
         if self.adjoint not in ADJOINTS:
             raise ValueError(f"unknown adjoint {self.adjoint!r}; choose one of {ADJOINTS}")
         if self.state_layout not in STATE_LAYOUTS:

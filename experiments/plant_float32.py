@@ -1,0 +1,169 @@
+"""The closed loop with its plant in float32 and its controller in float64 (issue 15).
+
+``SimConfig(plant_precision="float32")`` runs the RK4 substeps (the plant: nearly all of
+a forward's time) in float32 and keeps the controller, the sensors and the trajectory in
+float64.  This measures, in one process, settings alternating (medians of 7 calls after a
+warm-up, 2 devices):
+
+* the forward closed loop at batch 64 (EFABC baseline, 2 s sine, 0-11,000 m): time, and
+  the largest force difference from float64 (budget: SPEC 3's 0.4 N);
+* the default main job's robust loss (its first iteration: 16 + 4 rigs x 3 references,
+  2 s windows, start gains): forward and value-and-grad times, J and the gradient's
+  cosine similarity with float64's.
+
+Writes experiments/results/plant_float32.md (+ .json).
+Run:  python experiments/plant_float32.py
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import pathlib
+import statistics
+import time
+
+import jax
+
+from hydrajax.cli.common import cpu_cores_as_devices
+
+cpu_cores_as_devices()  # the CLI's devices and compiler options, before the backend starts
+jax.config.update("jax_enable_x64", True)
+
+import jax.numpy as jnp  # noqa: E402
+import numpy as np  # noqa: E402
+
+from hydrajax import files, gains_io  # noqa: E402
+from hydrajax._pytree import broadcast_batch  # noqa: E402
+from hydrajax.closed_loop import simulate_closed_loop_batch  # noqa: E402
+from hydrajax.physics.plant import plant_params_at_depth  # noqa: E402
+from hydrajax.references import make_reference  # noqa: E402
+from hydrajax.simulate import SimConfig  # noqa: E402
+
+OUT = pathlib.Path(__file__).resolve().parent / "results" / "plant_float32.md"
+PRECISIONS = ("default", "float32")
+REPEATS = 7
+
+
+def _alternating(fns: dict, repeats: int = REPEATS) -> dict[str, float]:
+    for f in fns.values():
+        jax.block_until_ready(f())  # compile
+    times: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(repeats):
+        for k, f in fns.items():
+            t0 = time.perf_counter()
+            jax.block_until_ready(f())
+            times[k].append(time.perf_counter() - t0)
+    return {k: statistics.median(v) for k, v in times.items()}
+
+
+def forward(batch: int = 64, horizon_s: float = 2.0) -> dict:
+    devices = min(2, jax.local_device_count())
+    plants = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, batch))
+    ctrl = broadcast_batch(gains_io.load_preset("baseline", "efabc"), batch)
+    ref = broadcast_batch(make_reference("sine", horizon_s), batch)
+
+    def run(prec):
+        cfg = SimConfig(plant_precision=prec)
+        return simulate_closed_loop_batch(plants, ctrl, ref, config=cfg, devices=devices).force_n
+
+    forces = {p: np.asarray(run(p)) for p in PRECISIONS}
+    med = _alternating({p: (lambda p=p: run(p)) for p in PRECISIONS})
+    diff = np.abs(forces["float32"] - forces["default"])
+    return {
+        "batch": batch,
+        "horizon_s": horizon_s,
+        "devices": devices,
+        "median_s": med,
+        "speedup": med["default"] / med["float32"],
+        "max_force_diff_n": float(diff.max()),
+        "median_run_max_force_diff_n": float(np.median(diff.max(axis=1))),
+    }
+
+
+def robust_loss() -> dict:
+    from hydrajax.tune import robust as rb
+    from hydrajax.tune.config import default_config
+    from hydrajax.tune.robust_loop import training_problem
+
+    devices = min(2, jax.local_device_count())
+    p = training_problem(default_config("efabc"), 2.0, devices)
+    out, fns = {}, {}
+    for prec in PRECISIONS:
+        batch = p.batch._replace(sim=dataclasses.replace(p.batch.sim, plant_precision=prec))
+
+        def vg(batch=batch):
+            return rb.robust_loss_and_grad(
+                p.vector, p.base, batch, p.scales, spec=p.spec, settings=p.settings
+            )
+
+        fwd = jax.jit(
+            lambda z, batch=batch: rb.robust_objective(
+                z, p.base, batch, p.scales, p.spec, p.settings
+            )[0]
+        )
+        (j, aux), g = vg()
+        out[prec] = {"J": float(j), "grad": np.asarray(g), "n_diverged": int(aux.n_diverged)}
+        fns[f"forward {prec}"] = lambda fwd=fwd: fwd(p.vector)
+        fns[f"value_and_grad {prec}"] = vg
+    med = _alternating(fns)
+    g64, g32 = out["default"]["grad"], out["float32"]["grad"]
+    return {
+        "devices": devices,
+        "runs": 60,
+        "J": {k: v["J"] for k, v in out.items()},
+        "n_diverged": {k: v["n_diverged"] for k, v in out.items()},
+        "median_s": med,
+        "cosine": float(g64 @ g32 / (np.linalg.norm(g64) * np.linalg.norm(g32))),
+        "J_rel_diff": abs(out["float32"]["J"] - out["default"]["J"]) / abs(out["default"]["J"]),
+        "finite": bool(np.all(np.isfinite(g32))),
+    }
+
+
+def main() -> None:
+    fw = forward()
+    rl = robust_loss()
+    m = rl["median_s"]
+    lines = [
+        "# Plant in float32, controller in float64",
+        "",
+        "Generated by `python experiments/plant_float32.py` (`SimConfig.plant_precision`; "
+        f"{fw['devices']} devices, x64 on, settings alternating in one process, medians of "
+        f"{REPEATS} calls after a warm-up).",
+        "",
+        f"Forward closed loop, EFABC baseline, batch {fw['batch']}, {fw['horizon_s']:g} s "
+        "sine, depths 0-11,000 m:",
+        "",
+        "| plant precision | median (s) |",
+        "|---|---|",
+        *(f"| {k} | {v:.4f} |" for k, v in fw["median_s"].items()),
+        "",
+        f"- float32 plant **{fw['speedup']:.2f}x** faster; force within "
+        f"**{fw['max_force_diff_n']:.3f} N** of float64's (median over runs of each run's "
+        f"largest difference {fw['median_run_max_force_diff_n']:.3f} N; SPEC 3's budget "
+        "0.4 N, of which the 40-substep discretisation uses 0.10-0.15 N).",
+        "",
+        f"Robust main-job loss (first iteration, {rl['runs']} runs, 2 s windows, start gains):",
+        "",
+        "| plant precision | J | forward (s) | value-and-grad (s) | diverged runs |",
+        "|---|---|---|---|---|",
+        *(
+            f"| {k} | {rl['J'][k]:.6f} | {m['forward ' + k]:.4f} | "
+            f"{m['value_and_grad ' + k]:.4f} | {rl['n_diverged'][k]} |"
+            for k in PRECISIONS
+        ),
+        "",
+        f"- gradient cosine similarity with float64: **{rl['cosine']:.8f}**; |dJ|/J "
+        f"{rl['J_rel_diff']:.2g}; all finite: {rl['finite']}.",
+        f"- forward {m['forward default'] / m['forward float32']:.2f}x, value-and-grad "
+        f"{m['value_and_grad default'] / m['value_and_grad float32']:.2f}x faster with the "
+        "float32 plant.",
+    ]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    files.write_text(OUT, text)
+    files.write_text(OUT.with_suffix(".json"), json.dumps({"forward": fw, "robust": rl}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
