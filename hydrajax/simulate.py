@@ -89,8 +89,9 @@ class SimConfig:
             trajectory stay in the default float; issue 15's "float32 forward with
             float64 where it matters").  Measured at batch 64, 2 s sine, 0-11,000 m: the
             force within 0.12 N of float64's (the 40-substep discretisation error is
-            0.10-0.15 N, the budget 0.4 N) and the forward about 1.9x faster
-            (``experiments/plant_float32.py``).  The open-loop plant is unaffected.
+            0.10-0.15 N, the budget 0.4 N) and the forward about 2x faster
+            (``experiments/plant_float32.py``).  Fault scenarios refuse it; the open-loop
+            API ignores it.
     """
 
     ts_s: float = 0.01
