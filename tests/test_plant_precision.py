@@ -83,3 +83,22 @@ def test_bad_plant_precision_and_faults_are_refused():
             config=SimConfig(plant_precision="float32"),
             faults=FaultScenario(),
         )
+
+
+def test_a_robust_job_can_train_on_the_float32_plant():
+    from hydrajax.scenarios import sample_scenarios
+    from hydrajax.tune import config as cfg
+    from hydrajax.tune import robust_loop
+
+    rc = cfg.robust_from_dict({"training_plant_precision": "float32"})
+    assert rc.training_plant_precision == "float32"
+    assert cfg.robust_from_dict({}).training_plant_precision == "default"
+    with pytest.raises(cfg.ConfigError, match="training_plant_precision"):
+        cfg.robust_from_dict({"training_plant_precision": "float16"})
+    # The training batches carry it; the default job's are the default SimConfig (the
+    # same compiled program as before the option existed).
+    config = dataclasses.replace(cfg.default_config(), robust=rc)
+    rigs = sample_scenarios(jax.random.PRNGKey(0), 2, rc.uncertainty)
+    assert robust_loop.training_batch(config, rigs, 0.5).sim.plant_precision == "float32"
+    default = robust_loop.training_batch(cfg.default_config(), rigs, 0.5)
+    assert default.sim == SimConfig()

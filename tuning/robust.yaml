@@ -62,3 +62,4 @@ robust:
   worst_case_steps: 4
   worst_case_step: 0.1
   falling_sine: true
+  training_plant_precision: default  # or float32: RK4 substeps in float32 (issue 15)

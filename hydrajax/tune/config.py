@@ -27,6 +27,7 @@ from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.references import DURATION_S, REFERENCES
 from hydrajax.scenarios import UncertaintyRanges, uncertainty_from_dict, uncertainty_to_dict
 from hydrajax.schema import SchemaError
+from hydrajax.simulate import PLANT_PRECISIONS
 from hydrajax.specs import Specs, specs_from_dict, specs_to_dict
 from hydrajax.tune.loss import REDUCTIONS
 
@@ -99,6 +100,11 @@ class RobustConfig:
             the short windows then see the fall through zero where the 20 s sine's M_e
             peaks (measured on the first robust run: 24 of 32 validation rigs peaked at
             8-12 s).  Validation and verification use the 20 s sine itself.
+        training_plant_precision: the plant arithmetic of the training batches and the
+            worst-case search (``SimConfig.plant_precision``): "default" (float64 with
+            x64) or "float32" (the RK4 substeps in float32, the controller in float64;
+            issue 15, ``experiments/results/plant_float32.md``).  Validation, the report
+            and ``verify`` always run the default.
     """
 
     specs: Specs = Specs()
@@ -115,6 +121,7 @@ class RobustConfig:
     worst_case_steps: int = 4
     worst_case_step: float = 0.1
     falling_sine: bool = True
+    training_plant_precision: str = "default"
 
     def __post_init__(self):
         for name in ("scenarios", "validation_scenarios"):
@@ -136,6 +143,7 @@ class RobustConfig:
             _fail("needs at least one active spec", "robust.specs")
         if not isinstance(self.falling_sine, bool):
             _fail(f"expected true or false, got {self.falling_sine!r}", "robust.falling_sine")
+        _choice(self.training_plant_precision, "robust.training_plant_precision", PLANT_PRECISIONS)
 
     def to_dict(self) -> dict[str, Any]:
         d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}

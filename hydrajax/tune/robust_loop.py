@@ -28,6 +28,7 @@ Checkpoint: the nominal loop's arrays plus W, so ``--resume`` continues bit for 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import functools
 import io
 import json
@@ -93,6 +94,19 @@ def rig_batch(config: TuneConfig) -> dict[str, Any]:
     return {"sim": SimConfig(ts_s=float(config.rig.ts_s)), "base": config.rig.base()}
 
 
+def training_batch(config: TuneConfig, rigs: Scenario, horizon_s: float) -> rb.RobustBatch:
+    """A batch the job trains on (an iteration's, the worst-case search's): the job's
+    references (the falling sine if asked) and ``robust.training_plant_precision``.
+    Validation batches are built with the default precision."""
+    kw = rig_batch(config)
+    sim = dataclasses.replace(
+        kw.pop("sim", SimConfig()), plant_precision=config.robust.training_plant_precision
+    )
+    return rb.make_robust_batch(
+        rigs, horizon_s, sim=sim, falling_sine=config.robust.falling_sine, **kw
+    )
+
+
 def robust_start_params(config: TuneConfig) -> ControllerParams:
     """The start gains, with every tuned front-end term that is off moved to
     ``FRONTEND_START`` (a log coordinate cannot start at 0)."""
@@ -144,7 +158,7 @@ def training_problem(
         sample_scenarios(key, rc.scenarios, rc.uncertainty),
         sample_scenarios(jax.random.fold_in(key, 1), max(rc.worst_case, 1), rc.uncertainty),
     )
-    batch = rb.make_robust_batch(rigs, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config))
+    batch = training_batch(config, rigs, horizon_s)
     scales = jnp.ones(3 if rc.falling_sine else 2)
     return TrainingProblem(z0, base, batch, scales, spec, robust_settings(config, devices))
 
@@ -207,9 +221,7 @@ def worst_case_search(
     first = None
     per = None
     for step in range(rc.worst_case_steps + 1):
-        batch = rb.make_robust_batch(
-            scen, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config)
-        )
+        batch = training_batch(config, scen, horizon_s)
         per, g = _per_rig_loss_grad(params, batch, scales, settings=settings)
         per = np.asarray(per)
         if first is None:
@@ -440,9 +452,7 @@ def optimise_robust(
         key = jax.random.fold_in(jnp.asarray(state.key), i)
         fresh = sample_scenarios(key, rc.scenarios, rc.uncertainty)
         rigs = _concat(fresh, worst) if n_worst else fresh
-        return rb.make_robust_batch(
-            rigs, horizon_s, falling_sine=rc.falling_sine, **rig_batch(config)
-        )
+        return training_batch(config, rigs, horizon_s)
 
     current_stage = -1
     searched = False  # the first search in this process compiles its program
