@@ -55,29 +55,21 @@ b, horizon = 64, 2.0
 plants = jax.vmap(plant_params_at_depth)(jnp.linspace(0.0, 11000.0, b))
 ctrl = broadcast_batch(gains_io.load_preset("baseline", "efabc"), b)
 ref = broadcast_batch(make_reference("sine", horizon), b)
-out = {}
-for devices in (2, 1):
-    run = lambda: simulate_closed_loop_batch(plants, ctrl, ref, devices=devices).force_n
+def median_s(devices, **kw):
+    run = lambda: simulate_closed_loop_batch(plants, ctrl, ref, devices=devices, **kw).force_n
     jax.block_until_ready(run())
     times = []
     for _ in range(5):
         t0 = time.perf_counter()
         jax.block_until_ready(run())
         times.append(time.perf_counter() - t0)
-    out[str(devices)] = statistics.median(times)
+    return statistics.median(times)
+out = {str(devices): median_s(devices) for devices in (2, 1)}
 # A version with SimConfig.plant_precision (issue 15) also runs its float32 plant, 2 devices.
 import dataclasses
 from hydrajax.simulate import SimConfig
 if "plant_precision" in {f.name for f in dataclasses.fields(SimConfig)}:
-    cfg = SimConfig(plant_precision="float32")
-    run = lambda: simulate_closed_loop_batch(plants, ctrl, ref, config=cfg, devices=2).force_n
-    jax.block_until_ready(run())
-    times = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        jax.block_until_ready(run())
-        times.append(time.perf_counter() - t0)
-    out["2 float32 plant"] = statistics.median(times)
+    out["2 float32 plant"] = median_s(2, config=SimConfig(plant_precision="float32"))
 out["xla_flags"] = os.environ["XLA_FLAGS"]
 print("RESULT " + json.dumps(out))
 """
