@@ -2,9 +2,10 @@
 controller and the trajectory in float64 (issue 15, "float32 forward with float64 where it
 matters").
 
-The whole-float32 closed loop is not an option: its force departs from float64's by
-40-320 N on a 2 s sine at batch 8 from the first samples on (the controller's arithmetic;
-the open-loop plant alone agrees to 0.02 N), so only the plant goes to float32.
+The whole-float32 closed loop is not an option: its force departs from float64's by up
+to 317 N (5-317 N per run) on a 2 s sine at batch 8 from the first samples on (the
+controller's arithmetic; the open-loop plant alone agrees to 0.02 N), so only the plant
+goes to float32.
 """
 
 from __future__ import annotations
