@@ -124,10 +124,14 @@ def test_indices_of_a_run_are_one_program():
 
 
 def test_the_start_vector_is_one_program():
+    from hydrajax.tune import params as params_mod
+
     preset = load_preset("baseline", "eabc")
-    with _Compiles() as c:  # whatever earlier tests compiled: at most the one program
+    params_mod._vector_of.clear_cache()  # so this call must compile (or load) its program
+    with _Compiles() as c:
         z, spec = to_unconstrained(preset)
-    assert c.n <= 1
+    assert c.n == 1  # that one program (eager operations cached by earlier tests would not
+    # show here: the reference and indices tests above show the eager counter-factual)
     # The vector holds the inverse transforms: decoded and encoded again it comes back
     # (to a few ulp: log then exp, logit then sigmoid).
     again, _ = to_unconstrained(from_unconstrained(z, spec, preset))

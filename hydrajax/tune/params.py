@@ -185,29 +185,29 @@ def _row(name: str, kind: str) -> tuple[str, str, str, str]:
     return next(r for r in _TABLE[kind] if r[0] == name)
 
 
-def _get(params: ControllerParams, group: str, field: str) -> jnp.ndarray:
-    """Current value of one tunable (a scalar or a (7,) row)."""
-    obj = params if not group else getattr(params, group)
-    if field.endswith("]"):  # centres_in[0], widths_in[1]
-        attr, i = field[:-1].split("[")
-        return jnp.asarray(getattr(obj, attr))[int(i)]
-    return jnp.asarray(getattr(obj, field))
-
-
-def _get_host(params: ControllerParams, group: str, field: str) -> np.ndarray:
-    """``_get`` on the host (concrete values only): a numpy value, no device operation."""
+def _stored(params: ControllerParams, group: str, field: str) -> tuple[object, int | None]:
+    """Where a tunable lives: the attribute's value and the row index (``centres_in[0]``,
+    ``widths_in[1]``), or None for a whole field."""
     obj = params if not group else getattr(params, group)
     if field.endswith("]"):
         attr, i = field[:-1].split("[")
-        return np.asarray(getattr(obj, attr))[int(i)]
-    return np.asarray(getattr(obj, field))
+        return getattr(obj, attr), int(i)
+    return getattr(obj, field), None
 
 
-def _lower(params: ControllerParams, group: str, transform: str) -> jnp.ndarray | None:
+def _get(params: ControllerParams, group: str, field: str, xp=jnp) -> jnp.ndarray:
+    """Current value of one tunable (a scalar or a (7,) row); ``xp=np`` reads it on the
+    host (concrete values only, no device operation)."""
+    value, i = _stored(params, group, field)
+    value = xp.asarray(value)
+    return value if i is None else value[i]
+
+
+def _lower(params: ControllerParams, group: str, transform: str, xp=jnp) -> jnp.ndarray | None:
     """The bound an ``above:<field>`` tunable stays over (None for other transforms)."""
     if not transform.startswith("above:"):
         return None
-    return _get(params, group, transform[len("above:") :])
+    return _get(params, group, transform[len("above:") :], xp)
 
 
 # --- elementary transforms -----------------------------------------------------------
@@ -317,10 +317,7 @@ def to_unconstrained(
     transforms, values, lowers = [], [], []
     for name in spec.names:
         _, group, field, transform = _row(name, kind)
-        v = _get_host(params, group, field)
-        lower = None
-        if transform.startswith("above:"):
-            lower = _get_host(params, group, transform[len("above:") :])
+        v, lower = _get(params, group, field, np), _lower(params, group, transform, np)
         _check_inverse(transform, v, name, lower)
         transforms.append(transform)
         values.append(jnp.asarray(v))

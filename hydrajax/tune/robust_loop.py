@@ -171,12 +171,8 @@ def _concat(a: Scenario, b: Scenario) -> Scenario:
     return jax.tree_util.tree_map(lambda x, y: jnp.concatenate([x, y]), a, b)
 
 
-def _take(s: Scenario, idx: np.ndarray) -> Scenario:
-    return _take_jit(s, jnp.asarray(idx))
-
-
 @jax.jit
-def _take_jit(s: Scenario, idx: jnp.ndarray) -> Scenario:
+def _take(s: Scenario, idx: jnp.ndarray) -> Scenario:
     return jax.tree_util.tree_map(lambda x: x[idx], s)
 
 
@@ -303,31 +299,25 @@ def _prefix(traj, k: int):
     return jax.tree_util.tree_map(lambda x: x[..., :k], traj)
 
 
-@functools.partial(jax.jit, static_argnames=("settings", "samples"))
-def _scales(traj, settings: rb.RobustSettings, samples: int | None = None) -> jnp.ndarray:
+@functools.partial(jax.jit, static_argnames=("settings", "samples", "falling_sine"))
+def _scales(
+    traj, settings: rb.RobustSettings, samples: int | None = None, falling_sine: bool = False
+) -> jnp.ndarray:
     """(2,) mean raw ISE of square and sine over the rigs that did not diverge, on the
-    first ``samples`` samples of every run (default: all)."""
+    first ``samples`` samples of every run (default: all).  ``falling_sine``: (3,), the
+    training references' scales, the falling sine taking the sine's (the same signal,
+    sign flipped)."""
     if samples is not None:
         traj = _prefix(traj, samples)
     _, performance, diverged = rb.spec_violations(traj, settings)
     keep = ~diverged
     total = jnp.sum(jnp.where(keep[None, :], performance, 0.0), axis=-1)
-    return total / jnp.maximum(jnp.sum(keep), 1)
+    scales = total / jnp.maximum(jnp.sum(keep), 1)
+    return jnp.concatenate([scales, scales[1:2]]) if falling_sine else scales
 
 
 _decode = jax.jit(from_unconstrained, static_argnums=1)
 _terms = jax.jit(rb.robust_terms, static_argnames=("settings",))
-
-
-def _training_scales(scales: jnp.ndarray, rc) -> jnp.ndarray:
-    """The validation runs' (square, sine) scales for the training references: the falling
-    sine takes the sine's (the same signal, sign flipped)."""
-    return _with_falling_sine(scales) if rc.falling_sine else scales
-
-
-@jax.jit
-def _with_falling_sine(scales: jnp.ndarray) -> jnp.ndarray:
-    return jnp.concatenate([scales, scales[1:2]])
 
 
 def _pass_rates(violations: np.ndarray, diverged: np.ndarray) -> tuple[float, np.ndarray]:
@@ -373,7 +363,7 @@ def optimise_robust(
     traj0 = simulate_validation(base, val_batch, devices)
     val_scales = _scales(traj0, settings)
     stage_scales = [
-        _training_scales(_scales(traj0, settings, opt_mod.n_samples(s.horizon_s)), rc)
+        _scales(traj0, settings, opt_mod.n_samples(s.horizon_s), rc.falling_sine)
         for s in config.stages
     ]
     if not np.all(np.isfinite(np.asarray(val_scales)) & (np.asarray(val_scales) > 0)):
