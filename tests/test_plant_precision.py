@@ -5,7 +5,7 @@ matters").
 The whole-float32 closed loop is not an option: its force departs from float64's by up
 to 317 N (5-317 N per run) on a 2 s sine at batch 8 from the first samples on (the
 controller's arithmetic; the open-loop plant alone agrees to 0.02 N), so only the plant
-goes to float32.
+goes to float32 (`experiments/results/float32_closed_loop.md`).
 """
 
 from __future__ import annotations
