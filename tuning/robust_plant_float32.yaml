@@ -1,6 +1,8 @@
 # The robust main job (tuning/robust.yaml) with its training batches on the float32 plant
 # (robust.training_plant_precision; issue 15).  Run:
-#   hydrajax tune --config tuning/robust_plant_float32.yaml --out experiments/results/plant_float32_job/tuned_efabc.yaml
+#   hydrajax tune --config tuning/robust_plant_float32.yaml --out DIR/tuned_efabc.yaml
+# Not the default: experiments/training_precision_study.py found the seed-0 result changed
+# (overshoot > 5 % on 6 of the 299 verify rigs) for a 1.12x shorter job.
 # Validation, the report and verify run the default (float64) plant.
 controller: efabc
 start: robust_start

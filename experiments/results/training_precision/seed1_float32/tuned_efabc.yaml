@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 1569.7855700304008
-  k1_per_s: 61.04274195835858
-  k2_per_s: 590.276108981877
-  lambda1: 0.0004203307844902862
-  lambda2: 0.23977050272528352
-  tau_s: 0.0006813511880565625
-  kappa: 0.011095167853855607
-  gamma: 1.6325778544145868e-22
+  w0_rad_per_s: 1657.305589193735
+  k1_per_s: 93.5902797921572
+  k2_per_s: 320.51643061743073
+  lambda1: 0.001223983263316443
+  lambda2: 0.1586903934680376
+  tau_s: 0.0006506223566444372
+  kappa: 0.009998633210350405
+  gamma: 8.479263347934251e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -25,43 +25,43 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 2.1747313678886664e-06
-  scale_de3_s_per_pa: 4.043465062048267e-07
-  centres_e3: [-5.0502969656622945, -2.5370666181822523, 0.612055936941768, 3.7088657009726482, 6.582903933125806,
-    9.103034222622314, 11.600365323644155]
-  widths_e3: [3.3978270826568413, 0.10678437681663648, 3.1049819228243822, 0.7632631100917238, 0.34105882180569147,
-    0.4549404725427295, 0.48687355995125114]
-  centres_de3: [-5.389321799099933, -2.901067275795455, -0.6038769977988161, 1.6810545442616336, 3.4118172635049677,
-    4.457071512030914, 5.691960781043225]
-  widths_de3: [3.6397309923188157, 3.04887081721842, 2.1661052481817262, 0.2897828793307826, 0.3396280141203307,
-    1.4178895274746393, 1.4361247249275364]
-  centres_u1: [-3.0, -1.5256082834326017, 0.005042575788752224, 1.5862444299221083, 2.375539013630333,
-    2.810915032500035, 3.0]
-  centres_u2: [-1.0, -0.8885023455751468, -0.8131108552314044, 0.5202199407558779, 0.8932067132455888,
-    0.9468895847712153, 1.0]
-  delta_k1_per_s: 6.2562807680845
-  delta_k2_per_s: 1012.3982760338946
+  scale_e3_per_pa: 3.637750123834237e-06
+  scale_de3_s_per_pa: 1.0235290045383053e-06
+  centres_e3: [-4.635909660183555, -1.649882204490766, 2.039965238573563, 5.243220993854081, 8.157768843046433,
+    10.980650336867086, 13.531977967355827]
+  widths_e3: [1.4381715324495228, 0.2034432322237143, 1.3551080050477795, 0.6876956804155935, 0.5052265279969562,
+    0.34436642882401897, 0.45088829664384]
+  centres_de3: [-4.551212572776493, -1.248944042742799, 1.9195032841224573, 5.000695468748431, 6.651353183396677,
+    7.695067096588117, 8.819486482236108]
+  widths_de3: [5.008295160851297, 3.8579572421649133, 3.083848882311271, 0.16698026824833329, 0.9912869056201261,
+    1.5231901404954873, 1.7673282079884263]
+  centres_u1: [-3.0, -1.369599893248088, 0.4036526339810149, 1.8360669715045885, 2.525794192870415, 2.8633264418435447,
+    3.0]
+  centres_u2: [-1.0, -0.8599584179970879, -0.753042124560335, 0.11913142296332624, 0.7885591465999406,
+    0.8954440665489045, 1.0]
+  delta_k1_per_s: 6.604502336952503
+  delta_k2_per_s: 912.6158001342568
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 206.11384906831898
-  prefilter_tau_x_p_s: 0.0014719158611744654
-  prefilter_tau_p_s: 0.014071506710987086
+  dc_anchor_rad_per_s: 166.18513215347923
+  prefilter_tau_x_p_s: 0.0016426426056679565
+  prefilter_tau_p_s: 0.020753408265686547
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-21T23:48:14Z'
+  created_utc: '2026-12-22T01:36:17Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 1.5511211430467275
+  loss_value: 0.5072846891346704
   iterations: 160
   best_iteration: 160
-  seed: 0
+  seed: 1
   optax_version: 0.2.9
   rig:
     name: paper rig (Table 2)
@@ -91,7 +91,7 @@ provenance:
     clip_norm: 1.0
     max_loss_increase: 1.5
     lr_recovery: 1.05
-    seed: 0
+    seed: 1
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
@@ -130,7 +130,7 @@ provenance:
       worst_case_step: 0.1
       falling_sine: true
       training_plant_precision: float32
-  wall_s: 194.59977343800074
+  wall_s: 208.47830563000025
 metrics:
   depth_0_m:
     before:
@@ -160,28 +160,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.06
-        e_s_pct: 4.547473508864642e-15
-        delta_pct: 0.2192656298175166
+        t_s_s: 0.07
+        e_s_pct: 2.2885160433361306e-13
+        delta_pct: 3.4106051316484814e-14
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.06
-        e_s_pct: 1.3642420526593923e-14
-        delta_pct: 0.4882083808132507
+        t_s_s: 0.09
+        e_s_pct: 1.7200818547280507e-13
+        delta_pct: 2.2737367544323207e-14
         finite: true
       sine:
-        M_e_n: 17.69689512864073
-        mu_n: 0.15209750560995539
-        sigma_n: 0.7438695799067224
+        M_e_n: 19.19139545370292
+        mu_n: 0.20166999646715547
+        sigma_n: 4.383003943187074
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 20.60608457935305
-        mu_n: 0.15528021863112235
-        sigma_n: 2.6506881961371294
+        M_e_n: 25.29220515719254
+        mu_n: 0.21328031882583454
+        sigma_n: 4.160882052241073
         finite: true
   depth_4500_m:
     before:
@@ -211,28 +211,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.09
-        e_s_pct: 7.264588930411264e-14
-        delta_pct: 0.09018987785638047
+        t_s_s: 0.11
+        e_s_pct: 1.2505552149377764e-13
+        delta_pct: 7.958078640513123e-14
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.08
-        e_s_pct: 2.239630703115836e-14
-        delta_pct: 0.131699661517996
+        t_s_s: 0.11
+        e_s_pct: 1.3642420526593926e-13
+        delta_pct: 1.2505552149377764e-13
         finite: true
       sine:
-        M_e_n: 19.53833070853
-        mu_n: 0.14674870106867338
-        sigma_n: 6.381601319353966
+        M_e_n: 20.403133108727793
+        mu_n: 0.18767600462233044
+        sigma_n: 2.1420678211948876
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.652119616052012
-        mu_n: 0.14072158472393007
-        sigma_n: 2.41826099905242
+        M_e_n: 20.758819051536282
+        mu_n: 0.19183721279457566
+        sigma_n: 3.805286686152695
         finite: true
   depth_11000_m:
     before:
@@ -262,28 +262,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 3.7516656448133293e-13
-        delta_pct: -3.4106051316484814e-14
+        t_s_s: 0.2
+        e_s_pct: 9.549694368615747e-13
+        delta_pct: 0.000888091184390305
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.16
-        e_s_pct: 1.1368683772161603e-13
-        delta_pct: 0.08308513488728977
+        t_s_s: 0.14
+        e_s_pct: 2.2737367544323206e-13
+        delta_pct: 0.04169289350033978
         finite: true
       sine:
-        M_e_n: 47.78200461401647
-        mu_n: 0.25121355332972395
-        sigma_n: 33.5547655061999
+        M_e_n: 41.557610098706135
+        mu_n: 0.27700488702345655
+        sigma_n: 29.045673865395717
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 11.055220276485246
-        mu_n: 0.135145381306406
-        sigma_n: 2.1769278843211772
+        M_e_n: 11.495283987834014
+        mu_n: 0.17934629826514767
+        sigma_n: 3.4276480455201765
         finite: true
   robust_validation:
     rigs: 32
@@ -295,9 +295,9 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 1.9858862777762285
-        worst_margin: 1.0141137222237715
-        median_value: 1.1872639934456117
+        worst_value: 1.7592554131045746
+        worst_margin: 1.2407445868954254
+        median_value: 1.0462633412852427
         worst_rig:
           depth_m: 369.8356602988813
           temperature_c: 4.181275904849446
@@ -319,9 +319,9 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.19
-        worst_margin: 0.10999999999999999
-        median_value: 0.09
+        worst_value: 0.21
+        worst_margin: 0.09
+        median_value: 0.11499999999999999
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -342,10 +342,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.5
-        worst_value: 76.23158310656709
-        worst_margin: -16.231583106567086
-        median_value: 59.74755117580617
+        pass_rate: 0.84375
+        worst_value: 69.62141848256624
+        worst_margin: -9.621418482566241
+        median_value: 55.146842922340355
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -362,5 +362,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.5
+    pass_all: 0.84375
     diverged: 0
