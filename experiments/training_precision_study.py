@@ -43,13 +43,13 @@ import tempfile
 import time
 
 import numpy as np
+import verify_table  # experiments/verify_table.py: README's pass/fail rules
 import yaml
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 OUT = REPO / "experiments" / "results" / "training_precision"
 PRECISIONS = ("default", "float32")
 LABEL = {"default": "float64", "float32": "float32"}
-ME_ASKED_N = 80.0  # issue 14's acceptance, as experiments/verify_table.py
 
 
 def _run(cmd: list[str], cache: pathlib.Path, timeout_s: float) -> float:
@@ -83,32 +83,18 @@ def _shown(path: pathlib.Path) -> str:
 
 
 def _verify_numbers(verify_json: pathlib.Path) -> dict:
-    d = json.loads(verify_json.read_text())
-    runs = d["runs"]
-    ok = {
-        n: np.array([r["margins"][n] is not None and r["margins"][n] >= 0.0 for r in runs])
-        for n in runs[0]["margins"]
-    }  # None: never settled or diverged, a violation (as verify_table.py)
-
-    def val(x):
-        try:
-            v = float(x)
-        except (TypeError, ValueError):
-            return np.inf
-        return v if np.isfinite(v) else np.inf
-
-    me = np.array([val(r["M_e_n"]) for r in runs])
-    ov = np.array([val(r["delta_pct"]) for r in runs])
+    v = verify_table.scenario_numbers(verify_json)  # pass/fail exactly as README's table
+    ok, me, ov = v["ok"], v["me_n"], v["overshoot_pct"]
     return {
         "square_pass_pct": 100.0 * float(np.mean(ok["overshoot_pct"] & ok["settling_time_s"])),
-        "me_80_pass_pct": 100.0 * float(np.mean(me <= ME_ASKED_N)),
+        "me_80_pass_pct": 100.0 * float(np.mean(me <= verify_table.ME_ASKED_N)),
         "me_60_pass_pct": 100.0 * float(np.mean(ok["sine_max_error_n"])),
         "me_median_n": float(np.median(me)),
         "me_p95_n": float(np.percentile(me, 95)),
         "me_worst_n": float(me.max()),
         "overshoot_worst_pct": float(ov.max()),
-        "diverged": int(d["diverged"]),
-        "never_settled": int(d["never_settled"]),
+        "diverged": int(v["diverged"]),
+        "never_settled": int(v["never_settled"]),
         "_me": me.tolist(),
         "_ov": ov.tolist(),
     }
@@ -168,7 +154,7 @@ def _plot(runs: list[dict], path: pathlib.Path) -> None:
             v = np.sort(np.asarray(r[key]))
             frac = np.arange(1, v.size + 1) / v.size
             ax.plot(v, frac, style, color=colours[r["seed"]], label=label)
-    axes[0].axvline(ME_ASKED_N, color="k", lw=0.8)
+    axes[0].axvline(verify_table.ME_ASKED_N, color="k", lw=0.8)
     axes[0].set_xlabel("sine M_e on a verify rig (N)")
     axes[0].set_ylabel("fraction of the 299 rigs")
     axes[1].axvline(5.0, color="k", lw=0.8)

@@ -61,28 +61,44 @@ def summary_header() -> str:
     return "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols)
 
 
-def summary_row(label: str, path: pathlib.Path | str) -> str:
-    """One realistic-rig row from a ``verify --json`` file."""
+def scenario_numbers(path: pathlib.Path | str) -> dict:
+    """Pass masks and per-rig values of one ``verify --json`` file's scenario runs.
+
+    ``ok``: spec name -> pass per rig, as verify judges it (its margins; a never-settled
+    square fails overshoot too, since its overshoot is not measured within the settling
+    window); ``overshoot_pct``, ``me_n``: per rig (inf where not measured); ``settings``,
+    ``diverged``, ``never_settled`` as in the file.
+    """
     d = json.loads(pathlib.Path(path).read_text())
-    limits = {k: d["settings"]["specs"][k] for k in HEADER_SPECS}
-    if limits != HEADER_SPECS:
-        raise ValueError(f"{path}: judged against {limits}, the table's header says {HEADER_SPECS}")
     runs = d["runs"]
-    # Pass / fail as verify judges it: its margins (a never-settled square fails overshoot
-    # too, since its overshoot is not measured within the settling window).
     ok = {
         n: np.array([r["margins"][n] is not None and r["margins"][n] >= 0.0 for r in runs])
         for n in runs[0]["margins"]
     }  # None: -inf (never settled or diverged), a violation
-    ov = np.array([_value(r["delta_pct"]) for r in runs])
-    me = np.array([_value(r["M_e_n"]) for r in runs])
+    return {
+        "ok": ok,
+        "overshoot_pct": np.array([_value(r["delta_pct"]) for r in runs]),
+        "me_n": np.array([_value(r["M_e_n"]) for r in runs]),
+        "settings": d["settings"],
+        "diverged": d["diverged"],
+        "never_settled": d["never_settled"],
+    }
+
+
+def summary_row(label: str, path: pathlib.Path | str) -> str:
+    """One realistic-rig row from a ``verify --json`` file."""
+    v = scenario_numbers(path)
+    limits = {k: v["settings"]["specs"][k] for k in HEADER_SPECS}
+    if limits != HEADER_SPECS:
+        raise ValueError(f"{path}: judged against {limits}, the table's header says {HEADER_SPECS}")
+    ok, ov, me = v["ok"], v["overshoot_pct"], v["me_n"]
     pct = lambda m: f"{100.0 * np.mean(m):.1f} %"  # noqa: E731
     return (
-        f"| {label} | {_lines(d['settings'])} | {pct(ok['overshoot_pct'])} | "
+        f"| {label} | {_lines(v['settings'])} | {pct(ok['overshoot_pct'])} | "
         f"{pct(ok['settling_time_s'])} | {pct(ok['overshoot_pct'] & ok['settling_time_s'])} | "
         f"{pct(ok['sine_max_error_n'])} | {pct(me <= ME_ASKED_N)} | "
         f"{np.median(me):.1f} / {np.percentile(me, 95):.1f} / {me.max():.1f} | "
-        f"{ov.max():.1f} % | {d['diverged']} / {d['never_settled']} |"
+        f"{ov.max():.1f} % | {v['diverged']} / {v['never_settled']} |"
     )
 
 
