@@ -21,8 +21,10 @@ together and of sine M_e <= 80 N (issue 14's acceptance), the sine M_e median an
 percentile, the worst overshoot, and the job's best validation loss.
 
 Writes ``--out`` (default experiments/results/training_precision/): ``summary.md`` (the
-table, the rule's verdict per number, the job wall times and their same-seed ratios),
-``summary.json``, ``per_rig.csv`` (each run's sine M_e and overshoot on every rig),
+table, the rule's verdict per number, each run's failing rigs, the job wall times and
+their same-seed ratios),
+``summary.json``, ``per_rig.csv`` (each rig's depth, stiffness and beta scale, and each
+run's sine M_e, overshoot and never-settled flag on it),
 ``me_per_rig.png`` (sine M_e and overshoot over the rigs) and each run's gain file, tune
 report and verify report.  The full tune and verify outputs stay in ``--work`` (default a
 temporary folder, removed).
@@ -97,6 +99,7 @@ def _verify_numbers(verify_json: pathlib.Path) -> dict:
         "never_settled": int(v["never_settled"]),
         "_me": me.tolist(),
         "_ov": ov.tolist(),
+        "_rig": v["rig"],
     }
 
 
@@ -127,6 +130,22 @@ def _verdict(v64: list[float], v32: list[float]) -> tuple[bool, str]:
         f" sd {sd64:.3g})"
     )
     return inside or near, why
+
+
+def _failures(runs: list[dict]) -> list[str]:
+    """One line per run: its square failures with the rigs' depth, stiffness and beta."""
+    lines = []
+    for r in runs:
+        rig, ov = r["_rig"], np.asarray(r["_ov"])
+        bad = np.flatnonzero((ov > 5.0) | rig["never_settled"])
+        where = "; ".join(
+            f"#{i} {rig['depth_m'][i]:.0f} m, k x{rig['stiffness_scale'][i]:.2f}, "
+            f"beta x{rig['beta_scale'][i]:.2f}: "
+            + ("never settled" if rig["never_settled"][i] else f"{ov[i]:.2f} %")
+            for i in bad
+        )
+        lines.append(f"- seed {r['seed']} {LABEL[r['precision']]}: {where or 'none'}")
+    return lines
 
 
 def _spearman(a: list[float], b: list[float]) -> float:
@@ -287,6 +306,11 @@ def main() -> int:
         + f" (median **{statistics.median(ratios):.2f}x**; compile included, 2 cores shared "
         "by nothing else).",
         "",
+        "Rigs where a run fails the square (overshoot > 5 % or never settled; the same 299 "
+        "rigs for every run):",
+        "",
+        *_failures(runs),
+        "",
         "Does the job's validation (32 rigs, seed 7001) rank the runs as verify does?  Spearman "
         "rank correlation of the best validation loss with the verify M_e median over the "
         + ", ".join(f"{len(v)} {LABEL[p]} runs: {_rank_agreement(v):.2f}" for p, v in by.items())
@@ -309,14 +333,22 @@ def main() -> int:
             indent=1,
         )
     )
-    header = ["rig"] + [
-        f"{n}_{c.replace(' ', '_')}" for c in cols for n in ("me_n", "overshoot_pct")
-    ]
+    coords = ("depth_m", "stiffness_scale", "beta_scale")
+    rig0 = runs[0]["_rig"]
+    for r in runs[1:]:  # every run is verified on the same rigs (verify seed 914014)
+        if not all(np.array_equal(r["_rig"][k], rig0[k]) for k in coords):
+            raise RuntimeError("the runs were verified on different rigs")
+    per_run = ("me_n", "overshoot_pct", "never_settled")
+    header = ["rig", *coords] + [f"{n}_{c.replace(' ', '_')}" for c in cols for n in per_run]
     rows = [",".join(header)]
     for i in range(len(runs[0]["_me"])):
-        vals = [str(i)]
+        vals = [str(i)] + [f"{rig0[k][i]:.6g}" for k in coords]
         for r in runs:
-            vals += [f"{r['_me'][i]:.4f}", f"{r['_ov'][i]:.4f}"]
+            vals += [
+                f"{r['_me'][i]:.4f}",
+                f"{r['_ov'][i]:.4f}",
+                str(bool(r["_rig"]["never_settled"][i])),
+            ]
         rows.append(",".join(vals))
     (out / "per_rig.csv").write_text("\n".join(rows) + "\n")
     _plot(runs, out / "me_per_rig.png")

@@ -66,8 +66,10 @@ def scenario_numbers(path: pathlib.Path | str) -> dict:
 
     ``ok``: spec name -> pass per rig, as verify judges it (its margins; a never-settled
     square fails overshoot too, since its overshoot is not measured within the settling
-    window); ``overshoot_pct``, ``me_n``: per rig (inf where not measured); ``settings``,
-    ``diverged``, ``never_settled`` as in the file.
+    window); ``overshoot_pct``, ``me_n``: per rig (inf where not measured); ``rig``: the
+    coordinates that say where a rig lies in the uncertainty (depth, stiffness and
+    bulk-modulus scale) and its never-settled flag, per rig; ``settings``, ``diverged``,
+    ``never_settled`` (counts) as in the file.
     """
     d = json.loads(pathlib.Path(path).read_text())
     runs = d["runs"]
@@ -79,6 +81,10 @@ def scenario_numbers(path: pathlib.Path | str) -> dict:
         "ok": ok,
         "overshoot_pct": np.array([_value(r["delta_pct"]) for r in runs]),
         "me_n": np.array([_value(r["M_e_n"]) for r in runs]),
+        "rig": {
+            k: np.array([r[k] for r in runs])
+            for k in ("depth_m", "stiffness_scale", "beta_scale", "never_settled")
+        },
         "settings": d["settings"],
         "diverged": d["diverged"],
         "never_settled": d["never_settled"],
