@@ -26,11 +26,15 @@ RESULTS = ROOT / "experiments" / "results"
 ROWS = (
     ("nominal-tuned EFABC (the ideal-rig job)", "verify_tuned_efabc_issue14_baseline/verify.json"),
     ("robust EFABC (`tuned_efabc.yaml`)", "verify_robust_efabc.json"),
+    (
+        "robust EFABC of session 11 (trained on beta x0.7-1.3)",
+        "verify_robust_efabc_beta070.json",
+    ),
     ("robust EABC (`tuned_eabc.yaml`)", "verify_robust_eabc.json"),
     ("robust PI (`tuned_pi.yaml`)", "verify_robust_pi.json"),
     ("robust EFABC, quieter sensors (seed 271828)", "verify_robust_efabc_quieter_sensors.json"),
 )
-GRID_ROWS = ROWS[1:4]
+GRID_ROWS = ROWS[1:5]
 
 ME_ASKED_N = 80.0  # issue 14's acceptance; the other columns are verify's own specs
 # The limits the header names; a file judged against others would be mislabelled.

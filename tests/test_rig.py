@@ -270,6 +270,7 @@ def test_tuning_config_carries_the_rig_and_its_ranges_through_yaml(tmp_path):
 
     long = _long_rig()
     c = cfg.default_config("pi", long)
+    # PI's main job trains on the rig's own ranges (no bulk-modulus margin: tune.config).
     assert c.rig == long and c.robust.uncertainty == long.uncertainty_ranges()
     back = cfg.config_from_dict(yaml.safe_load(cfg.dump_config(c)))
     assert back == c

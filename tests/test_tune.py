@@ -311,6 +311,22 @@ def test_robust_config_file_is_the_builtin_main_job():
     assert cfg.config_from_dict(yaml.safe_load(cfg.dump_config(c))) == c
 
 
+def test_efabc_main_job_trains_below_the_stated_bulk_modulus_and_nowhere_else():
+    from hydrajax.scenarios import UncertaintyRanges
+
+    stated = UncertaintyRanges()
+    trained = cfg.default_config().robust.uncertainty
+    # SPEC 9's 0.7 lowered by the margin, exactly (the YAML says 0.62, not 0.6199...).
+    assert trained.beta_scale == (0.62, stated.beta_scale[1])
+    assert dataclasses.replace(trained, beta_scale=stated.beta_scale) == stated
+    # EABC and PI keep the stated ranges (session 12 measured no gain for them).
+    for kind in ("eabc", "pi"):
+        assert cfg.default_config(kind).robust.uncertainty == stated
+    # A rig whose ratio starts low keeps a positive bound: at most half of it is taken off.
+    low = dataclasses.replace(stated, beta_scale=(0.1, 1.0))
+    assert cfg.training_ranges(low, "efabc").beta_scale == (0.05, 1.0)
+
+
 @pytest.mark.parametrize(
     ("doc", "key"),
     [

@@ -1,6 +1,8 @@
 # The robust main job (issue 14): `hydrajax tune` with no --config runs exactly this
 # (tests/test_tune.py keeps them equal).  --controller pi|eabc switches the controller
-# (the freeze list is the controller's default: tune.config.ROBUST_FREEZE).
+# (the freeze list is the controller's default: tune.config.ROBUST_FREEZE) but keeps this
+# file's ranges; `hydrajax tune --controller eabc` alone is EABC's main job (the stated
+# bulk-modulus range, tune.config.TRAINING_BETA_MARGIN).
 controller: efabc
 start: robust_start
 depths_m: [0.0, 4500.0, 11000.0]
@@ -32,12 +34,17 @@ validation_horizon_s: 20.0
 robust:
   # Training targets (tune.config.TRAINING_SPECS): the stated overshoot spec is 5 %; the job
   # aims at 3 % for margin on rigs it never drew.  `hydrajax verify` judges 5 % by default;
-  # `verify --uncertainty tuning/robust.yaml` judges these targets.
+  # `verify --uncertainty tuning/robust.yaml` judges these targets (on the training ranges).
   specs: {overshoot_pct: 3.0, settling_time_s: 0.3, sine_max_error_n: 60.0, command_rms_ma: null}
+  # Training rigs (tune.config.training_ranges): SPEC 9's ranges with the bulk-modulus
+  # ratio's lower bound 0.08 below the stated 0.7, for margin at the soft-oil edge (trained
+  # on 0.7-1.3, the EFABC job's gains fell into a 50 Hz limit cycle on ~0.2 % of fresh
+  # rigs, all at 0.71-0.73; README, The bulk-modulus margin).  `hydrajax verify` judges the
+  # stated ranges.
   uncertainty:
     depth_m: [0.0, 11000.0]
     temperature_c: [0.0, 20.0]
-    beta_scale: [0.7, 1.3]
+    beta_scale: [0.62, 1.3]
     stiffness_scale: [0.5, 2.0]
     kq_scale: [0.9, 1.1]
     p_supply_pa: [14000000.0, 16000000.0]

@@ -2,7 +2,8 @@
 # (robust.training_plant_precision; issue 15).  Run:
 #   hydrajax tune --config tuning/robust_plant_float32.yaml --out DIR/tuned_efabc.yaml
 # Not the default: experiments/training_precision_study.py found the seed-0 result changed
-# (overshoot > 5 % on 6 of the 299 verify rigs) for a 1.12x shorter job.
+# (overshoot > 5 % on 6 of the 299 verify rigs) for a 1.12x shorter job (session 11, on the
+# then main job's training ranges, bulk-modulus ratio 0.7-1.3; now 0.62-1.3 as robust.yaml).
 # Validation, the report and verify run the default (float64) plant.
 controller: efabc
 start: robust_start
@@ -40,7 +41,7 @@ robust:
   uncertainty:
     depth_m: [0.0, 11000.0]
     temperature_c: [0.0, 20.0]
-    beta_scale: [0.7, 1.3]
+    beta_scale: [0.62, 1.3]  # as tuning/robust.yaml (tune.config.training_ranges)
     stiffness_scale: [0.5, 2.0]
     kq_scale: [0.9, 1.1]
     p_supply_pa: [14000000.0, 16000000.0]

@@ -3,9 +3,10 @@
     hydrajax tune [--config FILE] [--controller pi|eabc|efabc] [--out FILE.yaml]
                   [--iterations N] [--resume] [--quick] [--devices N]
 
-Without options it runs the robust main job (issue 14): EFABC from the ``baseline``
-preset, tuned against the default specs (overshoot 5 %, t_s 0.3 s, sine M_e 60 N) over
-rigs drawn from the default uncertainty (the built-in config, = ``tuning/robust.yaml``),
+Without options it runs the robust main job (issue 14): EFABC from the ``robust_start``
+preset, tuned against the training specs (overshoot 3 %, t_s 0.3 s, sine M_e 60 N) over
+rigs drawn from the default uncertainty with the bulk-modulus margin
+(``tune.config.training_ranges``; the built-in config, = ``tuning/robust.yaml``),
 and writes ``tuning/results/tuned_<controller>.yaml`` with its report, plots, CSV log and
 checkpoint.  ``--config tuning/three_depths.yaml`` is the earlier nominal job (ideal rig,
 three depths).

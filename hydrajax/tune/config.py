@@ -301,13 +301,33 @@ M_e target (60 N) is already below the 80 N that verification asks for.  ``hydra
 judges the stated specs, not these."""
 
 
+TRAINING_BETA_MARGIN: dict[str, float] = {"efabc": 0.08, "eabc": 0.0, "pi": 0.0}
+"""How far below the stated uncertainty's lowest bulk-modulus ratio each controller's main
+job draws its training rigs (EFABC: SPEC 9's 0.7 -> 0.62), as :data:`TRAINING_SPECS` aims
+below the stated overshoot.  Measured in session 12 (README, *The bulk-modulus margin*;
+``experiments/beta_margin_study.py``): EFABC trained on 0.7-1.3 fell into a 50 Hz limit
+cycle (the sampling's Nyquist rate) on about 0.2 % of fresh rigs, all at a ratio of
+0.71-0.73 with a soft load; trained on 0.62-1.3, none for seeds 0-2, with fewer overshoot
+failures.  EABC lost by it (seeds 0-2: M_e <= 80 N 1.9 points lower on average) and PI
+was not studied: both keep the stated range.
+Verification always judges the stated ranges."""
+
+
+def training_ranges(ranges: UncertaintyRanges, controller: str = "efabc") -> UncertaintyRanges:
+    """The ranges ``controller``'s main job trains on: ``ranges`` with the bulk-modulus
+    ratio's lower bound :data:`TRAINING_BETA_MARGIN` lower (never by more than half)."""
+    low, high = ranges.beta_scale
+    margin = TRAINING_BETA_MARGIN.get(controller, 0.0)  # an unknown one fails in TuneConfig
+    widened = round(max(low - margin, 0.5 * low), 12)  # 0.62, not 0.6199...
+    return dataclasses.replace(ranges, beta_scale=(widened, high))
+
+
 def default_config(controller: str = "efabc", rig: rig_mod.Rig | None = None) -> TuneConfig:
     """The built-in main job (issue 14): robust tuning of ``controller`` from the
     ``robust_start`` preset against :data:`TRAINING_SPECS` over the default uncertain rig
-    (around ``rig``, a rig file, if given: issue 16)."""
-    robust = RobustConfig(specs=TRAINING_SPECS)
-    if rig is not None:
-        robust = dataclasses.replace(robust, uncertainty=rig.uncertainty_ranges())
+    (around ``rig``, a rig file, if given: issue 16), widened by :func:`training_ranges`."""
+    stated = UncertaintyRanges() if rig is None else rig.uncertainty_ranges()
+    robust = RobustConfig(specs=TRAINING_SPECS, uncertainty=training_ranges(stated, controller))
     return TuneConfig(
         controller=controller,
         start="robust_start",

@@ -5,17 +5,18 @@ controller: efabc
 partial: false
 options:
   inflow_model: velocity_compression
+  estimator_lines: jw
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 1633.5797989169494
-  k1_per_s: 60.06020941366898
-  k2_per_s: 608.2417139462663
-  lambda1: 0.0004166491961937091
-  lambda2: 0.23771131633155634
-  tau_s: 0.0009210426434389251
-  kappa: 0.01107225991053214
-  gamma: 1.450815733473998e-22
+  w0_rad_per_s: 2273.304019919606
+  k1_per_s: 85.35219361418822
+  k2_per_s: 493.32564864411006
+  lambda1: 0.00040340623455930604
+  lambda2: 0.1766706907654928
+  tau_s: 0.0006491013029419483
+  kappa: 0.009825084821401644
+  gamma: 5.331770967783892e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,42 +25,42 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 2.615769494555697e-06
-  scale_de3_s_per_pa: 3.224250480591953e-07
-  centres_e3: [-4.852117172787937, -2.0344768650135534, 1.2678771263886786, 4.351803379481303, 7.225830187409093,
-    9.745953123283375, 12.243277751244497]
-  widths_e3: [1.4405815199028673, 0.13681990733770225, 2.5984641048388535, 0.7687832494348714, 0.3410646063967009,
-    0.4549442845416042, 0.4868767654343537]
-  centres_de3: [-5.323635746532246, -2.7738521473607975, -0.40387117514418724, 1.979342962043432, 3.7880405960074435,
-    5.080179487094449, 6.477806060842161]
-  widths_de3: [3.9844767939045087, 3.1166935854918654, 2.1293849009397476, 0.19254877102287593, 0.5366376131021391,
-    1.1501928360137876, 1.2205158982156081]
-  centres_u1: [-3.0, -1.546335999026315, -0.02148651882838104, 1.5773574662309429, 2.3739005813327134,
-    2.81093325466233, 3.0]
-  centres_u2: [-1.0, -0.8827560100395297, -0.8012656281058044, 0.4841706691587766, 0.9022788623239968,
-    0.9513881244597899, 1.0]
-  delta_k1_per_s: 6.296518542830894
-  delta_k2_per_s: 1071.25387796288
+  scale_e3_per_pa: 4.0531405515181856e-06
+  scale_de3_s_per_pa: 9.206616656305799e-07
+  centres_e3: [-4.180241551776586, -0.5996165030801808, 3.111796402155267, 6.30036502550256, 9.231683765210335,
+    11.779856137758596, 14.307877528976896]
+  widths_e3: [1.7645122293147097, 0.2355134876278331, 1.3373128505825502, 0.7101190163738207, 0.32538687986578135,
+    0.4409199802474013, 0.4702686132423192]
+  centres_de3: [-4.862424527288914, -1.8306538606429918, 1.0999731926733518, 3.999370868897797, 6.116083840958183,
+    7.789864297544057, 9.40055926047065]
+  widths_de3: [0.281695649472214, 4.2143946246338, 2.7001373650002787, 0.2179246069570125, 0.742664190512094,
+    0.5771121137766844, 0.8921535724558035]
+  centres_u1: [-3.0, -1.496323442823364, 0.07828715386870133, 1.7010895241330868, 2.466511996692864, 2.8566158599730045,
+    3.0]
+  centres_u2: [-1.0, -0.8594743991395156, -0.7620851682754822, 0.5201558539918676, 0.8251299431299528,
+    0.9132388907874267, 1.0]
+  delta_k1_per_s: 8.794006649161327
+  delta_k2_per_s: 765.9439295409852
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 245.28893408829504
-  prefilter_tau_x_p_s: 0.0014603050890667425
-  prefilter_tau_p_s: 0.011081597802006033
+  dc_anchor_rad_per_s: 202.45174172701317
+  prefilter_tau_x_p_s: 0.0018965736221972181
+  prefilter_tau_p_s: 0.0261011195069432
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:10:16Z'
+  created_utc: '2026-12-22T04:26:16Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 1.6702734104923935
+  loss_value: 0.3680402914690809
   iterations: 160
-  best_iteration: 120
+  best_iteration: 140
   seed: 0
   optax_version: 0.2.9
   rig:
@@ -103,7 +104,7 @@ provenance:
       uncertainty:
         depth_m: [0.0, 11000.0]
         temperature_c: [0.0, 20.0]
-        beta_scale: [0.7, 1.3]
+        beta_scale: [0.62, 1.3]
         stiffness_scale: [0.5, 2.0]
         kq_scale: [0.9, 1.1]
         p_supply_pa: [14000000.0, 16000000.0]
@@ -128,160 +129,161 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 305.457417833
+      training_plant_precision: default
+  wall_s: 119.83634692600026
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.38
-        e_s_pct: 7.339053809118922e-12
-        delta_pct: 5.668203619961787e-05
+        e_s_pct: 5.412744030763861e-12
+        delta_pct: 5.668203406230532e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 7.33530214347411e-12
-        delta_pct: 6.0671842561532685e-05
+        e_s_pct: 5.4124029702506964e-12
+        delta_pct: 6.067184065159382e-05
         finite: true
       sine:
-        M_e_n: 121.63022752976678
-        mu_n: -1.288224651156099
-        sigma_n: 71.67416794328409
+        M_e_n: 121.63022752982238
+        mu_n: -1.2882246512629785
+        sigma_n: 71.67416794327383
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 113.32756777969746
-        mu_n: -1.336964637840503
-        sigma_n: 65.75709384761329
+        M_e_n: 113.32756777975783
+        mu_n: -1.3369646379475213
+        sigma_n: 65.75709384760246
         finite: true
     after:
       square:
-        t_s_s: 0.07
-        e_s_pct: 3.8539837987627837e-14
-        delta_pct: 1.142761879722059
+        t_s_s: 0.18
+        e_s_pct: 3.9221959013957534e-14
+        delta_pct: 2.0463630789890886e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.08
-        e_s_pct: 1.807620719773695e-14
-        delta_pct: 1.5143274080081937
+        t_s_s: 0.19
+        e_s_pct: 6.593836587853729e-15
+        delta_pct: 1.8189894035458566e-13
         finite: true
       sine:
-        M_e_n: 21.04196086491212
-        mu_n: 0.16088630070875384
-        sigma_n: 2.883714151291916
+        M_e_n: 19.961923369033233
+        mu_n: 0.2023456537555183
+        sigma_n: 7.758260903798863
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.00731682129654
-        mu_n: 0.16085783006077925
-        sigma_n: 2.8991837379349263
+        M_e_n: 29.47389965352883
+        mu_n: 0.22252251660171823
+        sigma_n: 5.445324873318192
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.4
-        e_s_pct: 1.6032486496442288e-07
-        delta_pct: 0.0025580228503145007
+        e_s_pct: 1.6032303210522514e-07
+        delta_pct: 0.0025580228477792843
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 1.6542417142773046e-07
-        delta_pct: 0.0027383453763377475
+        e_s_pct: 1.654223610785266e-07
+        delta_pct: 0.0027383453736774758
         finite: true
       sine:
-        M_e_n: 122.63977030061017
-        mu_n: -1.2736410842635844
-        sigma_n: 73.1024971976566
+        M_e_n: 122.6397703007051
+        mu_n: -1.273641084322426
+        sigma_n: 73.10249719765845
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 105.288852330047
-        mu_n: -1.3740647300383113
-        sigma_n: 60.72514339036435
+        M_e_n: 105.28885233014103
+        mu_n: -1.3740647300970055
+        sigma_n: 60.725143390366725
         finite: true
     after:
       square:
-        t_s_s: 0.09
-        e_s_pct: 9.51558831729926e-14
-        delta_pct: 0.5806309448726893
+        t_s_s: 0.17
+        e_s_pct: 2.1418600226752461e-13
+        delta_pct: 4.5474735088646414e-14
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.08
-        e_s_pct: 1.9781509763561188e-14
-        delta_pct: 0.7868638736350136
+        t_s_s: 0.18
+        e_s_pct: 2.0111201592953877e-13
+        delta_pct: -1.1368683772161604e-14
         finite: true
       sine:
-        M_e_n: 22.823966745474994
-        mu_n: 0.15460125371515873
-        sigma_n: 9.114627563975917
+        M_e_n: 20.961412758266828
+        mu_n: 0.184993134883568
+        sigma_n: 1.8805563898435653
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.89547810031826
-        mu_n: 0.14421996178852717
-        sigma_n: 2.6456433625700986
+        M_e_n: 24.295104612278408
+        mu_n: 0.19973360073568466
+        sigma_n: 4.988860575333643
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.5
-        e_s_pct: 8.56409852382285e-05
-        delta_pct: 0.0012048424737713503
+        e_s_pct: 8.56409850439377e-05
+        delta_pct: 0.0012048424735212394
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.44
-        e_s_pct: 8.909041095284919e-05
-        delta_pct: 0.0012908177813756084
+        e_s_pct: 8.909041076776703e-05
+        delta_pct: 0.001290817781602982
         finite: true
       sine:
-        M_e_n: 151.1131548279344
-        mu_n: -0.7357518006025148
-        sigma_n: 95.1002781949928
+        M_e_n: 151.11315482794475
+        mu_n: -0.7357518006256476
+        sigma_n: 95.10027819499038
         finite: true
         healthy: false
         health_reasons: error RMS 125.1 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 96.1261691653425
-        mu_n: -1.1187951732102293
-        sigma_n: 55.64175400103701
+        M_e_n: 96.12616916533955
+        mu_n: -1.1187951732336154
+        sigma_n: 55.64175400103411
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 7.503331289626659e-13
-        delta_pct: 0.003211401509645384
+        t_s_s: 0.24
+        e_s_pct: 2.955857780762017e-13
+        delta_pct: 5.570425173573312e-06
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.16
-        e_s_pct: 1.4779288903810084e-13
-        delta_pct: 6.060973339802535
+        t_s_s: 0.2
+        e_s_pct: 1.1368683772161604e-14
+        delta_pct: 2.5945376182789915e-05
         finite: true
       sine:
-        M_e_n: 51.64657059714011
-        mu_n: 0.2624544779524755
-        sigma_n: 36.26780337045527
+        M_e_n: 37.64886242994291
+        mu_n: 0.26605976634460465
+        sigma_n: 25.459015103377528
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 10.731058048901852
-        mu_n: 0.13715881293335652
-        sigma_n: 2.378911844178267
+        M_e_n: 13.515406626343529
+        mu_n: 0.18840633924801772
+        sigma_n: 4.502397970434918
         finite: true
   robust_validation:
     rigs: 32
@@ -293,19 +295,19 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 1.7875748312306312
-        worst_margin: 1.2124251687693688
-        median_value: 1.190342135425925
+        worst_value: 1.4911762307889376
+        worst_margin: 1.5088237692110624
+        median_value: 0.9980813447243805
         worst_rig:
-          depth_m: 369.8356602988813
-          temperature_c: 4.181275904849446
-          beta_scale: 0.7354214621573683
-          stiffness_scale: 1.726190773562545
-          kq_scale: 0.9878833293382389
-          p_supply_pa: 15137153.517107585
+          depth_m: 3047.0367937555293
+          temperature_c: 3.876824238118588
+          beta_scale: 1.1010041634814316
+          stiffness_scale: 1.0536651778043997
+          kq_scale: 1.053631339209757
+          p_supply_pa: 15589185.437241374
           line_length_m: 3.474
-          coulomb_n: 231.77719813554447
-          damping_scale: 1.1548365974879915
+          coulomb_n: 71.872338437309
+          damping_scale: 0.7954794901939529
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -317,13 +319,13 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.19
-        worst_margin: 0.10999999999999999
-        median_value: 0.09
+        worst_value: 0.25
+        worst_margin: 0.04999999999999999
+        median_value: 0.18
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
-          beta_scale: 0.8725423520100366
+          beta_scale: 0.8155479989447082
           stiffness_scale: 0.9264961169733424
           kq_scale: 0.9057806006157633
           p_supply_pa: 15064565.26473075
@@ -340,14 +342,14 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.4375
-        worst_value: 79.40740723450745
-        worst_margin: -19.407407234507446
-        median_value: 61.28436496494712
+        pass_rate: 0.84375
+        worst_value: 66.51781735468103
+        worst_margin: -6.5178173546810285
+        median_value: 49.59531987871219
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
-          beta_scale: 0.8725423520100366
+          beta_scale: 0.8155479989447082
           stiffness_scale: 0.9264961169733424
           kq_scale: 0.9057806006157633
           p_supply_pa: 15064565.26473075
@@ -360,5 +362,5 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.4375
+    pass_all: 0.84375
     diverged: 0
