@@ -7,8 +7,8 @@ training ranges, each verified on fresh rigs.
 Session 12 verified the committed robust EFABC (trained on SPEC 9's bulk-modulus ratio
 0.7-1.3) on 1,000 fresh rigs (``hydrajax verify --scenarios 1000 --seed 20261222``): on two,
 both at a ratio of 0.72 with a soft load (x0.58-0.75), the square's +4 kN phase sat in a
-50 Hz limit cycle (the 0.01 s sampling's Nyquist rate; t_s 9.99 s, sine M_e up to 220 N),
-with the fuzzy tuner's k2 switching between its bounds.  This script compares, for each
+50 Hz limit cycle (the 0.01 s sampling's Nyquist rate; t_s 9.99 s, sine M_e up to 220 N).
+This script compares, for each
 training seed, the main job trained on ``beta_scale`` 0.7-1.3 (the session-11 config) and
 on 0.62-1.3 (``tune.config.TRAINING_BETA_MARGIN``, now the main job): it writes both
 configs (``tuning/robust.yaml`` with ``seed`` and ``robust.uncertainty.beta_scale`` set),
@@ -157,7 +157,12 @@ def _plot(gain_files: dict[str, pathlib.Path], path: pathlib.Path) -> None:
 
     from hydrajax import gains_io
     from hydrajax.references import make_reference
-    from hydrajax.scenarios import UncertaintyRanges, sample_scenarios, simulate_scenarios
+    from hydrajax.scenarios import (
+        UncertaintyRanges,
+        sample_scenarios,
+        scenario_at,
+        simulate_scenarios,
+    )
 
     scen = sample_scenarios(
         jax.random.PRNGKey(DIAGNOSIS_SEED), 1000, UncertaintyRanges(), stratified=False
@@ -173,11 +178,11 @@ def _plot(gain_files: dict[str, pathlib.Path], path: pathlib.Path) -> None:
         for j, ax in enumerate(axes[0]):
             ax.plot(t[window], force[j, window] / 1e3, lw=0.9, label=label)
     for j, ax in enumerate(axes[0]):
-        r = scen.__class__(*[np.asarray(x)[pick[j]] for x in scen])
+        r = scenario_at(scen, int(pick[j]))
         ax.plot(t[window], np.asarray(ref.force_n)[window] / 1e3, "k--", lw=0.7, label="reference")
         ax.set_title(
-            f"rig #{pick[j]} (verify seed {DIAGNOSIS_SEED}): {r.depth_m:.0f} m, "
-            f"beta x{r.beta_scale:.2f}, k x{r.stiffness_scale:.2f}",
+            f"rig #{pick[j]} (verify seed {DIAGNOSIS_SEED}): {r['depth_m']:.0f} m, "
+            f"beta x{r['beta_scale']:.2f}, k x{r['stiffness_scale']:.2f}",
             fontsize=8,
         )
         ax.set_xlabel("t (s), square's +4 kN phase")

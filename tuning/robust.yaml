@@ -38,8 +38,8 @@ robust:
   specs: {overshoot_pct: 3.0, settling_time_s: 0.3, sine_max_error_n: 60.0, command_rms_ma: null}
   # Training rigs (tune.config.training_ranges): SPEC 9's ranges with the bulk-modulus
   # ratio's lower bound 0.08 below the stated 0.7, for margin at the soft-oil edge (trained
-  # on 0.7-1.3, the EFABC job's gains fell into a 50 Hz limit cycle on ~0.2 % of fresh
-  # rigs, all at 0.71-0.73; README, The bulk-modulus margin).  `hydrajax verify` judges the
+  # on 0.7-1.3, the EFABC job's gains fell into a 50 Hz limit cycle on 2 of 1,000 fresh
+  # rigs, both at 0.72; README, The bulk-modulus margin).  `hydrajax verify` judges the
   # stated ranges.
   uncertainty:
     depth_m: [0.0, 11000.0]

@@ -306,8 +306,8 @@ TRAINING_BETA_MARGIN: dict[str, float] = {"efabc": 0.08, "eabc": 0.0, "pi": 0.0}
 job draws its training rigs (EFABC: SPEC 9's 0.7 -> 0.62), as :data:`TRAINING_SPECS` aims
 below the stated overshoot.  Measured in session 12 (README, *The bulk-modulus margin*;
 ``experiments/beta_margin_study.py``): EFABC trained on 0.7-1.3 fell into a 50 Hz limit
-cycle (the sampling's Nyquist rate) on about 0.2 % of fresh rigs, all at a ratio of
-0.71-0.73 with a soft load; trained on 0.62-1.3, none for seeds 0-2, with fewer overshoot
+cycle (the sampling's Nyquist rate) on 2 of 1,000 fresh rigs, both at a ratio of 0.72
+with a soft load; trained on 0.62-1.3, none for seeds 0-2, with fewer overshoot
 failures.  EABC lost by it (seeds 0-2: M_e <= 80 N 1.9 points lower on average) and PI
 was not studied: both keep the stated range.
 Verification always judges the stated ranges."""
