@@ -58,8 +58,9 @@ class Run(NamedTuple):
 
     Attributes:
         trajectory: the sampled run (``closed_loop.Trajectory``, leaves (K,)).
-        metrics: SPEC 6 indices on the true force (``metrics.INDEX_NAMES[reference]``
-            keys; floats, ``inf`` for never-settled or diverged runs).
+        metrics: indices on the true force (``metrics.names(reference)`` keys: the
+            paper's Table 3/4 indices and the whole-run ones; floats, ``inf`` for
+            never-settled or diverged runs, ``never_settled`` a bool, counts ints).
         metrics_estimated: the same on the pipeline-model force (what is fed back).
         health: ``health.Health`` verdict (``healthy``, ``reasons``, ``numbers``).
         controller: the controller parameters used.
@@ -79,6 +80,16 @@ class Run(NamedTuple):
     frequency_hz: float
     duration_s: float
     ts_s: float
+
+
+def _plain(x) -> float | bool | int:
+    """A scalar index as a Python value: bools stay bools, counts ints, the rest floats."""
+    v = jnp.asarray(x)
+    if v.dtype == jnp.bool_:
+        return bool(v)
+    if jnp.issubdtype(v.dtype, jnp.integer):
+        return int(v)
+    return float(v)
 
 
 def _finite_positive(value: Any, name: str) -> float:
@@ -148,7 +159,7 @@ def run(
             with the controller's oil model of the same depth.  Exactly one of
             ``depth_m`` and ``plant``.
         plant: a plant of your own (e.g. ``plant_params_at_depth(0.0, cylinder=...)``).
-        reference: "sine" or "square" (SPEC 6).
+        reference: "sine", "square" or "staircase" (``references.REFERENCES``).
         gains, preset: the controller's parameters (see :func:`controller_params`).
         sensors: sensor noise and quantisation (``SensorParams``); None: ideal sensors.
         seed: seed of the sensor noise (``jax.random.PRNGKey(seed)``).
@@ -207,14 +218,14 @@ def run(
     # ``simulate_closed_loop(plant, ctrl, ref)`` makes (one compiled program for both).
     key = None if sensors is None else jax.random.PRNGKey(seed)
     traj = simulate_closed_loop(plant, ctrl, ref, config, sensors=sensors, key=key, faults=faults)
-    kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz}
+    kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz, "ts_s": ts_s}
     on_true = metrics.indices(traj, reference, force="force_n", **kw)
     on_est = metrics.indices(traj, reference, force="force_pipeline_n", **kw)
-    names = metrics.INDEX_NAMES[reference]
+    names = metrics.names(reference)
     return Run(
         trajectory=traj,
-        metrics={k: float(on_true[k]) for k in names},
-        metrics_estimated={k: float(on_est[k]) for k in names},
+        metrics={k: _plain(on_true[k]) for k in names},
+        metrics_estimated={k: _plain(on_est[k]) for k in names},
         health=health(traj, amplitude_n, frequency_hz, ts_s),
         controller=ctrl,
         plant=plant,

@@ -63,7 +63,9 @@ import numpy as np
 
 WINDOW_S = 1.0  # the issue: "over the last second"
 GRACE_S = 1.0  # after a reference jump or the start: the shipped gains settle in < 0.7 s
-JUMP_FRACTION = 0.5  # |r_k - r_(k-1)| > A/2 is a jump (a sine moves 2 pi f A Ts per sample)
+# |r_k - r_(k-1)| > A/10 is a jump: the staircase's smallest edge is A/2, while a sine moves
+# at most 2 pi f A Ts = 0.003 A per sample.
+JUMP_FRACTION = 0.1
 ERROR_RMS_FRACTION = 0.025
 PEAK_AMPLITUDE_FRACTION = 0.01
 PEAK_MIN_HARMONIC = 10.0

@@ -1,4 +1,16 @@
-"""Force references of the paper's experiments (SPEC 6), with analytic derivatives."""
+"""Force references, sampled, with analytic derivatives.
+
+* square and sine: the paper's experiments (Tables 3-4);
+* staircase: steps of several sizes in both directions, so that the whole-run indices
+  (``hydrajax.metrics``) see small and large edges, rising and falling.  Its levels, in
+  units of A / 2 (2 kN at A = 4 kN), are ``STAIRCASE_LEVELS``: edges of +1, -2, -1, +4,
+  -2, +2, -4, +2 units (2, 4 and 8 kN in both directions at A = 4 kN, the peak level A),
+  each phase 1/8 of the horizon (2.5 s of a 20 s run).
+
+  Why no 1 kN edge: 5 % of 1 kN is 50 N, about the sine's maximum error of the shipped
+  gains with the stated sensors, which the sensor noise dominates, so an overshoot or band
+  index on such an edge measures the sensors, not the step response; 5 % of 2 kN is 100 N.
+"""
 
 from __future__ import annotations
 
@@ -8,10 +20,17 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
-REFERENCES: tuple[str, ...] = ("square", "sine")
+MAX_PHASES = 64
+"""Phases a stepped reference may have: the static bound of the whole-run indices'
+per-phase reductions (``hydrajax.metrics``; the staircase has 8, a 20 s square 2)."""
+
+REFERENCES: tuple[str, ...] = ("square", "sine", "staircase")
 AMPLITUDE_N = 4000.0  # Tables 3-4: 4000 N
 FREQUENCY_HZ = 0.05  # Tables 3-4: 0.05 Hz
 DURATION_S = 20.0  # one full period
+STAIRCASE_LEVELS: tuple[float, ...] = (1.0, -1.0, -2.0, 2.0, 0.0, 2.0, -2.0, 0.0)
+"""The staircase's levels in units of A / 2: from rest, edges of +1, -2, -1, +4, -2, +2,
+-4, +2 units (2, 4 and 8 kN rising and falling at A = 4 kN; peak level A)."""
 
 
 class Reference(NamedTuple):
@@ -41,6 +60,16 @@ def sine_wave(t_s: jnp.ndarray, amplitude_n=AMPLITUDE_N, frequency_hz=FREQUENCY_
     )
 
 
+def staircase(t_s: jnp.ndarray, amplitude_n=AMPLITUDE_N, duration_s=DURATION_S) -> Reference:
+    """The staircase: ``STAIRCASE_LEVELS`` x A / 2, each held for duration_s / 8."""
+    levels = jnp.asarray(STAIRCASE_LEVELS, dtype=jnp.result_type(t_s, float)) * (amplitude_n / 2.0)
+    n = len(STAIRCASE_LEVELS)
+    # Phase boundaries at the sample instants: the same index arithmetic at any horizon.
+    i = jnp.clip(jnp.floor(t_s / (duration_s / n) + 1e-9).astype(jnp.int32), 0, n - 1)
+    r = levels[i]
+    return Reference(force_n=r, rate_n_per_s=jnp.zeros_like(r))
+
+
 def make_reference(
     name: str,
     duration_s: float = DURATION_S,
@@ -48,13 +77,22 @@ def make_reference(
     amplitude_n: float = AMPLITUDE_N,
     frequency_hz: float = FREQUENCY_HZ,
 ) -> Reference:
-    """Sampled reference by name ("square" or "sine") at t_k = k Ts, k = 0..K-1."""
+    """Sampled reference by name (``REFERENCES``) at t_k = k Ts, k = 0..K-1.
+
+    The staircase spreads its levels over ``duration_s`` (``frequency_hz`` does not apply);
+    a square with more than ``metrics.MAX_PHASES`` edges in the horizon is refused, since
+    the whole-run indices judge at most that many phases."""
     n = int(round(duration_s / ts_s))
     if n < 1:
         raise ValueError(f"duration_s = {duration_s} gives no sample at ts_s = {ts_s}")
-    if name not in ("square", "sine"):
+    if name not in REFERENCES:
         raise ValueError(f"unknown reference {name!r}; choose one of {REFERENCES}")
-    return _sampled(name, n, ts_s, amplitude_n, frequency_hz)
+    if name == "square" and 2.0 * frequency_hz * duration_s > MAX_PHASES:
+        raise ValueError(
+            f"a {frequency_hz:g} Hz square over {duration_s:g} s has more than {MAX_PHASES} "
+            "edges: the whole-run indices judge at most that many phases"
+        )
+    return _sampled(name, n, ts_s, amplitude_n, frequency_hz, duration_s)
 
 
 # One program per reference and length: eager, its ten operations would be ten programs to
@@ -62,8 +100,10 @@ def make_reference(
 # batch.  The numbers are arguments, not constants, so XLA folds none of the products and
 # the samples are bit for bit the eager ones.
 @functools.partial(jax.jit, static_argnums=(0, 1))
-def _sampled(name: str, n: int, ts_s, amplitude_n, frequency_hz):
+def _sampled(name: str, n: int, ts_s, amplitude_n, frequency_hz, duration_s):
     t = jnp.arange(n) * ts_s
     if name == "square":
         return square_wave(t, amplitude_n, frequency_hz)
+    if name == "staircase":
+        return staircase(t, amplitude_n, duration_s)
     return sine_wave(t, amplitude_n, frequency_hz)

@@ -1,11 +1,14 @@
 """Specifications an engineer signs off, and the statistics that verify them (issue 14, SPEC 9).
 
-A :class:`Specs` states limits on the SPEC 6 indices of the two test runs: the square's
-overshoot and settling time (first rising phase, 5 % band) and the sine's maximum error,
-optionally the RMS valve command.  :func:`spec_margins` gives each spec's margin (limit -
-value, in the spec's unit; positive = met).  A run that diverged has no indices (every
-one inf, ``metrics.indices``), so all its margins are -inf; a square that never settles
-violates both square specs (its overshoot over a phase it never settles in says nothing).
+A :class:`Specs` states limits on the whole-run indices (``hydrajax.metrics``) of the test
+runs: the overshoot and settling time of every edge of the stepped references (square and
+staircase, both directions; the worst edge counts), the sine's maximum error, optionally
+the RMS valve command.  :func:`spec_margins` gives each spec's margin (limit - value, in
+the spec's unit; positive = met).  A run that diverged has no indices (every one inf,
+``metrics.indices``), so all its margins are -inf; a scenario with a run that never
+settles (a phase that does not hold the band, or an oscillation or sustained saturation
+named by the health verdict) violates every spec: its other indices describe a loop that
+is not in control.
 
 Verification is Monte-Carlo on independent scenarios (SPEC 9): with k violations in N,
 the violation probability is below ``violation_bound(k, N, beta)`` with confidence
@@ -30,11 +33,12 @@ class SpecError(schema.SchemaError):
 
 @dataclasses.dataclass(frozen=True)
 class Specs:
-    """Limits on the test runs' indices (SPEC 6 definitions); None switches a spec off.
+    """Limits on the test runs' whole-run indices; None switches a spec off.
 
     Attributes:
-        overshoot_pct: square, first rising phase: (max F - A) / A <= this, %.
-        settling_time_s: square: t_s into the 5 % band (SPEC 6) <= this, s.
+        overshoot_pct: every edge of the square and the staircase: the peak beyond the new
+            level <= this, % of the step.
+        settling_time_s: every edge: t_s into 5 % of the step, the band then held <= this, s.
         sine_max_error_n: sine: M_e = max |F - r| over the run <= this, N.
         command_rms_ma: RMS valve command of each run <= this, mA (default off).
     """
@@ -62,20 +66,23 @@ SPEC_NAMES: tuple[str, ...] = (
 )
 
 SPEC_INDEX: dict[str, str] = {
-    "overshoot_pct": "delta_pct",
-    "settling_time_s": "t_s_s",
+    "overshoot_pct": "overshoot_pct",
+    "settling_time_s": "settling_s",
     "sine_max_error_n": "M_e_n",
     "command_rms_ma": "u_rms_ma",
 }
 """The index each spec limits (``metrics.indices`` keys; ``u_rms_ma``: the RMS command)."""
 
-SPEC_REFERENCE: dict[str, str | None] = {
-    "overshoot_pct": "square",
-    "settling_time_s": "square",
-    "sine_max_error_n": "sine",
-    "command_rms_ma": None,  # both runs: the larger RMS counts
+SPEC_REFERENCE: dict[str, tuple[str, ...]] = {
+    "overshoot_pct": ("square", "staircase"),
+    "settling_time_s": ("square", "staircase"),
+    "sine_max_error_n": ("sine",),
+    "command_rms_ma": ("square", "staircase", "sine"),
 }
-"""The run each spec is judged on."""
+"""The runs each spec is judged on (the worst of them counts)."""
+
+VERIFY_REFERENCES: tuple[str, ...] = ("square", "staircase", "sine")
+"""The test runs of every scenario."""
 
 SPEC_UNITS: dict[str, str] = {
     "overshoot_pct": "%",
@@ -85,10 +92,14 @@ SPEC_UNITS: dict[str, str] = {
 }
 
 DEFINITIONS: dict[str, str] = {
-    "overshoot_pct": "square, first rising phase: overshoot (max F - A) / A <= limit, %",
-    "settling_time_s": "square, first rising phase: t_s into |F - r| <= 5 % of A <= limit, s",
+    "overshoot_pct": "every edge of the square and the staircase, both directions: peak beyond "
+    "the new level <= limit, % of the step size",
+    "settling_time_s": "every edge: time until |F - r| <= 5 % of the step for the rest of the "
+    "phase (held >= 1 s) <= limit, s",
     "sine_max_error_n": "sine: M_e = max |F - r| over the run <= limit, N",
-    "command_rms_ma": "RMS valve command of each run (square and sine) <= limit, mA",
+    "command_rms_ma": "RMS valve command of each run (square, staircase, sine) <= limit, mA",
+    "never_settled": "always judged: a run with a phase that does not hold the band, or an "
+    "oscillation, spectral peak or sustained saturation, violates every spec",
 }
 
 
@@ -127,24 +138,23 @@ def spec_margins(values: Mapping[str, Any], specs: Specs = Specs()) -> dict[str,
     """Margin of each active spec: limit - value in the spec's unit (positive = met).
 
     Args:
-        values: one scenario's indices: ``delta_pct`` and ``t_s_s`` of the square run,
-            ``M_e_n`` of the sine run, ``u_rms_ma`` (if the command spec is on), and
-            optionally ``diverged`` (either run diverged).  Indices of diverged runs are
-            inf already (``metrics.indices``).
+        values: one scenario's indices, each the worst over the runs its spec judges:
+            ``overshoot_pct`` and ``settling_s`` of the stepped runs, ``M_e_n`` of the sine
+            run, ``u_rms_ma`` (if the command spec is on); optionally ``diverged`` (a run
+            diverged) and ``never_settled`` (a run never settled).  Indices of diverged
+            runs are inf already (``metrics.indices``).
         specs: the limits.
 
     Returns:
-        {spec name: margin}; -inf where the run diverged, and for both square specs where
-        the square never settled (t_s = inf).
+        {spec name: margin}; -inf for every spec where a run diverged or never settled,
+        or where the index is inf (a phase that never settles).
     """
-    diverged = bool(values.get("diverged", False))
-    never_settled = math.isinf(float(values.get("t_s_s", 0.0)))
+    failed = bool(values.get("diverged", False)) or bool(values.get("never_settled", False))
     out = {}
     for name in specs.active:
         value = float(values[SPEC_INDEX[name]])
         margin = getattr(specs, name) - value
-        square = SPEC_REFERENCE[name] == "square"
-        if diverged or math.isnan(margin) or (square and never_settled):
+        if failed or math.isnan(margin) or math.isinf(value):
             margin = -math.inf
         out[name] = margin
     return out

@@ -153,6 +153,25 @@ def test_efabc_with_zero_delta_k_is_eabc():
     p = ControllerParams(kind="efabc")
     p = replace(p, schedule=replace(p.schedule, delta_k1_per_s=0.0, delta_k2_per_s=0.0))
     k1, k2 = scheduled_gains(jnp.asarray(1e6), jnp.asarray(-3e7), p)
-    assert float(k1) == float(p.backstepping.k1_per_s) and float(k2) == float(
-        p.backstepping.k2_per_s
-    )
+    # The smooth bounds leave an interior gain within w exp(-d / w) of itself (d: distance
+    # to the nearer bound, w = 1 % of the interval): k1 = 10 in [1, 60] moves by
+    # 0.59 exp(-9 / 0.59) = 1.4e-7 /s, k2 = 400 in [100, 1500] by 14 exp(-300 / 14) < 1e-8.
+    np.testing.assert_allclose(float(k1), float(p.backstepping.k1_per_s), atol=2e-7)
+    np.testing.assert_allclose(float(k2), float(p.backstepping.k2_per_s), atol=1e-8)
+
+
+def test_soft_bound_stays_inside_and_keeps_a_gradient():
+    from hydrajax.control.controller import SOFT_BOUND_FRACTION, soft_bound
+
+    lo, hi = 100.0, 1500.0
+    w = SOFT_BOUND_FRACTION * (hi - lo)
+    x = jnp.linspace(-5000.0, 8000.0, 2001)
+    y = soft_bound(x, lo, hi)
+    # Inside the bounds: strictly in exact arithmetic; far beyond a knee the two softplus
+    # terms cancel to the bound with the rounding of |x| <= 8000 (ulp 1e-12), so 1e-9 of
+    # slack.  Never further than w ln 2 (the knee's value at the bound) from the hard clip.
+    assert bool(jnp.all((y >= lo - 1e-9) & (y <= hi + 1e-9)))
+    assert float(jnp.max(jnp.abs(y - jnp.clip(x, lo, hi)))) <= w * np.log(2.0) + 1e-9
+    # The derivative is sigmoid(-d / w) beyond a bound: nonzero where a hard clip has 0.
+    g = jax.grad(lambda v: soft_bound(v, lo, hi))(jnp.asarray(lo - 3 * w))
+    np.testing.assert_allclose(float(g), 1.0 / (1.0 + np.exp(3.0)), rtol=1e-12)

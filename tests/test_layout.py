@@ -19,6 +19,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
         "hydrajax",
         "hydrajax._pytree",
         "hydrajax.files",
+        "hydrajax.interrupt",  # stop requests of long jobs, on the standard library alone
         "hydrajax.plotting",
         "hydrajax.schema",
         "hydrajax.logs",

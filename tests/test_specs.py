@@ -40,17 +40,25 @@ def test_spec_block_errors_name_the_key(block, match):
 
 def test_margins_are_limit_minus_value_and_failures_are_minus_inf():
     s = sp.Specs(command_rms_ma=2.0)
-    ok = {"delta_pct": 3.0, "t_s_s": 0.2, "M_e_n": 70.0, "u_rms_ma": 1.5, "diverged": False}
+    ok = {
+        "overshoot_pct": 3.0,
+        "settling_s": 0.2,
+        "M_e_n": 70.0,
+        "u_rms_ma": 1.5,
+        "diverged": False,
+        "never_settled": False,
+    }
     m = sp.spec_margins(ok, s)
     # Differences of doubles: exact to rounding of the limit's magnitude.
     np.testing.assert_allclose(
         [m[n] for n in sp.SPEC_NAMES], [2.0, 0.1, -10.0, 0.5], rtol=0, atol=1e-12
     )
-    never = sp.spec_margins({**ok, "t_s_s": math.inf}, s)
-    assert never["settling_time_s"] == never["overshoot_pct"] == -math.inf
-    assert never["sine_max_error_n"] == -10.0 and never["command_rms_ma"] == 0.5
-    div = sp.spec_margins({**ok, "diverged": True}, s)
-    assert all(v == -math.inf for v in div.values())
+    # A phase that never settles (t_s = inf): that spec fails, the others are still read.
+    late = sp.spec_margins({**ok, "settling_s": math.inf}, s)
+    assert late["settling_time_s"] == -math.inf and late["overshoot_pct"] == 2.0
+    # A run that never settles (or oscillates) or diverged violates every spec.
+    for bad in ({"never_settled": True}, {"diverged": True}):
+        assert all(v == -math.inf for v in sp.spec_margins({**ok, **bad}, s).values())
 
 
 @pytest.mark.parametrize(("k", "n"), [(0, 299), (0, 10), (1, 299), (3, 100), (10, 473), (5, 5000)])

@@ -122,7 +122,7 @@ def test_schedule_upper_bounds_are_tunable_and_stay_above_the_lower_bounds():
 
 
 def test_efabc_with_zero_delta_k_and_open_bounds_is_eabc():
-    # EFABC contains EABC: Delta_k -> 0 and k_max above k gives EABC's gains exactly,
+    # EFABC contains EABC: Delta_k -> 0 and k_max above k gives EABC's gains,
     # whatever the fuzzy outputs are.
     from hydrajax.control.controller import scheduled_gains
 
@@ -138,7 +138,10 @@ def test_efabc_with_zero_delta_k_and_open_bounds_is_eabc():
     p = replace(base, backstepping=big, schedule=sched)
     for e3, de3 in ((0.0, 0.0), (3e6, -1e7), (-2e5, 4e6)):
         k1, k2 = scheduled_gains(jnp.asarray(e3), jnp.asarray(de3), p)
-        assert float(k1) == 147.0 and float(k2) == 1375.0  # exact: 147 + 0 * u1
+        # 147 + 0 * u1, inside the smooth bounds: moved by w exp(-d / w) with w = 1 % of
+        # the interval (4.99 /s, d = 146 /s: 1e-12 /s; k2: w = 49, d = 1275: 2e-10 /s).
+        np.testing.assert_allclose(float(k1), 147.0, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(float(k2), 1375.0, rtol=0, atol=1e-8)
 
 
 def test_freeze_keeps_values_and_rejects_unknown_names():

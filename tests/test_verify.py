@@ -98,15 +98,25 @@ def test_bad_out_folder_exits_2(capsys, no_simulation, tmp_path):
 
 
 def _fake_rows(n, g, square_bad=(), sine_bad=(), diverged=(), grid_never=(), never=()):
-    """run_rows stand-in: every run well inside the specs except the listed ones."""
+    """run_rows stand-in: every run well inside the specs except the listed ones.  Rows
+    are ``v.REFERENCES`` blocks of the n scenarios (square, staircase, sine), then the
+    same blocks of the g grid depths."""
+    k = len(v.REFERENCES)
+    sq, si = v.REFERENCES.index("square"), v.REFERENCES.index("sine")
 
     def run_rows(ctrl, rows, references, duration_s, **kwargs):
         r = len(references)
-        assert r == 2 * (n + g)
+        assert r == k * (n + g)
+        assert list(references[: k * n : n]) == list(v.REFERENCES)
         out = {
             "t_s_s": np.full(r, 0.1),
             "e_s_pct": np.full(r, 0.1),
             "delta_pct": np.full(r, 1.0),
+            "overshoot_pct": np.full(r, 1.0),
+            "settling_s": np.full(r, 0.1),
+            "never_settled": np.zeros(r, bool),
+            "health_never_settled": np.zeros(r, bool),
+            "worst_overshoot_at_s": np.zeros(r),
             "M_e_n": np.full(r, 20.0),
             "mu_n": np.zeros(r),
             "sigma_n": np.full(r, 5.0),
@@ -116,17 +126,19 @@ def _fake_rows(n, g, square_bad=(), sine_bad=(), diverged=(), grid_never=(), nev
             "u_rms_ma": np.full(r, 0.3),
         }
         for i, value in square_bad:
-            out["delta_pct"][i] = value
+            out["overshoot_pct"][sq * n + i] = value
         for i, value in sine_bad:
-            out["M_e_n"][n + i] = value
+            out["M_e_n"][si * n + i] = value
         for i in diverged:  # a diverged sine run: metrics.indices makes every index inf
-            out["diverged"][n + i] = True
-            for k in ("M_e_n", "mu_n", "sigma_n"):
-                out[k][n + i] = np.inf
+            out["diverged"][si * n + i] = True
+            for key in ("M_e_n", "mu_n", "sigma_n"):
+                out[key][si * n + i] = np.inf
         for j in grid_never:
-            out["t_s_s"][2 * n + j] = np.inf
+            out["never_settled"][k * n + sq * g + j] = True
+            out["settling_s"][k * n + sq * g + j] = np.inf
         for i in never:
-            out["t_s_s"][i] = np.inf
+            out["never_settled"][sq * n + i] = True
+            out["settling_s"][sq * n + i] = np.inf
         return out
 
     return run_rows

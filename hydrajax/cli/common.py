@@ -483,10 +483,13 @@ def _raise_interrupt(signum: int, frame: Any) -> NoReturn:
 def terminate_like_interrupt() -> None:
     """Make SIGTERM (a batch system's stop, ``kill PID``) act like Ctrl-C.
 
-    ``tune`` and ``sweep`` then write their checkpoint / finished part and exit 130.  Python
-    runs the handler between bytecodes, so a signal that arrives inside one compiled XLA call
-    takes effect when that call returns (one tuning iteration: seconds).  Only the main thread
-    may install handlers; elsewhere (an embedding application) the default is kept.
+    ``sweep`` then writes its finished part and exits 130.  Python runs the handler between
+    bytecodes, so a signal that arrives inside one compiled XLA call takes effect when that
+    call returns.  ``tune`` replaces this for its run with ``hydrajax.interrupt``'s handlers,
+    which only request a stop: a ``KeyboardInterrupt`` raised wherever Python happens to be
+    can be dropped (inside a garbage-collection callback) or tear down a compile, and a
+    tuning job must checkpoint a point it can resume exactly.  Only the main thread may
+    install handlers; elsewhere (an embedding application) the default is kept.
     """
     import signal
     import threading

@@ -26,8 +26,11 @@ JUMP = health_mod.JUMP_FRACTION  # a reference step larger than this x A is an e
 
 def _epilog() -> str:
     """The indices and health criteria, one line each (``simulate --help``)."""
-    lines = ["indices (SPEC 6; A = --amplitude-n, F = force, r = reference):"]
-    lines += [f"  {k:<10} {v}" for k, v in metrics.DEFINITIONS.items()]
+    lines = [
+        "indices (A = --amplitude-n, F = force, r = reference; the paper's Table 3/4 ones, "
+        "then the whole-run ones that specs judge):"
+    ]
+    lines += [f"  {k:<21} {v}" for k, v in metrics.DEFINITIONS.items()]
     lines.append("health (healthy = none of these; a warning on stderr otherwise):")
     lines += [f"  {k:<16} {v}" for k, v in health_mod.DEFINITIONS.items()]
     return "\n".join(lines)
@@ -39,8 +42,9 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
         "simulate",
         parents=parents,
         help="closed-loop run at one depth",
-        description="One closed-loop run at one depth: SPEC 6 indices on the true and the "
-        "estimated force, a health verdict, optionally a plot and a rig-log CSV.",
+        description="One closed-loop run at one depth: the paper's indices and the whole-run "
+        "indices (every edge, both directions) on the true and the estimated force, a health "
+        "verdict, optionally a plot and a rig-log CSV.",
         epilog=_epilog(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -54,7 +58,13 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
     )
     p.add_argument("--allow-extrapolation", action="store_true", help="allow depth > 11,000 m")
     add_rig_argument(p)
-    p.add_argument("--reference", choices=REFERENCES, required=True, help="square or sine")
+    p.add_argument(
+        "--reference",
+        choices=REFERENCES,
+        required=True,
+        help="square or sine (the paper's), or staircase (2, 4 and 8 kN edges at A = 4 kN, "
+        "both directions)",
+    )
     _cli.add_reference_arguments(p)
     group = p.add_mutually_exclusive_group()
     group.add_argument("--gains", metavar="FILE", help="gains YAML (schema hydrajax.gains/v1)")
@@ -97,7 +107,7 @@ def _finite_or_none(value: Any) -> Any:
     return value
 
 
-def _indices(values: dict[str, float]) -> dict[str, float | None]:
+def _indices(values: dict[str, Any]) -> dict[str, Any]:
     """inf (never settled, or diverged: the report's ``diverged`` says which) -> null."""
     return {k: _finite_or_none(v) for k, v in values.items()}
 
@@ -108,12 +118,17 @@ def _text(report: dict[str, Any]) -> str:
         f"{report['controller'].upper()} at {report['depth_m']:g} m, {report['reference']} "
         f"reference (A {report['amplitude_n']:g} N, f {report['frequency_hz']:g} Hz), "
         f"{report['duration_s']:g} s ({report['gains_source']})",
-        f"{'metric':<12}{'true force':>14}{'estimated':>14}",
+        f"{'metric':<21}{'true force':>14}{'estimated':>14}",
     ]
     for key, value in report["metrics"].items():
         est = report["metrics_estimated"][key]
-        fmt = lambda v: "never" if v is None else f"{v:.4g}"  # noqa: E731
-        lines.append(f"{key:<12}{fmt(value):>14}{fmt(est):>14}")
+
+        def fmt(v):
+            if v is None:
+                return "never"
+            return str(v) if isinstance(v, bool | int) else f"{v:.4g}"
+
+        lines.append(f"{key:<21}{fmt(value):>14}{fmt(est):>14}")
     lines.append(f"finite: {report['finite']}, saturated samples: {report['saturated_samples']}")
     if any(report["sensors"].values()):
         noise = ", ".join(f"{k} {v:g}" for k, v in report["sensors"].items() if v)
@@ -168,10 +183,15 @@ def error_limits(err, mask, pad: float = 0.25) -> tuple[float, float]:
 def _indices_text(report: dict[str, Any]) -> list[str]:
     """Lines for the figure: the indices, then the verdict and one line per reason."""
     units = {"t_s_s": "s", "e_s_pct": "%", "delta_pct": "%", "M_e_n": "N", "mu_n": "N"}
-    units["sigma_n"] = "N"
+    units.update(sigma_n="N", overshoot_pct="%", settling_s="s")
     parts = []
     for key, value in report["metrics"].items():
-        shown = "never" if value is None else f"{value:.4g} {units[key]}"
+        if key not in units and key != "never_settled":
+            continue  # where the worst edge was: the JSON has it
+        if key == "never_settled":
+            shown = str(value)
+        else:
+            shown = "never" if value is None else f"{value:.4g} {units[key]}"
         parts.append(f"{key} = {shown}")
     lines = ["true force: " + ",  ".join(parts)]
     if report["healthy"]:
@@ -333,8 +353,9 @@ def run_simulate(args: argparse.Namespace) -> int:
         )
     if args.reference == "square" and args.duration_s < 0.5 / args.frequency_hz:
         print(
-            f"{_cli.PROG}: warning: the square metrics use the first rising phase "
-            f"[0, {0.5 / args.frequency_hz:g} s); it is cut short",
+            f"{_cli.PROG}: warning: the horizon ends before the square's falling edge at "
+            f"{0.5 / args.frequency_hz:g} s: only the rising edge is judged, and Table 3's "
+            "first rising phase is cut short",
             file=sys.stderr,
         )
     sensors = _cli.sensors_from_args(args)
@@ -357,7 +378,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     )
     tr = result.trajectory
     t_div = result.health.numbers["diverged_at_s"]
-    names = metrics.INDEX_NAMES[args.reference]
+    names = metrics.names(args.reference)
     report = {
         "controller": ctrl.kind,
         "depth_m": depth,

@@ -10,8 +10,13 @@ rigs drawn from the default uncertainty with the bulk-modulus margin
 and writes ``tuning/results/tuned_<controller>.yaml`` with its report, plots, CSV log and
 checkpoint.  ``--config tuning/three_depths.yaml`` is the earlier nominal job (ideal rig,
 three depths).
-Bad input exits 2 with one line ``hydrajax: error: ...``; Ctrl-C writes a checkpoint and
-the best-so-far gains (``partial: true``) and exits 130.
+Bad input exits 2 with one line ``hydrajax: error: ...``.  Ctrl-C or SIGTERM requests a
+stop (``hydrajax.interrupt``): at the loop's next safe point (after the iteration, the
+validation, the worst-case search or the checkpoint write in progress; a compile in
+progress is finished first) it writes a checkpoint and the best-so-far gains
+(``partial: true``) and exits 130, and ``--resume`` then ends with exactly the uninterrupted
+run's gains and log.  A second signal ends the process at once, by that signal.  A signal
+during the report (after the last iteration) lets the report finish: the job ends complete.
 
 ``hydrajax.cli`` wires it in with :func:`add_tune_parser`; ``tuning/*.py`` and
 ``python -m hydrajax tune`` come in through :func:`hydrajax.cli.main` like every command.
@@ -161,8 +166,13 @@ def run_tune(args: argparse.Namespace) -> int:
         except OSError as e:
             return report_error(f"argument --out: cannot create {str(out.parent)!r} ({e.strerror})")
     progress = None if args.quiet else sys.stderr
+    from hydrajax import interrupt
+
     try:
-        result = tune(config, out, resume=args.resume, progress=progress, devices=args.devices)
+        # SIGINT / SIGTERM only request a stop; the loop takes it at its next safe point
+        # (hydrajax.interrupt), so the checkpoint it writes resumes exactly.
+        with interrupt.stop_at_safe_points():
+            result = tune(config, out, resume=args.resume, progress=progress, devices=args.devices)
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted; resume with --resume", file=sys.stderr)
         return EXIT_INTERRUPTED

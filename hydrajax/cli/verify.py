@@ -4,8 +4,8 @@
                     [--json] [--eps E] [--beta B] [--spec NAME=VALUE ...] [--devices N]
                     [--duration-s D] [--grid-depths-m A:B:STEP|none] [--stratified]
 
-N fresh scenarios of the uncertain rig x {square, sine} plus the nominal depth grid
-(``hydrajax.studies.verify``).  Exit 0 when every spec holds at the stated level (violation
+N fresh scenarios of the uncertain rig x {square, staircase, sine} plus the nominal depth
+grid (``hydrajax.studies.verify``), judged on the whole run: every edge, both directions.  Exit 0 when every spec holds at the stated level (violation
 probability below E with confidence 1 - B, and no grid run diverged or failed to settle),
 1 when not, 2 on bad input (before anything is simulated) with one line
 ``hydrajax: error: ...``.
@@ -68,9 +68,15 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         "verify",
         parents=parents,
         help="Monte-Carlo verification of a gain file against specs (exit 0 = specs hold)",
-        description="Run the gains on N independent scenarios of the uncertain rig (SPEC 9) "
-        "x {square, sine} plus the nominal depth grid; per spec: pass rate, worst case and "
-        "its rig, and the a-posteriori bound on the violation probability.",
+        description="Run the gains on N independent scenarios of the uncertain rig "
+        "x {square, staircase, sine} plus the nominal depth grid; per spec: pass rate, worst "
+        "case and its rig, and the a-posteriori bound on the violation probability.  "
+        "Overshoot and settling time are judged on every edge of the square and the "
+        "staircase, both directions, and the worst edge counts: overshoot = peak beyond the "
+        "new level in % of the step size; t_s = time until |F - r| <= 5 % of the step for "
+        "the rest of the phase, the band then held for 1 s; a run with a phase that never "
+        "settles, or an oscillation or sustained saturation (the health verdict), violates "
+        "every spec.",
     )
     p.add_argument("--gains", required=True, metavar="FILE", help="gains YAML to verify")
     p.add_argument(
@@ -124,7 +130,8 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         default=20.0,
         metavar="D",
         help="horizon of each run (default 20 s; below 20 s the sine M_e covers part of its "
-        "period, below 10 s the square's first phase is cut short)",
+        "period and the square's falling edge at 10 s and the staircase's later edges are "
+        "cut short or missing)",
     )
     p.add_argument(
         "--grid-depths-m",
@@ -286,7 +293,7 @@ def run_verify(args: argparse.Namespace) -> int:
     from hydrajax.simulate import SimConfig
     from hydrajax.studies import verify as v
 
-    n_rows = 2 * (args.scenarios + len(args.grid_depths_m))
+    n_rows = len(v.REFERENCES) * (args.scenarios + len(args.grid_depths_m))
     devices = args.devices or min(jax.local_device_count(), min(args.chunk, n_rows))
 
     def progress(done: int, total: int, seconds: float) -> None:

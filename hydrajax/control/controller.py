@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import jax
 import jax.numpy as jnp
 
 from hydrajax._pytree import pytree_dataclass, static_field
@@ -203,9 +204,30 @@ def scheduled_gains(
         return jnp.asarray(g.k1_per_s), jnp.asarray(g.k2_per_s)
     u1, u2 = fuzzy_outputs(e3_pa, de3_pa_per_s, params.fuzzy)
     s = params.schedule
-    k1 = jnp.clip(g.k1_per_s + u1 * s.delta_k1_per_s, s.k1_min_per_s, s.k1_max_per_s)
-    k2 = jnp.clip(g.k2_per_s + u2 * s.delta_k2_per_s, s.k2_min_per_s, s.k2_max_per_s)
+    k1 = soft_bound(g.k1_per_s + u1 * s.delta_k1_per_s, s.k1_min_per_s, s.k1_max_per_s)
+    k2 = soft_bound(g.k2_per_s + u2 * s.delta_k2_per_s, s.k2_min_per_s, s.k2_max_per_s)
     return k1, k2
+
+
+SOFT_BOUND_FRACTION = 0.01
+"""Width of :func:`soft_bound`'s knees, as a fraction of the bound interval: the scheduled
+gain departs from the hard clip by at most 0.69 x 1 % of the interval (0.41 /s of k1's
+1-60 /s, 9.7 /s of k2's 100-1500 /s)."""
+
+
+def soft_bound(x: jnp.ndarray, lo: jnp.ndarray, hi: jnp.ndarray) -> jnp.ndarray:
+    """x kept strictly inside (lo, hi) by two softplus knees of width w = 1 % of hi - lo:
+
+        lo + w softplus((x - lo) / w) - w softplus((x - hi) / w).
+
+    Eq. (36) clips the scheduled gain hard.  A hard clip has zero derivative wherever it is
+    active, so a nominal gain or scheduling step that puts the gain beyond a bound on every
+    sample gets no gradient at all, and the tuner can never bring it back.  The knees keep a
+    derivative sigmoid(-d / w) at a distance d beyond a bound (tiny, but Adam's per-parameter
+    normalisation turns a tiny consistent gradient into full steps) and leave the interior
+    within exp(-d / w) of x."""
+    w = SOFT_BOUND_FRACTION * (hi - lo)
+    return lo + w * jax.nn.softplus((x - lo) / w) - w * jax.nn.softplus((x - hi) / w)
 
 
 def controller_step(

@@ -79,12 +79,17 @@ def _summary(amplitude_n: float, frequency_hz: float, ts_s: float):
     """
 
     def indices_of(tr) -> dict[str, jnp.ndarray]:
-        """SPEC 6 indices (``metrics.indices``: inf where diverged) and health verdicts."""
+        """Indices (``metrics.indices``: inf where diverged) and health verdicts; the
+        batch's reference is not known here, so both readings are kept and the caller
+        uses its reference's (``_INDEX_NAMES``)."""
         out: dict[str, jnp.ndarray] = {}
-        kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz}
+        kw = {"amplitude_n": amplitude_n, "frequency_hz": frequency_hz, "ts_s": ts_s}
         for reference in ("square", "sine"):
             m = jax.vmap(functools.partial(metrics.indices, reference=reference, **kw))(tr)
             out.update({k: m[k] for k in metrics.INDEX_NAMES[reference]})
+            if reference == "square":
+                out.update(overshoot_pct=m["overshoot_pct"], settling_s=m["settling_s"])
+            out[f"{reference}_never_settled"] = m["never_settled"]
         out["finite"] = m["finite"]
         out["diverged"] = m["diverged"]
         out["diverged_at_s"] = divergence_time_s(tr)
@@ -131,6 +136,26 @@ def _indices(
         devices=devices,
         summary=summary,
     )
+
+
+_INDEX_NAMES: dict[str, tuple[str, ...]] = {
+    "sine": ("M_e_n", "mu_n", "sigma_n", "sine_never_settled"),
+    "square": (
+        "t_s_s",
+        "e_s_pct",
+        "delta_pct",
+        "overshoot_pct",
+        "settling_s",
+        "square_never_settled",
+    ),
+}
+"""The CSV's indices of each reference: the paper's, then the whole-run ones (a sweep's
+square judges both edges; its sine the health part of "never settled")."""
+
+
+def _cell(x) -> str:
+    v = np.asarray(x)
+    return str(bool(v)) if v.dtype == bool else repr(float(v))
 
 
 def health_of(result: dict[str, Any], reference: str, i: int, j: int) -> health.Health:
@@ -241,14 +266,11 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
     first = next(iter(results.values()))
     depths, second, values = first["depths_m"], first["second"], first["second_values"]
     refs = [r for r in ("sine", "square") if r in first]
-    index_names = {
-        "sine": ("M_e_n", "mu_n", "sigma_n"),
-        "square": ("t_s_s", "e_s_pct", "delta_pct"),
-    }
+    index_names = _INDEX_NAMES
     buf = io.StringIO()
     w = csv.writer(buf)
     header = ["gains", "depth_m"] + ([second] if second else [])
-    header += [f"{r}_{k}" for r in refs for k in index_names[r]]
+    header += [k if k.startswith(f"{r}_") else f"{r}_{k}" for r in refs for k in index_names[r]]
     header += ["finite"] + [f"{r}_diverged_at_s" for r in refs]
     header += [f"{r}_{c}" for r in refs for c in ("healthy", "health_reasons")]
     w.writerow(header)
@@ -256,7 +278,7 @@ def write_sweep(results: dict[str, dict[str, Any]], out_dir: str) -> list[str]:
         for i, z in enumerate(depths):
             for j, v in enumerate(values):
                 row = [label, f"{z:g}"] + ([f"{v:g}"] if second else [])
-                row += [repr(float(res[r][k][i, j])) for r in refs for k in index_names[r]]
+                row += [_cell(res[r][k][i, j]) for r in refs for k in index_names[r]]
                 row.append(str(all(bool(res[r]["finite"][i, j]) for r in refs)))
                 # Empty: never diverged.
                 for r in refs:

@@ -1,8 +1,11 @@
 """Monte-Carlo verification of a gain set against specifications (issue 14, SPEC 9).
 
 ``verify`` runs the controller on N fresh scenarios of the uncertain rig
-(``hydrajax.scenarios``), each on the square and on the sine reference, plus the nominal
-rig (ideal sensors) on a depth grid, and judges every run against :class:`Specs`:
+(``hydrajax.scenarios``), each on the square, the staircase and the sine reference, plus
+the nominal rig (ideal sensors) on a depth grid, and judges every run against
+:class:`Specs` with the whole-run indices (``hydrajax.metrics``: every edge of the square
+and the staircase, both directions, the worst edge counting; a run that never settles
+violates every spec):
 
 * per spec: pass rate, k violations in N, the worst case and the scenario that produced
   it, and the a-posteriori statement "violation probability < eps_s with confidence
@@ -17,12 +20,10 @@ What is honest about it:
 * the scenarios are drawn i.i.d. (depth not stratified, ``stratified=False``) by
   default, the independence the binomial statement assumes; the statement is about the
   distribution ``UncertaintyRanges`` defines, nothing outside it;
-* the square's indices (overshoot, t_s) come from its first rising phase [0, 10 s) only
-  (SPEC 6), so the square runs share the sine's horizon (one compiled program) but
-  nothing after 10 s enters them; with ``duration_s`` < 10 the phase is cut short and
-  t_s means "settled by the end of the horizon" (a late excursion would be missed), and
-  with ``duration_s`` < 20 the sine's M_e covers part of its period only.  The report
-  says which horizon was used.
+* with ``duration_s`` < 20 the square's falling edge (at 10 s) and the staircase's later
+  edges are cut short or missing, and the sine's M_e covers part of its period only: the
+  report says which horizon was used.  The paper's first-rising-phase indices (Table 3)
+  are reported beside the whole-run ones and judge nothing.
 
 All runs go through ``simulate_scenarios`` (one compiled pair of programs for any N):
 rows of (scenario, reference) in chunks of ``chunk`` rows, the last chunk padded with
@@ -64,6 +65,7 @@ from hydrajax.sharding import pad_batch
 from hydrajax.simulate import SimConfig
 from hydrajax.specs import (
     DEFINITIONS,
+    VERIFY_REFERENCES,
     SPEC_INDEX,
     SPEC_UNITS,
     Specs,
@@ -83,14 +85,18 @@ GRID_DEPTHS_M: tuple[float, ...] = tuple(float(z) for z in np.arange(0.0, 11000.
 DEFAULT_CHUNK = 64
 """Runs per batched call: one compiled program for any N, progress between calls."""
 
-SQUARE_PHASE_S = 10.0  # SPEC 6: the square's first rising phase [0, 1/(2f))
+SQUARE_PHASE_S = 10.0  # Table 3's first rising phase [0, 1/(2f))
+REFERENCES: tuple[str, ...] = VERIFY_REFERENCES
+TABLE_KEYS: tuple[str, ...] = ("t_s_s", "e_s_pct", "delta_pct", "M_e_n", "mu_n", "sigma_n")
+"""The paper's indices (Tables 3-4), reported beside the whole-run ones."""
+STEP_KEYS: tuple[str, ...] = ("overshoot_pct", "settling_s", "never_settled", "worst_overshoot_at_s")
+"""Whole-run indices of each stepped run, kept per reference (``square_overshoot_pct``)."""
 INDEX_KEYS: tuple[str, ...] = (
-    "t_s_s",
-    "e_s_pct",
-    "delta_pct",
-    "M_e_n",
-    "mu_n",
-    "sigma_n",
+    *TABLE_KEYS,
+    "overshoot_pct",
+    "settling_s",
+    *(f"{r}_{k}" for r in ("square", "staircase") for k in STEP_KEYS),
+    "sine_never_settled",
 )
 
 
@@ -101,17 +107,26 @@ def _rms(u: jnp.ndarray) -> jnp.ndarray:
     return jnp.where(on, jnp.sqrt(jnp.where(on, m, 1.0)), 0.0)
 
 
-def _run_summary(traj: Trajectory) -> dict[str, jnp.ndarray]:
-    """Both references' SPEC 6 indices of every row (the caller keeps the right ones)."""
-    out: dict[str, jnp.ndarray] = {}
-    for reference in ("square", "sine"):
-        m = jax.vmap(functools.partial(metrics.indices, reference=reference))(traj)
-        out.update({k: m[k] for k in metrics.INDEX_NAMES[reference]})
-    out["diverged"] = m["diverged"]
-    out["finite"] = m["finite"]
+def _run_summary(traj: Trajectory, ts_s: float = 0.01) -> dict[str, jnp.ndarray]:
+    """Every row's indices as a stepped run and as a sine run (the caller keeps the ones
+    of the row's reference: ``_per_run``)."""
+    step = jax.vmap(functools.partial(metrics.indices, reference="square", ts_s=ts_s))(traj)
+    sine = jax.vmap(functools.partial(metrics.indices, reference="sine", ts_s=ts_s))(traj)
+    out: dict[str, jnp.ndarray] = {k: step[k] for k in metrics.names("square")}
+    out.update({k: sine[k] for k in metrics.INDEX_NAMES["sine"]})
+    out["health_never_settled"] = sine["never_settled"]  # the health part alone
+    out["diverged"] = step["diverged"]
+    out["finite"] = step["finite"]
     out["diverged_at_s"] = divergence_time_s(traj)
     out["u_rms_ma"] = _rms(traj.u_ma)
     return out
+
+
+@functools.lru_cache(maxsize=None)
+def _summary_for(ts_s: float) -> Callable[[Trajectory], dict[str, jnp.ndarray]]:
+    """One summary function per sampling period: the batched program takes it as a static
+    argument, hashed by identity, so a new partial per call would compile anew."""
+    return functools.partial(_run_summary, ts_s=ts_s)
 
 
 def _concat(a: Scenario, b: Scenario) -> Scenario:
@@ -154,13 +169,20 @@ def run_rows(
     size = min(chunk, r)
     (rows_p, ref_p), _ = pad_batch((rows, ref), size)
     n_calls = rows_p.depth_m.shape[0] // size
+    summary = _summary_for(float(config.ts_s))
     parts = []
     t0 = time.perf_counter()
     for c in range(n_calls):
         sl = slice(c * size, (c + 1) * size)
         block = jax.tree_util.tree_map(lambda x, sl=sl: x[sl], (rows_p, ref_p))
         out = simulate_scenarios(
-            ctrl, block[0], block[1], config, devices=devices, summary=_run_summary, base=base
+            ctrl,
+            block[0],
+            block[1],
+            config,
+            devices=devices,
+            summary=summary,
+            base=base,
         )
         parts.append(jax.device_get(out))
         if progress is not None:
@@ -174,17 +196,31 @@ def _finite_or_none(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def _per_run(indices: dict[str, np.ndarray], square: np.ndarray, sine: np.ndarray):
-    """One dict per scenario: square indices from its square row, sine from its sine row."""
+def _per_run(indices: dict[str, np.ndarray], rows: dict[str, np.ndarray]):
+    """One dict per scenario from its rows (``rows[reference][i]``: scenario i's row of
+    that reference): the paper's indices of the square and the sine, each stepped run's
+    whole-run indices, and the worst over the runs that each spec judges."""
     out = []
-    for i, j in zip(square, sine, strict=True):
-        d = {k: float(indices[k][i]) for k in metrics.INDEX_NAMES["square"]}
-        d.update({k: float(indices[k][j]) for k in metrics.INDEX_NAMES["sine"]})
-        d["u_rms_ma"] = max(float(indices["u_rms_ma"][i]), float(indices["u_rms_ma"][j]))
-        d["square_diverged"] = bool(indices["diverged"][i])
-        d["sine_diverged"] = bool(indices["diverged"][j])
-        d["diverged"] = d["square_diverged"] or d["sine_diverged"]
-        d["never_settled"] = math.isinf(d["t_s_s"]) and not d["square_diverged"]
+    n = len(rows["sine"])
+    for s in range(n):
+        sq, st, si = (int(rows[r][s]) for r in ("square", "staircase", "sine"))
+        d = {k: float(indices[k][sq]) for k in metrics.INDEX_NAMES["square"]}
+        d.update({k: float(indices[k][si]) for k in metrics.INDEX_NAMES["sine"]})
+        for name, i in (("square", sq), ("staircase", st)):
+            d[f"{name}_overshoot_pct"] = float(indices["overshoot_pct"][i])
+            d[f"{name}_settling_s"] = float(indices["settling_s"][i])
+            d[f"{name}_never_settled"] = bool(indices["never_settled"][i])
+            d[f"{name}_worst_overshoot_at_s"] = float(indices["worst_overshoot_at_s"][i])
+            d[f"{name}_diverged"] = bool(indices["diverged"][i])
+        d["sine_never_settled"] = bool(indices["health_never_settled"][si])
+        d["sine_diverged"] = bool(indices["diverged"][si])
+        d["overshoot_pct"] = max(d["square_overshoot_pct"], d["staircase_overshoot_pct"])
+        d["settling_s"] = max(d["square_settling_s"], d["staircase_settling_s"])
+        d["u_rms_ma"] = max(float(indices["u_rms_ma"][i]) for i in (sq, st, si))
+        d["diverged"] = d["square_diverged"] or d["staircase_diverged"] or d["sine_diverged"]
+        d["never_settled"] = not d["diverged"] and (
+            d["square_never_settled"] or d["staircase_never_settled"] or d["sine_never_settled"]
+        )
         out.append(d)
     return out
 
@@ -207,7 +243,7 @@ def verify(
     progress: Callable[[int, int, float], None] | None = None,
     rig: Any = None,
 ) -> dict[str, Any]:
-    """Verify ``ctrl`` on ``n_scenarios`` scenarios x {square, sine} plus the nominal grid.
+    """Verify ``ctrl`` on ``n_scenarios`` scenarios x ``REFERENCES`` plus the nominal grid.
 
     Args:
         ctrl: the controller (e.g. ``gains_io.load_gains(path).params``).
@@ -244,12 +280,16 @@ def verify(
     scen = sample_scenarios(jax.random.PRNGKey(seed), n, ranges, stratified=stratified)
     grid = list(grid_depths_m)
     g = len(grid)
-    rows = _concat(scen, scen)
-    refs = ["square"] * n + ["sine"] * n
+    n_ref = len(REFERENCES)
+    rows = scen
+    for _ in REFERENCES[1:]:
+        rows = _concat(rows, scen)
+    refs = [r for r in REFERENCES for _ in range(n)]
     if g:
         grid_s = nominal_scenarios(grid, off=None if rig is None else rig.off_ranges())
-        rows = _concat(rows, _concat(grid_s, grid_s))
-        refs += ["square"] * g + ["sine"] * g
+        for _ in REFERENCES:
+            rows = _concat(rows, grid_s)
+        refs += [r for r in REFERENCES for _ in range(g)]
     idx = run_rows(
         ctrl,
         rows,
@@ -262,8 +302,13 @@ def verify(
         base=base,
     )
     wall_s = time.perf_counter() - t_start
-    runs = _per_run(idx, np.arange(n), np.arange(n, 2 * n))
-    grid_runs = _per_run(idx, 2 * n + np.arange(g), 2 * n + g + np.arange(g)) if g else []
+    runs = _per_run(idx, {r: j * n + np.arange(n) for j, r in enumerate(REFERENCES)})
+    at = n_ref * n
+    grid_runs = (
+        _per_run(idx, {r: at + j * g + np.arange(g) for j, r in enumerate(REFERENCES)})
+        if g
+        else []
+    )
     coords = scenario_table(scen)
     for i, d in enumerate(runs):
         d["scenario"] = i
@@ -308,6 +353,7 @@ def verify(
             "seed": seed,
             "duration_s": duration_s,
             "square_window_s": min(duration_s, SQUARE_PHASE_S),
+            "references": list(REFERENCES),
             "eps": eps,
             "beta": beta,
             "stratified_depth": stratified,
@@ -326,6 +372,10 @@ def verify(
             "holds": violation_bound(k_all, n, beta) <= eps,
         },
         "scenarios_needed_for_eps": scenarios_needed(eps, beta),
+        "scenarios_needed": {
+            f"{level:g}": scenarios_needed(level, beta) for level in (1e-2, 1e-3, 1e-4, 1e-5)
+        },
+        "index_definitions": {k: metrics.DEFINITIONS[k] for k in metrics.DEFINITIONS},
         "diverged": int(sum(d["diverged"] for d in runs)),
         "never_settled": int(sum(d["never_settled"] for d in runs)),
         "grid_failures_m": grid_bad,
@@ -334,7 +384,7 @@ def verify(
         "grid": grid_runs,
         "timing": {
             "wall_s": wall_s,
-            "runs": 2 * (n + g),
+            "runs": n_ref * (n + g),
             "seconds_per_scenario": wall_s / n,
         },
     }
@@ -457,15 +507,18 @@ def markdown(result: dict[str, Any], label: str = "") -> str:
         f"{s['n_scenarios']} independent scenarios (seed {s['seed']}), and no run of the "
         "nominal depth grid may diverge or fail to settle.",
         "",
-        f"- runs: {s['n_scenarios']} scenarios x {{square, sine}} + "
-        f"{len(s['grid_depths_m'])} grid depths x {{square, sine}}, {s['duration_s']:g} s "
-        f"each (square indices from [0, {s['square_window_s']:g} s), SPEC 6), "
+        f"- runs: {s['n_scenarios']} scenarios x {{{', '.join(s['references'])}}} + "
+        f"{len(s['grid_depths_m'])} grid depths x the same, {s['duration_s']:g} s each; "
+        "overshoot and t_s judged on every edge of the square and the staircase, both "
+        "directions (the worst edge counts; a run that never settles violates every spec), "
         f"Ts = {s['ts_s']:g} s, {s['n_substeps']} RK4 substeps; truth plant lines "
         f"{s.get('truth_lines', '?')}, the controller's estimator {s.get('estimator_lines', '?')}",
         f"- depths {'stratified' if s['stratified_depth'] else 'i.i.d. uniform'}; the "
         "controller is built from the nominal rig at the scenario's depth (oil assumed at 2 C)",
         f"- showing {100 * s['eps']:g} % with k = 0 needs "
-        f"{result['scenarios_needed_for_eps']} scenarios",
+        f"{result['scenarios_needed_for_eps']} scenarios (1e-3: "
+        f"{result['scenarios_needed']['0.001']}, 1e-4: {result['scenarios_needed']['0.0001']}, "
+        f"1e-5: {result['scenarios_needed']['1e-05']})",
         f"- diverged scenarios: {result['diverged']}; never settled: {result['never_settled']}",
         f"- grid failures (diverged or never settled): "
         f"{', '.join(f'{z:g} m' for z in result['grid_failures_m']) or 'none'}",
@@ -503,17 +556,22 @@ def markdown(result: dict[str, Any], label: str = "") -> str:
         "",
         "## Nominal depth grid (ideal sensors)",
         "",
-        "| depth (m) | overshoot (%) | t_s (s) | sine M_e (N) | u RMS (mA) | diverged |",
-        "|---|---|---|---|---|---|",
+        "| depth (m) | overshoot, worst edge (%) | t_s, worst edge (s) | never settled | "
+        "sine M_e (N) | u RMS (mA) | diverged | Table 3 delta (%) | Table 3 t_s (s) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for d in result["grid"]:
         lines.append(
-            f"| {d['depth_m']:g} | {_fmt(d['delta_pct'])} | {_fmt(d['t_s_s'])} | "
-            f"{_fmt(d['M_e_n'])} | {_fmt(d['u_rms_ma'])} | {d['diverged']} |"
+            f"| {d['depth_m']:g} | {_fmt(d['overshoot_pct'])} | {_fmt(d['settling_s'])} | "
+            f"{d['never_settled']} | {_fmt(d['M_e_n'])} | {_fmt(d['u_rms_ma'])} | "
+            f"{d['diverged']} | {_fmt(d['delta_pct'])} | {_fmt(d['t_s_s'])} |"
         )
     lines += [
         "",
         "Definitions: " + "; ".join(f"{n}: {r['definition']}" for n, r in result["specs"].items()),
+        "",
+        "Indices: "
+        + "; ".join(f"{k}: {v}" for k, v in result.get("index_definitions", {}).items()),
         "",
     ]
     return "\n".join(lines)

@@ -93,6 +93,14 @@ def tune(
 
     Returns:
         :class:`TuneResult`.
+
+    Raises:
+        KeyboardInterrupt: on Ctrl-C (Python's handler: wherever it lands), or, inside
+            ``hydrajax.interrupt.stop_at_safe_points`` (the CLI), at the loop's next safe
+            point after SIGINT / SIGTERM; the checkpoint and the best-so-far gains
+            (``partial``) are written first, and ``resume=True`` then ends with exactly the
+            uninterrupted run's gains.  Under ``stop_at_safe_points`` a signal that comes
+            during the report (after the loop's last safe point) lets it finish.
     """
     from hydrajax.tune import optimizer as opt_mod
     from hydrajax.tune import report

@@ -16,6 +16,13 @@ validation horizon) and the best validated parameters are the result.
 
 Checkpoints (``<out>.ckpt.npz``, written atomically) hold everything the loop carries, so
 ``resume`` reproduces an uninterrupted run bit for bit.
+
+Interrupts: the carried state is replaced only at the end of an iteration, so the
+checkpoint written on a ``KeyboardInterrupt`` is a point the uninterrupted run passes
+through.  A Ctrl-C from Python's default handler lands anywhere (library use); under
+``hydrajax.interrupt.stop_at_safe_points`` (the CLI) a signal only requests a stop and the
+loop raises at its next safe point (``interrupt.check``: after the start-up, the start
+validation, each iteration with its validation, each checkpoint write).
 """
 
 from __future__ import annotations
@@ -36,7 +43,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from hydrajax import files, gains_io
+from hydrajax import files, gains_io, interrupt
 from hydrajax.control.controller import ControllerParams
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.config import TuneConfig
@@ -546,7 +553,10 @@ def optimise(
             interruption would (for tests); None runs to the end.
         progress: stream for the progress bar (None: silent).
         on_interrupt: called with the best-so-far result on KeyboardInterrupt (after the
-            checkpoint is written), before the interrupt propagates.
+            checkpoint is written), before the interrupt propagates.  The interrupt is
+            Python's own Ctrl-C wherever it lands, or, under
+            ``hydrajax.interrupt.stop_at_safe_points`` (the CLI), ``interrupt.Interrupted``
+            raised by the loop at its next safe point.
         devices: shard the depths x references runs of every loss evaluation over this
             many local devices (the same loss and gradient to rounding; a checkpoint made
             with one device count resumes with another).
@@ -574,6 +584,7 @@ def optimise(
         config.depths_m, config.references, config.validation_horizon_s, rig=config.rig
     )
     eval_key = jax.random.PRNGKey(config.seed)
+    interrupt.phase_reached("compile")  # the job's first compile comes next
     _, _, traj0 = loss_mod.evaluate(base, val_batch, eval_key, settings=settings)
     u_max = val_batch.plants.valve.u_max_ma[None, :]
     k_val = n_samples(config.validation_horizon_s)
@@ -586,6 +597,7 @@ def optimise(
         raise ValueError("the start parameters diverge on the validation horizon")
 
     def validate_point(x: np.ndarray) -> tuple[float, np.ndarray]:
+        interrupt.phase_reached("validation")
         params = from_unconstrained(jnp.asarray(x), spec, base)
         terms, _, _ = loss_mod.evaluate(params, val_batch, eval_key, settings=settings)
         j, per_depth = loss_mod.reduce_terms(terms, jnp.asarray(val_scales), settings)
@@ -656,9 +668,14 @@ def optimise(
 
     current_stage, batch, scales = -1, None, None
     try:
+        # Safe points (``interrupt.check``): a stop requested by the CLI's signal handler
+        # leaves through the KeyboardInterrupt path below, after the start-up, the start
+        # validation, every iteration and every checkpoint write.
+        interrupt.check()
         if state.iteration == 0 and not state.validation:
             state = with_validation(state, 0, *validate_point(state.x))
             bar.message(f"start: validation loss {state.best_loss:.4f} (1 = start parameters)")
+            interrupt.check()
         while state.iteration < total:
             # One iteration computes ``nxt`` from ``state``; ``state`` is replaced only at
             # its end, so an interrupt anywhere checkpoints a consistent point.
@@ -683,6 +700,7 @@ def optimise(
             (j, aux), g = loss_mod.loss_and_grad(
                 jnp.asarray(nxt.x), base, batch, scales, key, spec=spec, settings=settings
             )
+            interrupt.phase_reached("iteration")
             j, g = float(j), np.asarray(g)
             per_depth = np.asarray(aux.per_depth)
             n_div = int(aux.n_diverged)
@@ -735,9 +753,12 @@ def optimise(
                 f"best val {state.best_loss:.4f}  ETA {fmt_time(eta(k))}"
                 + ("" if verdict.accepted else f"  REJECTED ({rejected})")
             )
+            interrupt.check()  # safe point: the iteration, its validation included, is done
             if k % config.checkpoint_every == 0 or k == total:
+                interrupt.phase_reached("checkpoint")
                 save_checkpoint(ckpt, state, config)
                 write_log(log, state, config)
+                interrupt.check()
             if stop_after is not None and k >= stop_after and k < total:
                 save_checkpoint(ckpt, state, config)
                 write_log(log, state, config)
@@ -749,6 +770,7 @@ def optimise(
                 timings[s]["step_s"] = float(np.median(v))
         save_checkpoint(ckpt, state, config)
         write_log(log, state, config)
+        interrupt.check()
     except KeyboardInterrupt:
         # ``state`` changes only at the end of an iteration: it is consistent.  (Also after
         # the last iteration: an interrupt while the final checkpoint is being written must

@@ -11,11 +11,13 @@ parameters (``scales``: 1.0 means "as good as the start"), and v_j >= 0 the viol
 spec j (``hydrajax.specs``; zero exactly when the spec holds, growing with the violation;
 an exact penalty, so a large enough w_c makes the penalised minimum the constrained one):
 
-* overshoot (square, first rising phase [0, 1/(2f))):
-  v = (max_k F_k / A - 1 - delta_max / 100)_+ / (delta_max / 100);
-* settling (square): the error envelope after t_s,max, not the scalar t_s (whose
-  derivative is zero almost everywhere):  v = mean_{k: t_s,max <= t_k < 1/(2f)}
-  (|F_k - r_k| / A - b)_+ / b, b = 5 % (SPEC 6's band);
+* overshoot (square, every edge, both directions; ``hydrajax.metrics``): with S_k, d_k the
+  size and sign of the step of sample k's phase,
+  v = (max_k d_k (F_k - r_k) / S_k - delta_max / 100)_+ / (delta_max / 100)
+  (the max over samples is the worst edge's peak);
+* settling (square, every edge): the error envelope after t_s,max, not the scalar t_s
+  (whose derivative is zero almost everywhere):  v = mean_{k: t_k - t_edge(k) >= t_s,max}
+  (|F_k - r_k| / S_k - b)_+ / b, b = 5 % (the settling band);
 * sine max error: v = (max_k |F_k - r_k| - M_max)_+ / M_max;
 * command RMS (optional): v = (max over both runs of rms(u) - u_max,rms)_+ / u_max,rms.
 
@@ -30,6 +32,11 @@ Over rigs the losses reduce by a risk measure, not the mean:
   quarter; its gradient flows through those rigs);
 * ``soft_worst``: T logsumexp(l_s / T) - T log n (between the mean and the max);
 * ``mean``: for contrast.
+
+A training horizon shorter than the square's period would hold the rising edge alone: the
+training square's period is the horizon itself (``training_square_hz``), so every
+evaluation sees a rising and a falling edge (at t = 0 and at half the horizon); at the
+20 s validation horizon that is the stated 0.05 Hz square.
 
 The optimiser minimises J = log(risk).  Everything is one jitted value-and-grad; the rigs
 are an argument, so each iteration can draw a fresh batch without recompiling.
@@ -48,7 +55,7 @@ import jax.numpy as jnp
 from hydrajax._pytree import broadcast_batch
 from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
-from hydrajax.metrics import SETTLING_BAND
+from hydrajax.metrics import SETTLING_BAND, phase_samples
 from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, Reference, make_reference
 from hydrajax.scenarios import RigBase, Scenario, scenario_plants, scenario_sensors
 from hydrajax.simulate import SimConfig
@@ -141,6 +148,12 @@ class RobustAux(NamedTuple):
     n_diverged: jnp.ndarray
 
 
+def training_square_hz(horizon_s: float) -> float:
+    """The training square's frequency: one full period in the horizon, never slower than
+    the stated square (module docstring)."""
+    return max(FREQUENCY_HZ, 1.0 / float(horizon_s))
+
+
 def make_robust_batch(
     scenarios: Scenario,
     horizon_s: float,
@@ -152,7 +165,11 @@ def make_robust_batch(
     falling sine, :data:`FALLING_SINE`, if asked: refs (3, K)); ``base``: the rig they
     are drawn around (default: the paper's)."""
     sim = SimConfig() if sim is None else sim
-    refs = [make_reference(name, horizon_s, float(sim.ts_s)) for name in ROBUST_REFERENCES]
+    freq = {"square": training_square_hz(horizon_s), "sine": FREQUENCY_HZ}
+    refs = [
+        make_reference(name, horizon_s, float(sim.ts_s), frequency_hz=freq[name])
+        for name in ROBUST_REFERENCES
+    ]
     if falling_sine:
         refs.append(make_reference("sine", horizon_s, float(sim.ts_s), amplitude_n=-AMPLITUDE_N))
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
@@ -213,17 +230,20 @@ def spec_violations(
     err = (force - ref) / a
     performance = jnp.where(ok2, jnp.mean(err**2, axis=-1), (settings.divergence_force_n / a) ** 2)
     t = traj.t_s[0]  # (n, K), the same for both references
-    phase = t < 0.5 / settings.frequency_hz - 1e-9  # first rising phase of the square
-    sq_force, sq_err, si_err = force[0], err[0], err[1:]
+    # Each square sample's phase: the step it answers (from the reference alone).
+    ph = jax.vmap(phase_samples)(t, traj.force_ref_n[0])
+    sq_rel = (force[0] - ref[0]) / ph.step_size_n  # error in units of its phase's step
+    si_err = err[1:]
     out = []
     for name in specs.active:
         limit = getattr(specs, name)
         if name == "overshoot_pct":
-            peak = jnp.max(jnp.where(phase, sq_force, -jnp.inf), axis=-1) / a
-            v = jnp.maximum(peak - 1.0 - limit / 100.0, 0.0) / max(limit / 100.0, 1e-3)
+            beyond = jnp.where(ph.judged, ph.direction * sq_rel, -jnp.inf)
+            peak = jnp.max(beyond, axis=-1)
+            v = jnp.maximum(peak - limit / 100.0, 0.0) / max(limit / 100.0, 1e-3)
         elif name == "settling_time_s":
-            after = phase & (t >= limit - 1e-9)
-            excess = jnp.maximum(jnp.abs(sq_err) - SETTLING_BAND, 0.0) / SETTLING_BAND
+            after = ph.judged & (ph.since_edge_s >= limit - 1e-9)
+            excess = jnp.maximum(jnp.abs(sq_rel) - SETTLING_BAND, 0.0) / SETTLING_BAND
             count = jnp.maximum(jnp.sum(after, axis=-1), 1)
             v = jnp.sum(jnp.where(after, excess, 0.0), axis=-1) / count
         elif name == "sine_max_error_n":

@@ -22,7 +22,12 @@ loop: tune, find the worst plant, add it, retune); the report lists them.  Signe
 because the coordinates' gradients differ by orders of magnitude (a pascal of supply
 against a stiffness ratio).
 
-Checkpoint: the nominal loop's arrays plus W, so ``--resume`` continues bit for bit.
+Checkpoint: the nominal loop's arrays plus W, the rigs found so far and how many stages'
+searches have run (:class:`WorstCase`), so ``--resume`` continues bit for bit from any
+point: a checkpoint taken after a stage's last iteration but before its search has
+finished resumes with that search, from the same best point, before the next stage.
+Interrupts as in the nominal loop (``hydrajax.tune.optimizer``), with one more safe point:
+after each search.
 """
 
 from __future__ import annotations
@@ -44,7 +49,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from hydrajax import files
+from hydrajax import files, interrupt
 from hydrajax._pytree import replace
 from hydrajax.control.controller import ControllerParams
 from hydrajax.scenarios import (
@@ -270,17 +275,42 @@ def write_log(path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig) 
     files.write_text(path, buf.getvalue())
 
 
+class WorstCase(NamedTuple):
+    """What the worst-case searches carry between iterations (all of it checkpointed).
+
+    Attributes:
+        rigs: W, the rigs every iteration's batch appends (before the first search: extra
+            fresh rigs).
+        found: one entry per rig found, in search order (stage, from_validation_rig,
+            loss_start, loss_found, rig): the report's list.
+        stages_done: stages whose end-of-stage search has run (the search of stage s, 0-based,
+            is due once that stage's last iteration is done and ``stages_done == s``).
+    """
+
+    rigs: Scenario
+    found: tuple[dict[str, Any], ...]
+    stages_done: int
+
+
+def _search_due(config: TuneConfig, iterations_done: int, stages_done: int) -> int | None:
+    """The stage (0-based) whose worst-case search must run before anything else, if any."""
+    rc = config.robust
+    if not (rc.worst_case and rc.worst_case_steps >= 0):
+        return None
+    ends = np.cumsum([st.iterations for st in config.stages])
+    if stages_done < len(ends) and iterations_done >= int(ends[stages_done]):
+        return stages_done
+    return None
+
+
 def _save(
-    path: pathlib.Path,
-    state: opt_mod.LoopState,
-    config: TuneConfig,
-    worst: Scenario,
-    worst_found: list[dict[str, Any]],
+    path: pathlib.Path, state: opt_mod.LoopState, config: TuneConfig, search: WorstCase
 ) -> None:
     arrays = opt_mod.state_to_arrays(state, config)
-    for name, leaf in zip(SCENARIO_FIELDS, worst, strict=True):
+    for name, leaf in zip(SCENARIO_FIELDS, search.rigs, strict=True):
         arrays[f"worst_{name}"] = np.asarray(leaf)
-    arrays["worst_found_json"] = opt_mod.text_array(json.dumps(worst_found))
+    arrays["worst_found_json"] = opt_mod.text_array(json.dumps(list(search.found)))
+    arrays["worst_case_stages_done"] = np.asarray(search.stages_done)
     files.write_npz(path, arrays)
 
 
@@ -289,9 +319,15 @@ def _load(path: pathlib.Path, config: TuneConfig, opt_template: Any):
         state = opt_mod.state_from_arrays(d, config, opt_template, str(path))
         if "worst_depth_m" not in d:
             raise ValueError(f"{path}: not a robust job's checkpoint; remove it or drop --resume")
-        worst = Scenario(*(jnp.asarray(d[f"worst_{n}"]) for n in SCENARIO_FIELDS))
-        found = json.loads(opt_mod.array_text(d["worst_found_json"]))
-    return state, worst, found
+        rigs = Scenario(*(jnp.asarray(d[f"worst_{n}"]) for n in SCENARIO_FIELDS))
+        found = tuple(json.loads(opt_mod.array_text(d["worst_found_json"])))
+        if "worst_case_stages_done" in d:
+            done = int(d["worst_case_stages_done"])
+        else:
+            # Written before the count was stored: each search adds worst_case entries, and
+            # only once it has finished, so the entries say how many ran.
+            done = len(found) // max(config.robust.worst_case, 1)
+    return state, WorstCase(rigs, found, done)
 
 
 def _prefix(traj, k: int):
@@ -360,6 +396,7 @@ def optimise_robust(
     # One compiled program runs the validation rigs over the full horizon (start, every
     # validation, the report).  The start's mean ISE on them normalises the performance
     # term; the stage horizons take the prefix of the same runs (the loop is causal).
+    interrupt.phase_reached("compile")  # the job's first compile comes next
     traj0 = simulate_validation(base, val_batch, devices)
     val_scales = _scales(traj0, settings)
     stage_scales = [
@@ -370,6 +407,7 @@ def optimise_robust(
         raise ValueError("the start parameters diverge on every validation rig")
 
     def validate_point(x: np.ndarray) -> tuple[float, np.ndarray, rb.RobustAux]:
+        interrupt.phase_reached("validation")
         params = _decode(jnp.asarray(x), spec, base)
         traj = simulate_validation(params, val_batch, devices)
         _, aux = _terms(traj, val_scales, settings)
@@ -377,9 +415,8 @@ def optimise_robust(
         _, per_spec = _pass_rates(v, np.asarray(aux.diverged))
         return float(aux.risk), per_spec, aux
 
-    worst_found: list[dict[str, Any]] = []
     if resume and ckpt.exists():
-        state, worst, worst_found = _load(ckpt, config, opt.init(jnp.asarray(x0)))
+        state, search = _load(ckpt, config, opt.init(jnp.asarray(x0)))
         if progress is not None:
             print(f"resuming from {ckpt} at iteration {state.iteration}/{total}", file=progress)
     else:
@@ -391,6 +428,7 @@ def optimise_robust(
         worst = sample_scenarios(
             jax.random.fold_in(key0, _WORST_INIT_STREAM), max(rc.worst_case, 1), rc.uncertainty
         )
+        search = WorstCase(worst, (), 0)
     n_worst = rc.worst_case
 
     bar = opt_mod.Progress(progress, total)
@@ -417,7 +455,7 @@ def optimise_robust(
             n_rejected=state.n_rejected,
             timings=timings,
             wall_s=time.perf_counter() - t_call,
-            worst_case=tuple(worst_found),
+            worst_case=tuple(search.found),
         )
 
     def eta(i_next: int) -> float:
@@ -435,18 +473,64 @@ def optimise_robust(
         return left
 
     def checkpoint() -> None:
-        _save(ckpt, state, config, worst, worst_found)
+        interrupt.phase_reached("checkpoint")
+        _save(ckpt, state, config, search)
         write_log(log, state, config)
 
     def batch_for(i: int, horizon_s: float) -> rb.RobustBatch:
         key = jax.random.fold_in(jnp.asarray(state.key), i)
         fresh = sample_scenarios(key, rc.scenarios, rc.uncertainty)
-        rigs = _concat(fresh, worst) if n_worst else fresh
+        rigs = _concat(fresh, search.rigs) if n_worst else fresh
         return training_batch(config, rigs, horizon_s)
 
+    def run_search(s: int) -> WorstCase:
+        """Stage s's worst-case search from the best validated point (module docstring)."""
+        interrupt.phase_reached("search")
+        best = _decode(jnp.asarray(state.best_x), spec, base)
+        _, _, v_aux = validate_point(state.best_x)
+        order = np.argsort(-np.asarray(v_aux.per_scenario))[:n_worst]
+        # The first stage's windows for every search: one compiled program, and the
+        # square's step and the sine's steep start are in them.
+        bar.message(
+            f"stage {s + 1} worst-case search: {rc.worst_case_steps} steps on "
+            f"{n_worst} rigs{'' if searched else ' (compiling...)'}"
+        )
+        found, l_start, l_end = worst_case_search(
+            best,
+            _take(val_scen, order),
+            config,
+            config.stages[0].horizon_s,
+            stage_scales[0],
+            settings,
+        )
+        entries = tuple(
+            {
+                "stage": s + 1,
+                "from_validation_rig": int(order[r]),
+                "loss_start": float(l_start[r]),
+                "loss_found": float(l_end[r]),
+                "rig": scenario_at(found, r),
+            }
+            for r in range(n_worst)
+        )
+        bar.message(
+            f"stage {s + 1} worst-case search: {n_worst} rigs, per-rig loss "
+            f"{np.round(l_start, 3).tolist()} -> {np.round(l_end, 3).tolist()}"
+        )
+        return WorstCase(found, (*search.found, *entries), s + 1)
+
+    # Phases, each followed by a safe point (``interrupt.check``: a stop requested by the
+    # CLI's signal handler leaves here, through the KeyboardInterrupt path below): the start
+    # validation, an iteration (its validation included), the end-of-stage search, a
+    # checkpoint write.  ``state`` and ``search`` are each replaced in one assignment at the
+    # end of their phase, so the checkpoint written on the way out (or after a Ctrl-C
+    # anywhere) is a point the uninterrupted run also passes through: a search that has not
+    # finished is not in it, and the resumed run runs it first (``_search_due``).
     current_stage = -1
     searched = False  # the first search in this process compiles its program
+    checkpoint_due = False
     try:
+        interrupt.check()  # a stop requested during the start-up (its compiles)
         if state.iteration == 0 and not state.validation:
             loss0, per_spec0, _ = validate_point(state.x)
             state = opt_mod.with_validation(state, 0, loss0, per_spec0)
@@ -454,7 +538,23 @@ def optimise_robust(
                 f"start: validation risk {loss0:.4g} on {rc.validation_scenarios} rigs, "
                 f"pass rate per spec {np.round(per_spec0, 2).tolist()}"
             )
-        while state.iteration < total:
+            interrupt.check()
+        while True:
+            due = _search_due(config, state.iteration, search.stages_done)
+            if due is not None:
+                search = run_search(due)
+                searched = True
+                interrupt.check()
+            if checkpoint_due:
+                checkpoint()
+                checkpoint_due = False
+                interrupt.check()
+            if stop_after is not None and stop_after <= state.iteration < total:
+                checkpoint()
+                bar.close()
+                return result(completed=False)
+            if state.iteration >= total:
+                break
             i = state.iteration
             s = opt_mod.stage_of(config, i)
             stage = config.stages[s]
@@ -475,6 +575,7 @@ def optimise_robust(
             (j, aux), g = rb.robust_loss_and_grad(
                 jnp.asarray(nxt.x), base, batch, scales, spec=spec, settings=settings
             )
+            interrupt.phase_reached("iteration")
             j, g = float(j), np.asarray(g)
             n_div = int(aux.n_diverged)
             pass_all, per_spec = _pass_rates(np.asarray(aux.violations), np.asarray(aux.diverged))
@@ -531,52 +632,19 @@ def optimise_robust(
                 + ("" if verdict.accepted else "  REJECTED")
                 + ("" if val_pass is None else f"  val pass {val_pass:.2f}")
             )
-            if _stage_end(config, i) and n_worst and rc.worst_case_steps >= 0:
-                best = _decode(jnp.asarray(state.best_x), spec, base)
-                _, _, v_aux = validate_point(state.best_x)
-                order = np.argsort(-np.asarray(v_aux.per_scenario))[:n_worst]
-                # The first stage's windows for every search: one compiled program, and the
-                # square's step and the sine's steep start are in them.
-                bar.message(
-                    f"stage {s + 1} worst-case search: {rc.worst_case_steps} steps on "
-                    f"{n_worst} rigs{'' if searched else ' (compiling...)'}"
-                )
-                searched = True
-                found, l_start, l_end = worst_case_search(
-                    best,
-                    _take(val_scen, order),
-                    config,
-                    config.stages[0].horizon_s,
-                    stage_scales[0],
-                    settings,
-                )
-                worst = found
-                for r in range(n_worst):
-                    worst_found.append(
-                        {
-                            "stage": s + 1,
-                            "from_validation_rig": int(order[r]),
-                            "loss_start": float(l_start[r]),
-                            "loss_found": float(l_end[r]),
-                            "rig": scenario_at(found, r),
-                        }
-                    )
-                bar.message(
-                    f"stage {s + 1} worst-case search: {n_worst} rigs, per-rig loss "
-                    f"{np.round(l_start, 3).tolist()} -> {np.round(l_end, 3).tolist()}"
-                )
-            if k % config.checkpoint_every == 0 or k == total:
-                checkpoint()
-            if stop_after is not None and k >= stop_after and k < total:
-                checkpoint()
-                bar.close()
-                return result(completed=False)
+            # Written after this stage's search, if one is due now: with its rigs.
+            checkpoint_due = k % config.checkpoint_every == 0 or k == total
+            interrupt.check()
         bar.close()
         for s, v in step_times.items():
             if v:
                 timings[s]["step_s"] = float(np.median(v))
         checkpoint()
+        interrupt.check()
     except KeyboardInterrupt:
+        # ``state`` and ``search`` are whole (see the phases above), so this checkpoint is a
+        # point of the uninterrupted run; a Ctrl-C while it is written loses only this write
+        # (the previous checkpoint stays: the write is atomic).
         checkpoint()
         bar.close()
         if on_interrupt is not None:
@@ -610,6 +678,9 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
         v = {k: float(np.asarray(x)[r]) for k, x in {**si, **sq}.items() if k != "finite"}
         v["u_rms_ma"] = float(rms[r])
         v["diverged"] = bool(np.asarray(sq["diverged"])[r] or np.asarray(si["diverged"])[r])
+        v["never_settled"] = bool(
+            np.asarray(sq["never_settled"])[r] or np.asarray(si["never_settled"])[r]
+        )
         values.append(v)
     margins = [spec_margins(v, rc.specs) for v in values]
     out: dict[str, Any] = {
@@ -624,7 +695,8 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
         out["specs"][name] = {
             "limit": float(getattr(rc.specs, name)),
             "unit": SPEC_UNITS[name],
-            "run": SPEC_REFERENCE[name] or "both",
+            # The validation rigs run the square and the sine; verify adds the staircase.
+            "run": "+".join(r for r in SPEC_REFERENCE[name] if r in rb.ROBUST_REFERENCES),
             "pass_rate": float(np.mean(m >= 0.0)),
             "worst_value": values[worst][SPEC_INDEX[name]],
             "worst_margin": float(m[worst]),
@@ -633,6 +705,7 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
         }
     out["pass_all"] = float(np.mean([all(x >= 0 for x in mg.values()) for mg in margins]))
     out["diverged"] = int(sum(v["diverged"] for v in values))
+    out["never_settled"] = int(sum(v["never_settled"] and not v["diverged"] for v in values))
     return out
 
 

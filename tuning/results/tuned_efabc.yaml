@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2273.304019919606
-  k1_per_s: 85.35219361418822
-  k2_per_s: 493.32564864411006
-  lambda1: 0.00040340623455930604
-  lambda2: 0.1766706907654928
-  tau_s: 0.0006491013029419483
-  kappa: 0.009825084821401644
-  gamma: 5.331770967783892e-23
+  w0_rad_per_s: 2495.1561398401277
+  k1_per_s: 92.52564823238087
+  k2_per_s: 455.8050024834421
+  lambda1: 0.0009379636200923232
+  lambda2: 0.12085056162233383
+  tau_s: 0.0008373237163061931
+  kappa: 0.009159825621532322
+  gamma: 3.4324961109365894e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -25,42 +25,42 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 4.0531405515181856e-06
-  scale_de3_s_per_pa: 9.206616656305799e-07
-  centres_e3: [-4.180241551776586, -0.5996165030801808, 3.111796402155267, 6.30036502550256, 9.231683765210335,
-    11.779856137758596, 14.307877528976896]
-  widths_e3: [1.7645122293147097, 0.2355134876278331, 1.3373128505825502, 0.7101190163738207, 0.32538687986578135,
-    0.4409199802474013, 0.4702686132423192]
-  centres_de3: [-4.862424527288914, -1.8306538606429918, 1.0999731926733518, 3.999370868897797, 6.116083840958183,
-    7.789864297544057, 9.40055926047065]
-  widths_de3: [0.281695649472214, 4.2143946246338, 2.7001373650002787, 0.2179246069570125, 0.742664190512094,
-    0.5771121137766844, 0.8921535724558035]
-  centres_u1: [-3.0, -1.496323442823364, 0.07828715386870133, 1.7010895241330868, 2.466511996692864, 2.8566158599730045,
-    3.0]
-  centres_u2: [-1.0, -0.8594743991395156, -0.7620851682754822, 0.5201558539918676, 0.8251299431299528,
-    0.9132388907874267, 1.0]
-  delta_k1_per_s: 8.794006649161327
-  delta_k2_per_s: 765.9439295409852
+  scale_e3_per_pa: 1.8645348055301006e-06
+  scale_de3_s_per_pa: 5.730486108440227e-07
+  centres_e3: [-4.732882610009328, -1.5802677472809274, 1.5901442220986919, 4.676527266919514, 7.557383249127186,
+    10.344586925843126, 13.185619470607227]
+  widths_e3: [3.6894935803886524, 0.18940715022312077, 3.3997537680411636, 0.6841437648503195, 0.28256945576723336,
+    0.8162418336543937, 0.3190258988477371]
+  centres_de3: [-4.467339327595969, -1.041503426149346, 2.34707061503822, 5.8618292274961945, 9.309463162957044,
+    11.68130258917976, 14.124152011126439]
+  widths_de3: [6.838418250843609, 4.783064255918182, 3.3176517226048854, 0.20423252203785905, 0.2940408453170846,
+    0.46300341970790115, 0.5675430795167588]
+  centres_u1: [-3.0, -1.3641967839089686, 0.40453366346164366, 1.9999516878752024, 2.495396810503885,
+    2.8420913157801113, 3.0]
+  centres_u2: [-1.0, -0.31936263904636886, -0.18586372045259392, 0.1683598116655769, 0.4629172956201202,
+    0.7232101720462489, 1.0]
+  delta_k1_per_s: 5.745907868094461
+  delta_k2_per_s: 30.681117137758655
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 202.45174172701317
-  prefilter_tau_x_p_s: 0.0018965736221972181
-  prefilter_tau_p_s: 0.0261011195069432
+  dc_anchor_rad_per_s: 286.4209494758447
+  prefilter_tau_x_p_s: 0.0021930807699777543
+  prefilter_tau_p_s: 0.01181288626554238
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-22T04:26:16Z'
+  created_utc: '2026-12-22T11:24:36Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.3680402914690809
+  loss_value: 2.244294620398087
   iterations: 160
-  best_iteration: 140
+  best_iteration: 160
   seed: 0
   optax_version: 0.2.9
   rig:
@@ -130,160 +130,160 @@ provenance:
       worst_case_step: 0.1
       falling_sine: true
       training_plant_precision: default
-  wall_s: 119.83634692600026
+  wall_s: 638.0836689390001
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.38
-        e_s_pct: 5.412744030763861e-12
-        delta_pct: 5.668203406230532e-05
+        e_s_pct: 5.311676432029345e-12
+        delta_pct: 5.6682039041788815e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 5.4124029702506964e-12
-        delta_pct: 6.067184065159382e-05
+        e_s_pct: 5.290416993375402e-12
+        delta_pct: 6.067184522180469e-05
         finite: true
       sine:
-        M_e_n: 121.63022752982238
-        mu_n: -1.2882246512629785
-        sigma_n: 71.67416794327383
+        M_e_n: 121.63022656447174
+        mu_n: -1.2882248168987116
+        sigma_n: 71.67416710763248
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 113.32756777975783
-        mu_n: -1.3369646379475213
-        sigma_n: 65.75709384760246
+        M_e_n: 113.32756681051819
+        mu_n: -1.3369648032850143
+        sigma_n: 65.75709301216374
         finite: true
     after:
       square:
-        t_s_s: 0.18
-        e_s_pct: 3.9221959013957534e-14
-        delta_pct: 2.0463630789890886e-13
+        t_s_s: 0.08
+        e_s_pct: 1.4358647604240106e-13
+        delta_pct: 6.833217366875033e-06
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.19
-        e_s_pct: 6.593836587853729e-15
-        delta_pct: 1.8189894035458566e-13
+        t_s_s: 0.09
+        e_s_pct: 1.438138497178443e-13
+        delta_pct: 0.0026451803766462945
         finite: true
       sine:
-        M_e_n: 19.961923369033233
-        mu_n: 0.2023456537555183
-        sigma_n: 7.758260903798863
+        M_e_n: 18.537652319319612
+        mu_n: 0.11925637473195527
+        sigma_n: 9.136168278843721
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 29.47389965352883
-        mu_n: 0.22252251660171823
-        sigma_n: 5.445324873318192
+        M_e_n: 19.164471917581466
+        mu_n: 0.12057636075738498
+        sigma_n: 9.755533017577433
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.4
-        e_s_pct: 1.6032303210522514e-07
-        delta_pct: 0.0025580228477792843
+        e_s_pct: 1.6032308212743373e-07
+        delta_pct: 0.0025580228674812137
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.37
-        e_s_pct: 1.654223610785266e-07
-        delta_pct: 0.0027383453736774758
+        e_s_pct: 1.6542238768124661e-07
+        delta_pct: 0.0027383453976199236
         finite: true
       sine:
-        M_e_n: 122.6397703007051
-        mu_n: -1.273641084322426
-        sigma_n: 73.10249719765845
+        M_e_n: 122.63976937447615
+        mu_n: -1.273641215051594
+        sigma_n: 73.10249643840376
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 105.28885233014103
-        mu_n: -1.3740647300970055
-        sigma_n: 60.725143390366725
+        M_e_n: 105.28885140067757
+        mu_n: -1.3740648602414345
+        sigma_n: 60.72514263147011
         finite: true
     after:
       square:
-        t_s_s: 0.17
-        e_s_pct: 2.1418600226752461e-13
-        delta_pct: 4.5474735088646414e-14
+        t_s_s: 0.11
+        e_s_pct: 5.935589797445573e-13
+        delta_pct: -3.410605131648481e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.18
-        e_s_pct: 2.0111201592953877e-13
-        delta_pct: -1.1368683772161604e-14
+        t_s_s: 0.1
+        e_s_pct: 5.709352990379557e-13
+        delta_pct: -2.0463630789890886e-13
         finite: true
       sine:
-        M_e_n: 20.961412758266828
-        mu_n: 0.184993134883568
-        sigma_n: 1.8805563898435653
+        M_e_n: 23.96070269493879
+        mu_n: 0.12433459680629383
+        sigma_n: 14.864990963134005
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 24.295104612278408
-        mu_n: 0.19973360073568466
-        sigma_n: 4.988860575333643
+        M_e_n: 15.685843631951897
+        mu_n: 0.11235777558736701
+        sigma_n: 8.954992417934472
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.5
-        e_s_pct: 8.56409850439377e-05
-        delta_pct: 0.0012048424735212394
+        e_s_pct: 8.564098370413832e-05
+        delta_pct: 0.001204842464437661
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.44
-        e_s_pct: 8.909041076776703e-05
-        delta_pct: 0.001290817781602982
+        e_s_pct: 8.90904094474081e-05
+        delta_pct: 0.0012908177731333127
         finite: true
       sine:
-        M_e_n: 151.11315482794475
-        mu_n: -0.7357518006256476
-        sigma_n: 95.10027819499038
+        M_e_n: 151.11315396090788
+        mu_n: -0.7357519030286829
+        sigma_n: 95.10027751193762
         finite: true
         healthy: false
         health_reasons: error RMS 125.1 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 96.12616916533955
-        mu_n: -1.1187951732336154
-        sigma_n: 55.64175400103411
+        M_e_n: 96.12616828688977
+        mu_n: -1.1187952739065055
+        sigma_n: 55.64175331729818
         finite: true
     after:
       square:
-        t_s_s: 0.24
-        e_s_pct: 2.955857780762017e-13
-        delta_pct: 5.570425173573312e-06
+        t_s_s: 0.2
+        e_s_pct: 1.6484591469634324e-12
+        delta_pct: -1.6484591469634324e-12
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.2
-        e_s_pct: 1.1368683772161604e-14
-        delta_pct: 2.5945376182789915e-05
+        t_s_s: 0.13
+        e_s_pct: 7.275957614183426e-13
+        delta_pct: -7.048583938740194e-13
         finite: true
       sine:
-        M_e_n: 37.64886242994291
-        mu_n: 0.26605976634460465
-        sigma_n: 25.459015103377528
+        M_e_n: 60.09013559093961
+        mu_n: 0.2657634970747373
+        sigma_n: 41.42713295600795
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 13.515406626343529
-        mu_n: 0.18840633924801772
-        sigma_n: 4.502397970434918
+        M_e_n: 13.300424468991253
+        mu_n: 0.1281905000409604
+        sigma_n: 8.141224542711024
         finite: true
   robust_validation:
     rigs: 32
@@ -295,19 +295,19 @@ metrics:
         unit: '%'
         run: square
         pass_rate: 1.0
-        worst_value: 1.4911762307889376
-        worst_margin: 1.5088237692110624
-        median_value: 0.9980813447243805
+        worst_value: 1.2257425473021726
+        worst_margin: 1.7742574526978274
+        median_value: 0.8948585278050813
         worst_rig:
-          depth_m: 3047.0367937555293
-          temperature_c: 3.876824238118588
-          beta_scale: 1.1010041634814316
-          stiffness_scale: 1.0536651778043997
-          kq_scale: 1.053631339209757
-          p_supply_pa: 15589185.437241374
-          line_length_m: 3.474
-          coulomb_n: 71.872338437309
-          damping_scale: 0.7954794901939529
+          depth_m: 6370.52650120247
+          temperature_c: 19.650579757092444
+          beta_scale: 1.2293769694138974
+          stiffness_scale: 1.4209823778723822
+          kq_scale: 1.0100741805160836
+          p_supply_pa: 15347576.504428988
+          line_length_m: 3.747
+          coulomb_n: 52.66059093680895
+          damping_scale: 1.2218652068212277
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -319,9 +319,9 @@ metrics:
         unit: s
         run: square
         pass_rate: 1.0
-        worst_value: 0.25
-        worst_margin: 0.04999999999999999
-        median_value: 0.18
+        worst_value: 0.23
+        worst_margin: 0.06999999999999998
+        median_value: 0.11
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -342,10 +342,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.84375
-        worst_value: 66.51781735468103
-        worst_margin: -6.5178173546810285
-        median_value: 49.59531987871219
+        pass_rate: 0.625
+        worst_value: 87.30371330165724
+        worst_margin: -27.30371330165724
+        median_value: 56.11615932091979
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -362,5 +362,6 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.84375
+    pass_all: 0.625
     diverged: 0
+    never_settled: 0
