@@ -62,7 +62,7 @@ def markdown(r: dict) -> str:
         "",
         *_robust_section(r),
         f"## Nominal tuning loss ({t['batch']} runs = 3 depths x 2 references, "
-        f"{t['horizon_s']:g} s, {t['parameters']} parameters; the main job before issue 14)",
+        f"{t['horizon_s']:g} s, {t['parameters']} parameters; the main job before the robust one)",
         "",
         "| forward (s) | value-and-grad (s) | grad_over_forward | compile forward (s) "
         "| compile value-and-grad (s) | XLA temp (MB) | peak RSS, one iteration alone (MB) "
@@ -170,7 +170,7 @@ def _robust_section(r: dict) -> list[str]:
         f"square, sine, falling sine, {rl['horizon_s']:g} s windows, {rl['parameters']} "
         f"parameters, {rl['devices']} devices)",
         "",
-        "`grad_over_forward` of `hydrajax bench --json` is this loss's (issue 15).",
+        "`grad_over_forward` of `hydrajax bench --json` is this loss's.",
         "",
         "| forward (s) | value-and-grad (s) | grad_over_forward | compile forward (s) "
         "| compile value-and-grad (s) |",
@@ -187,7 +187,7 @@ def _numba_section(r: dict) -> list[str]:
     if not c:
         return ['## Compiled baseline: not run (`pip install -e ".[bench]"` for numba)']
     lines = [
-        f"## Compiled baseline (numba {c['numba']}, {c['numba_threads']} threads; issue 15)",
+        f"## Compiled baseline (numba {c['numba']}, {c['numba_threads']} threads)",
         "",
         "The same plant rhs and RK4 period hand-written in numba (`fastmath=False`; "
         "`hydrajax/studies/compiled_baseline.py`), open loop from rest under a sine + step "

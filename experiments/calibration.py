@@ -1,11 +1,11 @@
-"""Worked example of ``hydrajax calibrate`` (issue 16, 5): recover a perturbed rig from its logs.
+"""Worked example of ``hydrajax calibrate``: recover a perturbed rig from its logs.
 
 A "true" rig differs from the nominal rig file in four numbers nobody knows well: the
 effective bulk modulus (entrained air, x0.8), the valve flow gain (+7 %), Coulomb friction
 (120 N against 0 in the file) and the load stiffness (+20 %).  Three open-loop experiments
 of 5 s at 0 m are simulated on it and logged as a rig would log them -- pressure noise
 10 kPa per port, position noise 0.5 um then 1 um quantisation, load-cell noise 5 N
-(SPEC 9's sensors) -- and written as CSV (``hydrajax.logs``): a square of valve steps, a
+(model.md §15's sensors) -- and written as CSV (``hydrajax.logs``): a square of valve steps, a
 0.5-40 Hz chirp, the standard zero-mean test command.  Then
 
     hydrajax calibrate --rig nominal.yaml --depth-m 0 --log steps.csv --log chirp.csv
@@ -80,7 +80,7 @@ def commands() -> dict[str, np.ndarray]:
 
 
 def logged(u_ma: np.ndarray, rng: np.random.Generator) -> logs.Log:
-    """What the rig's sensors log of the true rig under ``u_ma`` (SPEC 9's sensors)."""
+    """What the rig's sensors log of the true rig under ``u_ma`` (model.md §15's sensors)."""
     plant = cal.plant_of(TRUTH, (), (), 0.0)
     out = simulate_open_loop(plant, jnp.asarray(u_ma), SimConfig(ts_s=TS_S)).outputs
     n = u_ma.shape[0]
@@ -181,7 +181,7 @@ def main() -> None:
 Written by `experiments/calibration.py` (seed {SEED}).  True rig: bulk modulus x0.8,
 k_q +7 %, Coulomb friction 120 N, load stiffness +20 % against the nominal rig file
 (`nominal.yaml`; both with v_s = 3 mm/s).  Three open-loop logs of {DURATION_S:g} s at
-0 m (`steps.csv`, `chirp.csv`, `mixed.csv`) with SPEC 9's sensor noise (pressure 10 kPa,
+0 m (`steps.csv`, `chirp.csv`, `mixed.csv`) with model.md §15's sensor noise (pressure 10 kPa,
 position 0.5 um + 1 um quantisation) and 5 N on the load cell.
 
 `hydrajax calibrate` exit {code}, **{wall:.0f} s wall** on this machine (2 cores; the whole

@@ -1,6 +1,6 @@
 """Gradient tuning against a gradient-free baseline (CMA-ES) at an equal trajectory budget.
 
-Issue 4 asks whether the gradient is worth its price: does Adam on the jitted
+The question: is the gradient is worth its price, i.e. does Adam on the jitted
 value-and-grad reach CMA-ES's final loss with at most half the simulated trajectories?
 
 Both optimisers minimise the *same* function: the main job's loss (hydrajax.tune.loss;

@@ -12,7 +12,7 @@ x1.1-2.0, every other range the default), with a seed no other run uses.  A corn
 failure rate p_c means a whole-range rate of about f x p_c, f = the corner's share of the
 default draws (19.1 %), set beside the stated 1 %.
 
-Default gains: the committed ``tuning/results/tuned_efabc.yaml``, the session-11 one
+Default gains: the committed ``tuning/results/tuned_efabc.yaml``, the earlier one
 (trained without the bulk-modulus margin, ``experiments/results/beta_margin/seed0_beta070/``)
 and the study's six runs (seeds 0-2, trained on the float64 and the float32 plant, without
 the margin).  Writes
@@ -20,8 +20,8 @@ the margin).  Writes
 
 ``--corner`` verifies in another corner (an ``--uncertainty`` file of ``hydrajax verify``
 whose ranges lie inside the default ones; its file name names it in the report),
-e.g. ``experiments/uncertainty/soft_compliant_corner.yaml`` (session 12: the 50 Hz limit
-cycles of the committed EFABC on low bulk modulus and a soft load).  The implied
+e.g. ``experiments/uncertainty/soft_compliant_corner.yaml`` (where the EFABC
+trained without the margin limit-cycled at 50 Hz: low bulk modulus and a soft load).  The implied
 whole-range rate is given for overshoot and for t_s.
 """
 
@@ -52,7 +52,7 @@ SEED = 20261222  # used by no other verify run
 
 
 def corner_share(path: pathlib.Path = CORNER) -> float:
-    """The corner's probability under the default uniform draws (SPEC 9 ranges)."""
+    """The corner's probability under the default uniform draws (model.md §15 ranges)."""
     from hydrajax.scenarios import UncertaintyRanges
 
     default, corner = UncertaintyRanges(), yaml.safe_load(path.read_text())["uncertainty"]

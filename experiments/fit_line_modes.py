@@ -1,4 +1,4 @@
-"""Fit the `fitted` modal line (SPEC 2, issue 18) and report it against `jw` and the exact line.
+"""Fit the `fitted` modal line (model.md §3) and report it against `jw` and the exact line.
 
 Run once; it writes
 
@@ -256,7 +256,7 @@ def passivity(nu: float, n: int, method: str) -> tuple[float, float]:
 def report() -> None:
     f_hz = np.linspace(0.5, 200.0, 4000)
     lines_md = [
-        "# Modal line `jw` vs `fitted` against the exact line (issue 18)",
+        "# Modal line `jw` vs `fitted` against the exact line",
         "",
         "Made by `python experiments/fit_line_modes.py`; its table is",
         "`hydrajax/physics/line_fitted.npz`.",

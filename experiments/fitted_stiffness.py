@@ -1,7 +1,6 @@
 """Is the `fitted` truth plant safe for explicit RK4, and inside its table, on every sampled rig?
-(issue 18, item 3)
 
-Over the corners of the default uncertainty (SPEC 9: depth 0 / 11,000 m, oil 0 / 20 C,
+Over the corners of the default uncertainty (model.md §15: depth 0 / 11,000 m, oil 0 / 20 C,
 beta_e x0.7 / x1.3, line 3.474 / 3.747 m): the dissipation number Dn of each corner, against
 the `fitted` table's range (``hydrajax/physics/line_fitted.npz``), and the largest |lambda h|
 of the 6-mode lines' eigenvalues at the default 40 RK4 substeps (h = 0.25 ms) for `fitted`

@@ -1,10 +1,10 @@
-"""float32 against float64 on the robust main-job loss (issue 15): value, gradient, speed.
+"""float32 against float64 on the robust main-job loss: value, gradient, speed.
 
 The default main job's first training iteration (``robust_loop.training_problem``: 16 + 4
 sampled rigs x square, sine, falling sine, on ``HORIZON_S`` windows, at the start gains,
 all local devices) is evaluated with value-and-grad in float64 (this process, x64 on) and
 in float32 (a fresh interpreter: x64 is global in JAX).  Reported: J in both, the cosine
-similarity of the two gradients (issue 15 asks >= 0.99), the largest relative difference
+similarity of the two gradients (the target is >= 0.99), the largest relative difference
 of a component, and the forward / value-and-grad times (medians of ``REPEATS`` after a
 warm-up, in each process; the two processes run one after the other, so the speed ratio
 is only as good as the machine's steadiness over a few minutes, and it is printed as such).
@@ -130,7 +130,7 @@ def main() -> None:
     lines += [
         "",
         f"- gradient cosine similarity float32 / float64: **{c['cosine']:.5f}** "
-        "(issue 15 asks >= 0.99)",
+        "(the target is >= 0.99)",
         f"- largest relative difference of one component (relative to max(|g_i|, 1e-3 "
         f"max |g|)): {c['max_rel_component']:.3g}",
         f"- |J32 - J64| / |J64|: {c['J_rel_diff']:.3g}; float32 all finite: {c['finite']}",

@@ -1,4 +1,4 @@
-"""Forward closed-loop speed of an old commit against the current tree, in one call (issue 15).
+"""Forward closed-loop speed of an old commit against the current tree, in one call.
 
     python experiments/forward_speedup.py [--old COMMIT] [--new COMMIT] [--rounds N]
 
@@ -12,8 +12,8 @@ new, old, new, ...) for ``--rounds`` rounds, and the ratio is of the medians ove
 so that both are measured under the same machine conditions.  Writes
 ``experiments/results/forward_speedup.md``.
 
-Issue 15 asks for >= 2x at batch 64 on 2 cores against the commit it was filed on; the
-default old commit is the last one before its work started (6d6efd0).
+The target is >= 2x at batch 64 on 2 cores against the commit before the float32/XLA-option
+work, the default old commit (6d6efd0).
 """
 
 from __future__ import annotations
@@ -33,11 +33,12 @@ from hydrajax import files
 REPO = pathlib.Path(__file__).resolve().parents[1]
 OUT = REPO / "experiments" / "results" / "forward_speedup.md"
 
-# Only functions every version since issue 5 has (simulate_closed_loop_batch with devices).
+# Only functions every version with the batched closed loop has
+# (simulate_closed_loop_batch with devices).
 _WORKER = """
 import importlib.util, json, os, statistics, sys, time
 os.environ["XLA_FLAGS"] = "--xla_force_host_platform_device_count=2"
-# The compiler options the version's CLI runs with (issue 15), if it has them.  Checked by
+# The compiler options the version's CLI runs with, if it has them.  Checked by
 # file: an editable install of another checkout would otherwise supply the module.
 spec = importlib.util.find_spec("hydrajax.xla_flags")
 if spec is not None and spec.origin.startswith(sys.argv[1]):
@@ -65,7 +66,7 @@ def median_s(devices, **kw):
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
 out = {str(devices): median_s(devices) for devices in (2, 1)}
-# A version with SimConfig.plant_precision (issue 15) also runs its float32 plant, 2 devices.
+# A version with SimConfig.plant_precision also runs its float32 plant, 2 devices.
 import dataclasses
 from hydrajax.simulate import SimConfig
 if "plant_precision" in {f.name for f in dataclasses.fields(SimConfig)}:
@@ -149,7 +150,7 @@ def main() -> int:
     lines += [
         "",
         f"Speed-up old / new: **{med['old']['2'] / med['new']['2']:.2f}x** on 2 devices, "
-        f"{med['old']['1'] / med['new']['1']:.2f}x on 1 (issue 15 asks >= 2x on 2).",
+        f"{med['old']['1'] / med['new']['1']:.2f}x on 1 (the target is >= 2x on 2).",
     ]
     if "2 float32 plant" in med["new"]:
         lines.append(

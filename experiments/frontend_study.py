@@ -1,4 +1,4 @@
-"""Why the controller's front end is built the way it is (issue 3, SPEC 2 and 5).
+"""Why the controller's front end is built the way it is (model.md §8).
 
 1. Stability of the continuous fused front end (ESO + both eq. (1) estimator lines) for
    each chamber-inflow form, estimator mode count and depth, over w0 in {5, 10, 30, 100}:
@@ -110,7 +110,7 @@ def main() -> None:
         "|---|---|---|" + "---|" * len(DEPTHS_M),
     ]
     for inflow, method in [(i, "jw") for i in est.INFLOW_MODELS] + [
-        ("velocity_compression", "fitted")  # issue 18: the estimator on fitted lines
+        ("velocity_compression", "fitted")  # the estimator on fitted lines
     ]:
         for n in (2, 3, 4, 6):
             vals = [continuous_max_real(z, n, inflow, method) for z in DEPTHS_M]

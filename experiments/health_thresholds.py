@@ -1,4 +1,4 @@
-"""The numbers behind hydrajax.health's thresholds (issue 17).
+"""The numbers behind hydrajax.health's thresholds.
 
     python experiments/health_thresholds.py
 

@@ -1,4 +1,4 @@
-"""Do the tuned gains generalise to depths outside the tuning batch (issue 4)?
+"""Do the tuned gains generalise to depths outside the tuning batch?
 
 Compares the `baseline` preset with each tuned gain file in tuning/results/ at the held-out
 depths 2000, 7000 and 9500 m (and the three tuning depths, for reference), sine M_e and

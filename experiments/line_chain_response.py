@@ -1,5 +1,5 @@
-"""The whole plant's small-signal response with jw and fitted lines against exact lines
-(issue 18): valve command -> piston force rate, linearised at rest, 0.5-200 Hz.
+"""The whole plant's small-signal response with jw and fitted lines against exact lines:
+valve command -> piston force rate, linearised at rest, 0.5-200 Hz.
 
 ``hydrajax.studies.line_chain`` builds both sides: the JAX plant linearised by autodiff with
 n-mode lines, and the same linear chain with each line the exact (Bessel) eq. (1) matrix.

@@ -1,10 +1,10 @@
-"""Does the truth plant's line method change closed-loop results (issue 18, item 3)?
+"""Does the truth plant's line method change closed-loop results?
 
 The committed robust gains (tuning/results/tuned_*.yaml) on the noise-free depth grid with the
-truth plant's lines as jw n = 6 (the paper's), fitted n = 6 (the default since issue 18), and
+truth plant's lines as jw n = 6 (the paper's), fitted n = 6 (the default), and
 fitted n = 16 (within 0.06 % of the exact line: the reference).  The controller's estimator
 is the gain file's (``options.estimator_lines``, jw n = 4 in the committed files), built from
-the nominal rig.  20 s square and sine, SPEC 6 indices of the true force.
+the nominal rig.  20 s square and sine, model.md §13 indices of the true force.
 
 Writes experiments/results/line_method_closed_loop.md.
     python experiments/line_method_closed_loop.py

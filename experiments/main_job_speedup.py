@@ -3,8 +3,8 @@
     python experiments/main_job_speedup.py [--old COMMIT] [--new COMMIT] [--runs N]
         [--out FILE.md] [--title TEXT]
 
-Both versions run ``hydrajax tune`` (the built-in default job: the robust EFABC job since
-issue 14, the three-depth one before) in the same call of
+Both versions run ``hydrajax tune`` (the built-in default job: the robust EFABC job now,
+the three-depth one before) in the same call of
 this script on the same machine, one after the other (old, new, old, new, ...), each from
 its own ``git worktree`` in a fresh interpreter (``PYTHONPATH`` points at the worktree; the
 script checks which ``hydrajax`` was imported).  Writes
@@ -13,7 +13,7 @@ validation losses, and leaves the new run's outputs in ``--keep`` if given.  Eve
 its own empty persistent-cache folder (``HYDRAJAX_CACHE``), so each is a first run: the
 versions share no compiled programs, and neither loads what the other left.
 
-Issue 5 asks for >= 2x; the default old commit is the last one before issue 5's
+The target is >= 2x; the default old commit is the last one before the batched
 performance work (46176fd).
 """
 
@@ -101,7 +101,9 @@ def main() -> int:
     )
     ap.add_argument("--keep", metavar="DIR", help="copy the last new run's outputs here")
     ap.add_argument("--out", default=str(OUT), help=f"markdown file (default {OUT.name})")
-    ap.add_argument("--title", default="before and after issue 5", help="what the two versions are")
+    ap.add_argument(
+        "--title", default="before and after the performance work", help="what the two versions are"
+    )
     args = ap.parse_args()
     old, new = _git("rev-parse", "--short", args.old), _git("rev-parse", "--short", args.new)
     work = pathlib.Path(tempfile.mkdtemp(prefix="hydrajax-speedup-"))

@@ -1,4 +1,4 @@
-"""Pareto front of the robust job (issue 14): the same controller tuned for several spec
+"""Pareto front of the robust job: the same controller tuned for several spec
 settings, each judged on the same fresh rigs, so an engineer can pick a trade-off.
 
 For each setting (sine M_e limit, overshoot limit) the robust main job's config

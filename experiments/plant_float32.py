@@ -1,4 +1,4 @@
-"""The closed loop with its plant in float32 and its controller in float64 (issue 15).
+"""The closed loop with its plant in float32 and its controller in float64.
 
 ``SimConfig(plant_precision="float32")`` runs the RK4 substeps (the plant: nearly all of
 a forward's time) in float32 and keeps the controller, the sensors and the trajectory in
@@ -6,7 +6,7 @@ float64.  This measures, in one process, settings alternating (medians of 7 call
 warm-up, 2 devices):
 
 * the forward closed loop at batch 64 (EFABC baseline, 2 s sine, 0-11,000 m): time, and
-  the largest force difference from float64 (budget: SPEC 3's 0.4 N);
+  the largest force difference from float64 (budget: model.md §6's 0.4 N);
 * the default main job's robust loss (its first iteration: 16 + 4 rigs x 3 references,
   2 s windows, start gains): forward and value-and-grad times, J and the gradient's
   cosine similarity with float64's.
@@ -140,8 +140,8 @@ def main() -> None:
         "",
         f"- float32 plant **{fw['speedup']:.2f}x** faster; force within "
         f"**{fw['max_force_diff_n']:.3f} N** of float64's (median over runs of each run's "
-        f"largest difference {fw['median_run_max_force_diff_n']:.3f} N; SPEC 3's budget "
-        "0.4 N, of which the 40-substep discretisation uses 0.10-0.15 N).",
+        f"largest difference {fw['median_run_max_force_diff_n']:.3f} N; the budget of model.md "
+        "§6 is 0.4 N, of which the 40-substep discretisation uses 0.10-0.15 N).",
         "",
         f"Robust main-job loss (first iteration, {rl['runs']} runs, 2 s windows, start gains):",
         "",

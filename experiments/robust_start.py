@@ -1,5 +1,5 @@
 """Why the robust job starts from the ``robust_start`` preset, and why the front end has
-a DC anchor (issue 14).  Writes ``experiments/results/robust_start.md``.
+a DC anchor.  Writes ``experiments/results/robust_start.md``.
 
 1. One uncertainty at a time (the others off, ideal sensors unless the row is "noise"):
    the baseline EFABC on 16 rigs, 2 s of square and sine, spec violations

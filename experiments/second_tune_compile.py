@@ -1,4 +1,4 @@
-"""Compile time of a second ``hydrajax tune`` in one machine session (issue 15).
+"""Compile time of a second ``hydrajax tune`` in one machine session.
 
 The CLI keeps compiled programs in a persistent XLA cache (``hydrajax.cli.common.
 persistent_compilation_cache``), so a second run of the same job should load its programs
@@ -211,17 +211,17 @@ def main() -> None:
     second = runs[1]
     lines += [
         "",
-        f"Second run: {second['backend_s']:.1f} s in XLA compile / cache load (issue 15 asks "
+        f"Second run: {second['backend_s']:.1f} s in XLA compile / cache load (the target is "
         f"< 5 s compiling), {second['trace_s'] + second['lower_s']:.1f} s tracing and "
         "lowering (Python, never cached).",
     ]
     before_path = OUT.with_name("second_tune_compile_threshold_0.5s.json")
-    if before_path.exists():  # session 5's run of this script before the CLI cached everything
+    if before_path.exists():  # an earlier run of this script, before the CLI cached everything
         b1, b2 = json.loads(before_path.read_text())
         lines += [
             "",
             "Before (the CLI's threshold then, `jax_persistent_cache_min_compile_time_secs` = "
-            f"0.5 s; this script in issue 15's session 5, raw numbers in `{before_path.name}`): "
+            f"0.5 s; this script's earlier run, raw numbers in `{before_path.name}`): "
             f"run 1 {b1['wall_s']:.1f} s wall, {b1['backend_s']:.1f} s compile; run 2 "
             f"{b2['wall_s']:.1f} s wall, {b2['backend_s']:.1f} s compile or load, "
             f"{b2['cache_hits']} of {b2['programs']} programs from the cache.  Now every "

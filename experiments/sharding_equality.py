@@ -1,4 +1,4 @@
-"""Why sharded runs need the same programs, and what the staged batch costs (issue 5).
+"""Why sharded runs need the same programs, and what the staged batch costs.
 
 Three measurements on the default tuning loss (3 depths x 2 references, 0.5 s) and a sweep-like
 forward batch, with 4 forced CPU host devices:

@@ -1,8 +1,8 @@
-"""How many RK4 substeps per 10 ms period does the plant need?  (SPEC 3, issue 2)
+"""How many RK4 substeps per 10 ms period does the plant need?  (model.md §6)
 
 For each depth (0, 4500, 11,000 m) and each candidate substep count n, the 20 s standard
 open-loop command is simulated at n and at 4n substeps; the maximum force difference over
-the sampled trajectory is the error estimate of the n-substep run.  SPEC's targets:
+the sampled trajectory is the error estimate of the n-substep run.  The targets (model.md §6):
 default <= 1e-4 * 4000 N = 0.4 N, "reference" <= 1e-6 * 4000 N = 4 mN.
 
 Writes experiments/results/substep_study.{csv,md}.

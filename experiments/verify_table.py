@@ -34,7 +34,7 @@ ROWS = (
 )
 GRID_ROWS = ROWS[:3]
 
-ME_ASKED_N = 80.0  # issue 14's acceptance; the other columns are verify's own specs
+ME_ASKED_N = 80.0  # the acceptance target; the other columns are verify's own specs
 # The limits the header names; a file judged against others would be mislabelled.
 HEADER_SPECS = {"overshoot_pct": 5.0, "settling_time_s": 0.3, "sine_max_error_n": 60.0}
 

@@ -15,7 +15,7 @@ The public Python face (README, "Python API"); each name is imported on first us
 - ``load_gains``, ``save_gains``, ``load_preset``: gain files and the shipped presets.
 - ``SensorParams``: sensor noise and quantisation.
 - ``PlantParams``, ``plant_params_at_depth``: the rig (Table 2) at a depth.
-- ``make_reference``: the SPEC 6 square and sine references.
+- ``make_reference``: the model.md §12 square and sine references.
 - ``simulate_closed_loop``, ``simulate_closed_loop_batch``, ``Trajectory``: the loop.
 - ``FaultScenario``, ``parse_fault``: sensor and plant faults.
 - ``Health``: the verdict type (``hydrajax.health.health(traj, ...)`` makes one).

@@ -1,4 +1,4 @@
-"""Discrete adjoint of a held-input RK4 period (issue 5: gradients at a few forwards' cost).
+"""Discrete adjoint of a held-input RK4 period (gradients at a few forwards' cost).
 
 Reverse-mode autodiff of ``integrate.hold_period`` transposes every RK4 substep op by op,
 leaf by leaf, and reads its stage residuals back from stacked arrays; at the tuning batch
@@ -16,7 +16,7 @@ points of all 4 n_substeps stages of a period are either kept by the forward pas
 (``store_substeps``: no right-hand side is evaluated backwards, and for the 6-mode plant a
 period's points are 36 numbers per substep against a state's 29) or recomputed from the
 period's start state in the backward pass (memory like ``jax.checkpoint`` on the period).
-Issue 15 measured the difference against keeping only the substep states (three stage
+The difference was measured against keeping only the substep states (three stage
 right-hand sides recomputed per substep backwards): BENCHMARKS.md.
 
 Only the state and the held input take the fast path.  If the parameters or the period are

@@ -3,10 +3,10 @@
 ``hydrajax.run(...)`` (re-exported by the package root) builds the plant at a depth (or
 takes one), the controller from a gain file, a preset or parameters, samples the
 reference, runs ``simulate_closed_loop`` with optional sensor noise and faults, and
-returns the trajectory with its SPEC 6 indices and its health verdict.  The CLI's
+returns the trajectory with its model.md §13 indices and its health verdict.  The CLI's
 ``simulate`` calls this function, so the same arguments give the same numbers to the bit.
 
-Precision: hydrajax's numbers are float64 numbers (SPEC 0).  JAX starts in float32 and
+Precision: hydrajax's numbers are float64 numbers.  JAX starts in float32 and
 STYLE 5 keeps ``jax.config`` out of the library, so :func:`run` refuses to run in
 float32 (:class:`PrecisionError`, saying the one line to add) instead of returning
 silently different numbers.  The lower-level functions (``simulate_closed_loop`` ...)
@@ -151,7 +151,7 @@ def run(
     config: SimConfig = SimConfig(),
     allow_extrapolation: bool = False,
 ) -> Run:
-    """One closed-loop run at one depth: trajectory, SPEC 6 indices and health verdict.
+    """One closed-loop run at one depth: trajectory, model.md §13 indices and health verdict.
 
     Args:
         controller: "pi", "eabc" or "efabc" (see :func:`controller_params`).

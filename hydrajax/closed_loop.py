@@ -1,4 +1,4 @@
-"""Closed-loop simulation: plant + sensors + controller in one ``lax.scan`` (SPEC 4-5).
+"""Closed-loop simulation: plant + sensors + controller in one ``lax.scan`` (model.md §7-11).
 
 At each sample t_k: the sensors read the plant, the controller computes u_k, and the plant
 is integrated over [t_k, t_k+1) with u_k held (RK4 substeps).  Everything that depends only
@@ -7,7 +7,7 @@ computed once, before the loop (``_prepare``).
 
 Two entry points share one implementation (``_time_loop`` on a block of C trajectories):
 ``simulate_closed_loop`` for one run (C = 1; ``vmap`` over it works) and
-``simulate_closed_loop_batch`` for B runs in the fast layout (issue 5): the plant state is
+``simulate_closed_loop_batch`` for B runs in the fast layout: the plant state is
 held batch-last, so each RK4 substep is a handful of elementwise loops over C, blocks of
 at most ``DEFAULT_CHUNK`` trajectories run one after another, and ``devices=N`` shards the
 blocks over N devices (``hydrajax.sharding``).
@@ -127,7 +127,7 @@ def divergence_time_s(traj: Trajectory) -> jnp.ndarray:
 
 
 DEFAULT_CHUNK = 128
-"""Trajectories per batch-last block (PERF_NOTES: blocks of <= 128 keep the working set of
+"""Trajectories per batch-last block (docs/performance.md: blocks of <= 128 keep the working set of
 one RK4 substep in cache; ``experiments/benchmark.py`` measures the effect)."""
 
 
@@ -136,7 +136,7 @@ PREPARE_BLOCK = 8
 
 
 def _ideal_measurement(y: plant_mod.PlantOutputs) -> Measurement:
-    """What noise-free sensors read: x_p and the two valve-port pressures (SPEC 4)."""
+    """What noise-free sensors read: x_p and the two valve-port pressures (model.md §7)."""
     return Measurement(y.x_p_m, y.p1s_pa, y.p2s_pa)
 
 
@@ -199,7 +199,7 @@ def _prepare(
     n = reference.force_n.shape[-1]
     plants = jax.vmap(plant_mod.build_plant)(plant_params)
     # The controller's model: the nominal rig it is built from (default: the true plant,
-    # the behaviour before issue 14) and the oil it assumes (default: that rig's).
+    # the behaviour without scenarios) and the oil it assumes (default: that rig's).
     model_plant = plant_params if controller_plant is None else controller_plant
     fluid = model_plant.fluid if controller_fluid is None else controller_fluid
     method = ctrl_params.estimator_lines  # static: the same for every run of the batch
@@ -248,7 +248,7 @@ def _time_loop(
     states (``_loop_choices``), decided for the whole batch so that the arithmetic of a
     trajectory does not depend on how the batch is split into blocks and devices.
 
-    Layout (issue 5, PERF_NOTES "layout decides forward speed"): the controller, which runs
+    Layout (docs/performance.md, *What makes the closed loop fast*): the controller, which runs
     once per sample, is ``vmap``-ed over the block; the plant, which runs 4 x n_substeps
     right-hand sides per sample, is integrated batch-last -- every state and matrix entry a
     contiguous (C,) row -- so the RK4 substeps are elementwise loops over C with no
@@ -288,7 +288,8 @@ def _time_loop(
             # Faults (the cavitation projection, timed events) keep JAX's autodiff; this
             # keeps the plant state once per sample and recomputes that period's RK4
             # substeps in the backward pass instead of storing every substep's stages
-            # (PERF_NOTES "memory"; the controller's few residuals are kept as usual).
+            # (docs/performance.md, *The gradient: a discrete adjoint*; the controller's few
+            # residuals are kept as usual).
             period = jax.checkpoint(period)
 
     def step(carry, inputs):
@@ -483,8 +484,8 @@ def simulate_closed_loop_batch(
             ``experiments/sharding_equality.py``).  Static: pass the same function
             object every call (a new lambda compiles anew).
         controller_plant: B rigs the controllers are built from (``controller_model``:
-            geometry, valve, load, oil); default: each true plant, the behaviour before
-            issue 14 (bit for bit).  ``controller_fluid``, if given, overrides its oil.
+            geometry, valve, load, oil); default: each true plant, the behaviour without
+            scenarios (bit for bit).  ``controller_fluid``, if given, overrides its oil.
 
     Returns:
         Trajectory with (B, K) leaves, or ``summary`` of it.

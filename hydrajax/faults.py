@@ -1,4 +1,4 @@
-"""Plant and sensor faults as explicit scenarios (issue 6).
+"""Plant and sensor faults as explicit scenarios.
 
 A :class:`FaultScenario` is a pytree passed to ``simulate_closed_loop(..., faults=...)``;
 its default has every fault switched off (all onset times +inf), and ``faults=None`` runs
@@ -21,7 +21,7 @@ sticking spool     during [``spool_stuck_from_s``, ``spool_stuck_until_s``) the 
                    move, whatever the command (silt in the valve).
 cavitation         with ``cavitation=True`` a chamber pressure cannot fall below the oil's
                    vapour pressure: after every RK4 substep each chamber pressure is projected
-                   onto p >= p_vap - p_atm - p_amb (gauge, SPEC 0).  The volume the oil would
+                   onto p >= p_vap - p_atm - p_amb (gauge, model.md §1).  The volume the oil would
                    have lost becomes vapour, which is not tracked (the clamp releases as soon
                    as the continuity equation raises the pressure again).
 =================  ==========================================================================
@@ -47,7 +47,7 @@ CHANNELS = ("x_p", "p1s", "p2s")
 """Sensor channels in Measurement order."""
 
 P_ATM_PA = 101_325.0
-"""Atmospheric pressure: the gauge pressures of SPEC 0 are relative to p_atm + p_amb."""
+"""Atmospheric pressure: the gauge pressures of model.md §1 are relative to p_atm + p_amb."""
 
 P_VAPOUR_PA = 2.0e3
 """Absolute vapour (gas-release) pressure of the mineral oil, Pa.  Air release of real oils

@@ -1,4 +1,4 @@
-"""Gain sets as YAML files, schema ``hydrajax.gains/v1`` (SPEC 8).
+"""Gain sets as YAML files, schema ``hydrajax.gains/v1``.
 
 A file holds one controller's tunable gains in SI units, its static options, where it came
 from (``provenance``) and how it performed (``metrics``)::
@@ -89,7 +89,7 @@ _FUZZY_SCALE_KEYS = ("scale_e3_per_pa", "scale_de3_s_per_pa")
 _FUZZY_INPUT_KEYS = ("centres_e3", "widths_e3", "centres_de3", "widths_de3")
 _FUZZY_OUTPUT_KEYS = ("centres_u1", "centres_u2")
 _FUZZY_KEYS = ("firing", *_FUZZY_SCALE_KEYS, *_FUZZY_INPUT_KEYS, *_FUZZY_OUTPUT_KEYS)
-_N_TERMS = 7  # NB..PB (SPEC 5)
+_N_TERMS = 7  # NB..PB (model.md §11)
 
 _MAX_DEPTH = schema.MAX_DEPTH
 
@@ -183,7 +183,7 @@ class _Range(NamedTuple):
 _POSITIVE = _Range("> 0", lambda x: x > 0.0)
 _NONNEGATIVE = _Range(">= 0", lambda x: x >= 0.0)
 _UNIT = _Range("in [0, 1]", lambda x: 0.0 <= x <= 1.0)
-# Every other scalar must be > 0: gains, rates, weights, scales and bounds (SPEC 7-8).
+# Every other scalar must be > 0: gains, rates, weights, scales and bounds.
 _RANGES = {
     "kappa": _UNIT,  # weight of eq. (28)'s velocity term; 1 = the paper
     "ki_ma_per_n_s": _NONNEGATIVE,  # ki = 0 is a plain P controller
@@ -197,7 +197,7 @@ _RANGES = {
 
 
 def _gain(d: Mapping[str, Any], path: str, name: str) -> float:
-    """The scalar ``d[name]``, finite and inside its range (SPEC 8)."""
+    """The scalar ``d[name]``, finite and inside its range."""
     key = _join(path, name)
     x = _number(d[name], key)
     rng = _RANGES.get(name, _POSITIVE)
@@ -219,7 +219,7 @@ def _vector(value: Any, key: str, lo: float | None = None, hi: float | None = No
 
 
 def _increasing(xs: list[float], key: str) -> None:
-    """Term centres must be strictly ordered NB < NM < ... < PB (SPEC 7)."""
+    """Term centres must be strictly ordered NB < NM < ... < PB (model.md §11)."""
     for i in range(1, len(xs)):
         if not xs[i] > xs[i - 1]:
             raise GainsFileError(
@@ -238,7 +238,7 @@ def _positive_all(xs: list[float], key: str) -> None:
 def _free(value: Any, key: str, allow_lists: bool, depth: int = 0) -> Any:
     """Validate a free-form section: nested str-keyed mappings of numbers, bools, null, text.
 
-    Numbers must be finite or +inf (an unsettled settling time, SPEC 6); NaN is never a
+    Numbers must be finite or +inf (an unsettled settling time, model.md §13); NaN is never a
     result worth recording.  ``allow_lists`` admits lists (provenance: depths, references).
     """
     if depth > _MAX_DEPTH:
@@ -275,7 +275,7 @@ def _parse_options(d: Mapping[str, Any]) -> dict[str, Any]:
         "inflow_model": _choice(
             opts.get("inflow_model", defaults.inflow_model), "options.inflow_model", INFLOW_MODELS
         ),
-        # Files from before issue 18 have no key: their estimator was the paper's `jw`.
+        # Files from before `fitted` lines have no key: their estimator was the paper's `jw`.
         "estimator_lines": _choice(
             opts.get("estimator_lines", defaults.estimator_lines),
             "options.estimator_lines",
@@ -442,8 +442,8 @@ def _plain_key(k: Any, key: str) -> str:
 def _float64(leaf: Any, key: str) -> np.ndarray:
     """A leaf as a numpy array, refusing float32: a gain file's numbers are float64, and
     writing float32 values would pass rounded gains off as exact ones.  It happens when a
-    file is loaded with JAX in its float32 default and saved again (found in issue 18: an
-    experiment rounded every gain to 7 digits that way)."""
+    file is loaded with JAX in its float32 default and saved again (an
+    experiment once rounded every gain to 7 digits that way)."""
     a = np.asarray(leaf)
     if np.issubdtype(a.dtype, np.floating) and a.dtype != np.float64:
         raise GainsFileError(
@@ -652,8 +652,8 @@ _PRESET_HEADERS = {
         "Paper-literal {kind} gains: section 5.4 of the EFABC paper (PI kp = 0.002 mA/N,\n"
         "ki = 0.005 mA/(N s); EABC k1 = 5e5, k2 = 1.1e5, w0 = 10 rad/s, kappa = 1 = the full\n"
         "velocity term of eq. (28); EFABC starts from the EABC gains).  Other values are the\n"
-        "hydrajax defaults.  At Ts = 0.01 s these limit-cycle on this plant (SPEC 5): kept to\n"
-        "reproduce the paper, not to run the rig."
+        "hydrajax defaults.  At Ts = 0.01 s these limit-cycle on this plant (model.md §9-10):\n"
+        "kept to reproduce the paper, not to run the rig."
     ),
     "baseline": (
         "Baseline {kind} gains: the hydrajax dataclass defaults, chosen by the vectorised\n"
@@ -683,7 +683,7 @@ def preset_params(name: str, kind: str) -> ControllerParams:
     if name == "baseline":
         return base
     if name == "robust_start":
-        # Where the robust job starts (issue 14; experiments/robust_start.md): from the
+        # Where the robust job starts (experiments/robust_start.md): from the
         # baseline every EABC / EFABC rig with a load-stiffness mismatch runs into the
         # valve's stops (overshoot ~500 %), so the robust loss is flat there.  The cause is
         # the ESO fused with the line estimator: the line resistance R ~ 2e5 N s/m on the

@@ -1,4 +1,4 @@
-"""Health verdict of a closed-loop run: is it tracking, or only "finite"? (issue 17)
+"""Health verdict of a closed-loop run: is it tracking, or only "finite"?
 
 ``metrics.indices`` says how well a run tracked; a run can stay finite and below the
 divergence force while sitting in a limit cycle (the shipped EFABC gains on a 63 mm bore,
@@ -34,7 +34,7 @@ saturating           the applied command saturated on more than ``SATURATION_FRA
                      in control for a fifth of the time.
 estimate departs     RMS of (pipeline-model force - true force) over the window above
                      ``ESTIMATE_RMS_FRACTION`` = 2.5 % of A: the controller regulates a force
-                     that is not the load's by half the settling band (SPEC 6: 5 % of A).
+                     that is not the load's by half the settling band (model.md §13: 5 % of A).
 ===================  =======================================================================
 
 Measured (``tests/test_health.py``; 20 s runs of the shipped baseline PI / EABC / EFABC and

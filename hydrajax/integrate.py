@@ -1,4 +1,4 @@
-"""Fixed-step explicit Runge-Kutta integration of pytree vector fields (SPEC 3).
+"""Fixed-step explicit Runge-Kutta integration of pytree vector fields (model.md §6).
 
 An integrator turns ``rhs(state, inputs, params) -> state_dot`` into a step.  The control
 period is split into an integer number of RK4 substeps with the command held (ZOH), so the

@@ -1,4 +1,4 @@
-"""Rig logs: the CSV format a rig (or ``hydrajax simulate --log-out``) writes (issue 16, 3).
+"""Rig logs: the CSV format a rig (or ``hydrajax simulate --log-out``) writes.
 
 Format: a header row naming the columns, then one row per sample at the rig's sampling
 period Ts::

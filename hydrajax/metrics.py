@@ -82,7 +82,7 @@ def square_metrics(
     amplitude_n: float = 4000.0,
     frequency_hz: float = 0.05,
 ) -> SquareMetrics:
-    """t_s, e_s, delta of the first rising phase [0, 1/(2f)) (SPEC 6)."""
+    """t_s, e_s, delta of the first rising phase [0, 1/(2f)) (model.md §13)."""
     half_period = 0.5 / frequency_hz
     in_phase = t_s < half_period - 1e-9
     finite = jnp.all(jnp.isfinite(force_n))
@@ -111,7 +111,7 @@ def square_metrics(
 
 
 def sine_metrics(force_n: jnp.ndarray, ref_n: jnp.ndarray) -> SineMetrics:
-    """M_e, mu, sigma of the tracking error over the whole run (SPEC 6)."""
+    """M_e, mu, sigma of the tracking error over the whole run (model.md §13)."""
     finite = jnp.all(jnp.isfinite(force_n))
     err = jnp.where(jnp.isfinite(force_n), force_n, 0.0) - ref_n
     inf = jnp.inf
@@ -343,7 +343,7 @@ DEFINITIONS: dict[str, str] = {
 
 # Jitted: called eagerly (reports, the API), these few dozen operations would each be a
 # program of their own, compiled once and loaded from the persistent cache by every later
-# run (about 3 ms each, issue 15's second-run budget); inside another jit this inlines.
+# run (about 3 ms each, inside a second run's 5 s compile budget); inside another jit this inlines.
 @functools.partial(
     jax.jit, static_argnames=("reference", "force", "amplitude_n", "frequency_hz", "ts_s")
 )
@@ -382,7 +382,8 @@ def indices(
     values: dict[str, jnp.ndarray] = {}
     finite = jnp.all(jnp.isfinite(f))
     if reference == "square":
-        values.update(square_metrics(traj.t_s, f, traj.force_ref_n, amplitude_n, frequency_hz)._asdict())
+        table3 = square_metrics(traj.t_s, f, traj.force_ref_n, amplitude_n, frequency_hz)
+        values.update(table3._asdict())
     if reference == "sine":
         values.update(sine_metrics(f, traj.force_ref_n)._asdict())
     unsettled = jnp.zeros((), bool)

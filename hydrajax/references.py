@@ -5,7 +5,7 @@
   (``hydrajax.metrics``) see small and large edges, rising and falling.  Its levels, in
   units of A / 2 (2 kN at A = 4 kN), are ``STAIRCASE_LEVELS``: edges of +1, -2, -1, +4,
   -2, +2, -4, +2 units (2, 4 and 8 kN in both directions at A = 4 kN, the peak level A),
-  each phase 1/8 of the horizon (2.5 s of a 20 s run).
+  each held 2.5 s (``STAIRCASE_PHASE_S``: a 20 s run holds all eight).
 
   Why no 1 kN edge: 5 % of 1 kN is 50 N, about the sine's maximum error of the shipped
   gains with the stated sensors, which the sensor noise dominates, so an overshoot or band
@@ -28,6 +28,9 @@ REFERENCES: tuple[str, ...] = ("square", "sine", "staircase")
 AMPLITUDE_N = 4000.0  # Tables 3-4: 4000 N
 FREQUENCY_HZ = 0.05  # Tables 3-4: 0.05 Hz
 DURATION_S = 20.0  # one full period
+STAIRCASE_PHASE_S = 2.5
+"""How long each staircase level is held, s: the eight levels fill the 20 s test horizon, and
+a phase leaves room for the 0.3 s settling spec and the 1 s hold that settling requires."""
 STAIRCASE_LEVELS: tuple[float, ...] = (1.0, -1.0, -2.0, 2.0, 0.0, 2.0, -2.0, 0.0)
 """The staircase's levels in units of A / 2: from rest, edges of +1, -2, -1, +4, -2, +2,
 -4, +2 units (2, 4 and 8 kN rising and falling at A = 4 kN; peak level A)."""
@@ -60,12 +63,13 @@ def sine_wave(t_s: jnp.ndarray, amplitude_n=AMPLITUDE_N, frequency_hz=FREQUENCY_
     )
 
 
-def staircase(t_s: jnp.ndarray, amplitude_n=AMPLITUDE_N, duration_s=DURATION_S) -> Reference:
-    """The staircase: ``STAIRCASE_LEVELS`` x A / 2, each held for duration_s / 8."""
+def staircase(t_s: jnp.ndarray, amplitude_n=AMPLITUDE_N) -> Reference:
+    """The staircase: ``STAIRCASE_LEVELS`` x A / 2, each held for ``STAIRCASE_PHASE_S``,
+    repeated after the last level (a shorter horizon holds the first phases only)."""
     levels = jnp.asarray(STAIRCASE_LEVELS, dtype=jnp.result_type(t_s, float)) * (amplitude_n / 2.0)
     n = len(STAIRCASE_LEVELS)
-    # Phase boundaries at the sample instants: the same index arithmetic at any horizon.
-    i = jnp.clip(jnp.floor(t_s / (duration_s / n) + 1e-9).astype(jnp.int32), 0, n - 1)
+    # Phase boundaries at the sample instants (the 1e-9 absorbs t = k Ts rounding).
+    i = jnp.floor(t_s / STAIRCASE_PHASE_S + 1e-9).astype(jnp.int32) % n
     r = levels[i]
     return Reference(force_n=r, rate_n_per_s=jnp.zeros_like(r))
 
@@ -79,20 +83,26 @@ def make_reference(
 ) -> Reference:
     """Sampled reference by name (``REFERENCES``) at t_k = k Ts, k = 0..K-1.
 
-    The staircase spreads its levels over ``duration_s`` (``frequency_hz`` does not apply);
-    a square with more than ``metrics.MAX_PHASES`` edges in the horizon is refused, since
-    the whole-run indices judge at most that many phases."""
+    The staircase's phases are ``STAIRCASE_PHASE_S`` long whatever the horizon
+    (``frequency_hz`` does not apply).  A square or staircase with more than
+    ``MAX_PHASES`` edges in the horizon is refused: the whole-run indices judge at most
+    that many phases."""
     n = int(round(duration_s / ts_s))
     if n < 1:
         raise ValueError(f"duration_s = {duration_s} gives no sample at ts_s = {ts_s}")
     if name not in REFERENCES:
         raise ValueError(f"unknown reference {name!r}; choose one of {REFERENCES}")
+    if name == "staircase" and duration_s / STAIRCASE_PHASE_S > MAX_PHASES:
+        raise ValueError(
+            f"a staircase over {duration_s:g} s has more than {MAX_PHASES} edges: the "
+            "whole-run indices judge at most that many phases"
+        )
     if name == "square" and 2.0 * frequency_hz * duration_s > MAX_PHASES:
         raise ValueError(
             f"a {frequency_hz:g} Hz square over {duration_s:g} s has more than {MAX_PHASES} "
             "edges: the whole-run indices judge at most that many phases"
         )
-    return _sampled(name, n, ts_s, amplitude_n, frequency_hz, duration_s)
+    return _sampled(name, n, ts_s, amplitude_n, frequency_hz)
 
 
 # One program per reference and length: eager, its ten operations would be ten programs to
@@ -100,10 +110,10 @@ def make_reference(
 # batch.  The numbers are arguments, not constants, so XLA folds none of the products and
 # the samples are bit for bit the eager ones.
 @functools.partial(jax.jit, static_argnums=(0, 1))
-def _sampled(name: str, n: int, ts_s, amplitude_n, frequency_hz, duration_s):
+def _sampled(name: str, n: int, ts_s, amplitude_n, frequency_hz):
     t = jnp.arange(n) * ts_s
     if name == "square":
         return square_wave(t, amplitude_n, frequency_hz)
     if name == "staircase":
-        return staircase(t, amplitude_n, duration_s)
+        return staircase(t, amplitude_n)
     return sine_wave(t, amplitude_n, frequency_hz)

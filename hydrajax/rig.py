@@ -1,4 +1,4 @@
-"""Rig description files, schema ``hydrajax.rig/v1`` (issue 16): a user's own rig in YAML.
+"""Rig description files, schema ``hydrajax.rig/v1``: a user's own rig in YAML.
 
 A rig file holds every number of the plant and of what the controller is told about it,
 nested by component with the code's own field names and SI units in every key::
@@ -14,8 +14,8 @@ nested by component with the code's own field names and SI units in every key::
     uncertainty: {...}          # optional: the robust job's block (scenarios.py)
     calibration: {...}          # optional: what `hydrajax calibrate` fitted (free form)
 
-``fluid.beta_e_scale`` multiplies the depth model's effective bulk modulus (SPEC 1; 1 = the
-SPEC oil, entrained air lowers it); the oil's viscosity and density follow the depth model
+``fluid.beta_e_scale`` multiplies the depth model's effective bulk modulus (model.md §1; 1 = the
+model.md §1 oil, entrained air lowers it); the oil's viscosity and density follow the depth model
 at ``fluid.temperature_c``.  Every section and key may be left out: a missing one keeps the
 paper's value (``template()``), so a rig file says only how a rig differs.
 
@@ -50,7 +50,7 @@ from hydrajax.physics.plant import DEFAULT_TRUTH_METHOD, DEFAULT_TRUTH_MODES, Pl
 from hydrajax.physics.valve import ValveParams
 
 SCHEMA = "hydrajax.rig/v1"
-TS_DEFAULT_S = 0.01  # the real rig's sampling period (paper, SPEC 4)
+TS_DEFAULT_S = 0.01  # the real rig's sampling period (paper, model.md §7)
 MODAL_METHODS = ("jw", "fitted")
 
 
@@ -64,7 +64,7 @@ class Rig:
 
     Attributes:
         name: a label for reports.
-        beta_e_scale: multiplies the depth model's effective bulk modulus (1 = SPEC oil).
+        beta_e_scale: multiplies the depth model's effective bulk modulus (1 = the model.md §1 oil).
         temperature_c: oil temperature, C.
         line: line geometry (both lines alike).
         n_modes, modal_method: the truth plant's line model.
@@ -105,7 +105,7 @@ class Rig:
         return self.sensors if active else None
 
     def is_paper(self) -> bool:
-        """True when this rig's plant is the paper's (Table 2 and SPEC 1 oil at 2 C; the
+        """True when this rig's plant is the paper's (Table 2 and model.md §1 oil at 2 C; the
         name, sensors, sampling and uncertainty block may differ): the plant then takes
         the paper rig's own code paths, bit for bit."""
         mine, paper = rig_to_dict(self), rig_to_dict(Rig())
@@ -124,7 +124,7 @@ class Rig:
         """The ranges a robust job or a verification draws rigs from on this rig.
 
         ``block`` (e.g. a tuning config's ``uncertainty:``), else the rig file's own block,
-        else SPEC 9's defaults moved onto this rig (``scenarios.ranges_around``: supply,
+        else the model.md §15 defaults moved onto this rig (``scenarios.ranges_around``: supply,
         line lengths and friction scale with the rig).  Keys given are absolute.
         """
         from hydrajax.scenarios import UncertaintyError, uncertainty_from_dict
@@ -136,7 +136,7 @@ class Rig:
             raise RigFileError(e.problem, e.key) from None
         given = set(block or ())
         if self.sensors_unless(None) is not None:
-            # The file states its sensors: those replace SPEC 9's (unless the block sets them).
+            # The file states its sensors: those replace the defaults (unless the block sets them).
             fixed = {
                 f.name: float(getattr(self.sensors, f.name))
                 for f in dataclasses.fields(self.sensors)
@@ -358,7 +358,7 @@ def content_hash(rig: Rig) -> str:
 def line_models(
     rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD
 ) -> dict[str, str]:
-    """Which line models made a result (issue 18: everything committed says so): the truth
+    """Which line models made a result (every committed result says so): the truth
     plant's (the rig's ``modal_method`` and ``n_modes``) and the controller's estimator's
     (``ControllerParams.estimator_lines``, with ``DEFAULT_ESTIMATOR_MODES`` modes)."""
     rig = Rig() if rig is None else rig
@@ -376,8 +376,8 @@ def provenance(rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD
 
 
 def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -> str | None:
-    """One line when gains tuned on another rig are loaded onto ``rig`` (issue 16: warn,
-    do not refuse), else None.  Gain files from before rig files record no rig: they were
+    """One line when gains tuned on another rig are loaded onto ``rig`` (a warning,
+    never a refusal), else None.  Gain files from before rig files record no rig: they were
     tuned on the paper's."""
     recorded = gain_provenance.get("rig") if isinstance(gain_provenance, dict) else None
     if not isinstance(recorded, dict) or "hash" not in recorded:
@@ -385,7 +385,7 @@ def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -
     here = provenance(rig)
     if recorded["hash"] == here["hash"]:
         return None
-    # Gain files from before issue 18 record no line models: their truth lines were `jw`.
+    # Gain files from before `fitted` lines record no line models: their truth lines were `jw`.
     was = recorded.get("truth_lines", f"jw, n = {DEFAULT_TRUTH_MODES}")
     same = was == here["truth_lines"]
     lines = "" if same else f" (truth lines {was}, here {here['truth_lines']})"
@@ -396,7 +396,7 @@ def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -
     )
 
 
-TEMPLATE_HEADER = """The paper's rig (Table 2, SPEC 2-4) as a hydrajax.rig/v1 file.
+TEMPLATE_HEADER = """The paper's rig (Table 2, model.md §2-7) as a hydrajax.rig/v1 file.
 Edit any value; a missing key keeps the value written here.  SI units in every key name.
 fluid.beta_e_scale multiplies the depth model's effective bulk modulus (entrained air < 1)."""
 
@@ -415,7 +415,7 @@ def derived_quantities(rig: Rig, depth_m: float) -> dict[str, float]:
     * ``hydraulic_stiffness_n_per_m``: beta (A1^2 / V10 + A2^2 / V20), the oil spring of the
       chambers at mid stroke, against the load stiffness;
     * ``valve_flow_full_m3_per_s``: k_q x_v,max sqrt(P_s / 2), the flow through one edge at
-      full spool with half the supply across it (SPEC 3 orifice law).
+      full spool with half the supply across it (model.md §4 orifice law).
     """
     p = rig.plant_params(depth_m)
     fl, cyl, v = p.fluid, rig.cylinder, rig.valve

@@ -1,4 +1,4 @@
-"""The uncertain rig (SPEC 9, issue 14): scenarios drawn inside ``jit``, their plants, their runs.
+"""The uncertain rig (model.md §15): scenarios drawn inside ``jit``, their plants, their runs.
 
 A :class:`Scenario` is one rig the controller may meet: a working depth, the truth's
 departures from the nominal rig (oil temperature, effective bulk modulus, load stiffness,
@@ -6,10 +6,10 @@ valve flow gain, supply pressure, line length, piston friction) and its sensors 
 low-pass, quantisation, and the PRNG key of the noise).  A batch of them is one
 ``Scenario`` whose leaves lead with the batch axis.
 
-What the controller knows (SPEC 9): its working depth (the vehicle's depth sensor), nothing
+What the controller knows (model.md §15): its working depth (the vehicle's depth sensor), nothing
 else.  It is built from the **nominal** rig at that depth: Table 2 geometry, valve and
-load, 15 MPa supply, the 3.474 m lines and the SPEC 1 oil at 2 C -- it does *not* know
-the oil temperature, and it assumes SPEC's deep-sea 2 C.  ``scenario_plants`` returns
+load, 15 MPa supply, the 3.474 m lines and the model.md §1 oil at 2 C -- it does *not* know
+the oil temperature, and it assumes the deep-sea 2 C of model.md §1.  ``scenario_plants`` returns
 the truth and that nominal rig; ``simulate_closed_loop_batch(..., controller_plant=nominal)``
 runs the controller built from the latter against the former.
 
@@ -67,7 +67,7 @@ class UncertaintyError(schema.SchemaError):
 
 # field -> (admissible low, admissible high, low end open): the physics, not the defaults.
 _ADMISSIBLE: dict[str, tuple[float, float, bool]] = {
-    "depth_m": (0.0, MAX_DEPTH_M, False),  # the ambient-pressure map's range (SPEC 1)
+    "depth_m": (0.0, MAX_DEPTH_M, False),  # the ambient-pressure map's range (model.md §1)
     "temperature_c": (*TEMPERATURE_RANGE_C, False),  # where fluid.py's law holds
     "beta_scale": (0.0, math.inf, True),
     "stiffness_scale": (0.0, math.inf, True),
@@ -89,7 +89,7 @@ RANGE_FIELDS: tuple[str, ...] = tuple(_ADMISSIBLE)
 
 @dataclasses.dataclass(frozen=True)
 class UncertaintyRanges:
-    """Ranges of a scenario's coordinates: uniform on [low, high] unless stated (SPEC 9).
+    """Ranges of a scenario's coordinates: uniform on [low, high] unless stated (model.md §15).
 
     Every field but ``line_lengths_m`` is a ``(low, high)`` pair; a single number fixes
     the field (low = high).  Hashable: it is a static argument of :func:`sample_scenarios`.
@@ -97,7 +97,7 @@ class UncertaintyRanges:
     Attributes:
         depth_m: working depth, m (stratified within a batch by default).
         temperature_c: true oil temperature, C.
-        beta_scale: true effective bulk modulus / the SPEC 1 value at that depth.
+        beta_scale: true effective bulk modulus / the model.md §1 value at that depth.
         stiffness_scale: true load (environment) stiffness / 5e7 N/m.
         kq_scale: true valve flow gain / 4.66e-4.
         p_supply_pa: true supply pressure, Pa.
@@ -111,23 +111,23 @@ class UncertaintyRanges:
             ``hydrajax.control.sensors``).
     """
 
-    depth_m: tuple[float, float] = (0.0, MAX_DEPTH_M)  # SPEC 9: the whole working range
-    temperature_c: tuple[float, float] = (0.0, 20.0)  # SPEC 9: deep sea to a warm lab
-    beta_scale: tuple[float, float] = (0.7, 1.3)  # SPEC 9: entrained air, hoses (assumption)
-    stiffness_scale: tuple[float, float] = (0.5, 2.0)  # SPEC 9: contact stiffness least known
-    kq_scale: tuple[float, float] = (0.9, 1.1)  # SPEC 9: valve-to-valve flow gain spread
-    p_supply_pa: tuple[float, float] = (14e6, 16e6)  # SPEC 9: 15 MPa +- 1 MPa
-    line_lengths_m: tuple[float, ...] = (3.474, 3.747)  # SPEC 2/9: the paper's two values
-    coulomb_n: tuple[float, float] = (0.0, 300.0)  # SPEC 9: ~1 % of stall force (assumption)
-    damping_scale: tuple[float, float] = (0.5, 2.0)  # SPEC 9
-    noise_x_p_m: tuple[float, float] = (0.5e-6, 0.5e-6)  # SPEC 9: 0.5 um
-    noise_p_pa: tuple[float, float] = (1e4, 1e4)  # SPEC 9: 10 kPa per channel
-    quant_x_p_m: tuple[float, float] = (1e-6, 1e-6)  # SPEC 9: 1 um (magnetostrictive)
-    # Not in SPEC 9 (assumption): a 16-bit A/D over a 40 MPa transducer steps 610 Pa, far
+    depth_m: tuple[float, float] = (0.0, MAX_DEPTH_M)  # model.md §15: the whole working range
+    temperature_c: tuple[float, float] = (0.0, 20.0)  # model.md §15: deep sea to a warm lab
+    beta_scale: tuple[float, float] = (0.7, 1.3)  # model.md §15: entrained air, hoses (assumption)
+    stiffness_scale: tuple[float, float] = (0.5, 2.0)  # model.md §15: contact stiffness least known
+    kq_scale: tuple[float, float] = (0.9, 1.1)  # model.md §15: valve-to-valve flow gain spread
+    p_supply_pa: tuple[float, float] = (14e6, 16e6)  # model.md §15: 15 MPa +- 1 MPa
+    line_lengths_m: tuple[float, ...] = (3.474, 3.747)  # model.md §2, §15: the paper's two values
+    coulomb_n: tuple[float, float] = (0.0, 300.0)  # model.md §15: ~1 % of stall force (assumption)
+    damping_scale: tuple[float, float] = (0.5, 2.0)  # model.md §15
+    noise_x_p_m: tuple[float, float] = (0.5e-6, 0.5e-6)  # model.md §15: 0.5 um
+    noise_p_pa: tuple[float, float] = (1e4, 1e4)  # model.md §15: 10 kPa per channel
+    quant_x_p_m: tuple[float, float] = (1e-6, 1e-6)  # model.md §15: 1 um (magnetostrictive)
+    # Off in model.md §15 (assumption): a 16-bit A/D over a 40 MPa transducer steps 610 Pa, far
     # below the 10 kPa noise; 0 leaves the pressure channels unquantised.
     quant_p_pa: tuple[float, float] = (0.0, 0.0)
-    filter_tau_x_p_s: tuple[float, float] = (0.0, 0.0)  # SPEC 9: optional, off by default
-    filter_tau_p_s: tuple[float, float] = (0.0, 0.0)  # SPEC 9: optional, off by default
+    filter_tau_x_p_s: tuple[float, float] = (0.0, 0.0)  # model.md §15: optional, off by default
+    filter_tau_p_s: tuple[float, float] = (0.0, 0.0)  # model.md §15: optional, off by default
 
     def __post_init__(self):
         # Normalise (a number fixes a field; lists become tuples) and validate once.
@@ -194,7 +194,7 @@ _FIELDS = tuple(f.name for f in dataclasses.fields(UncertaintyRanges))
 def uncertainty_from_dict(
     d: Any, where: str = "uncertainty", template: PlantParams | None = None, temperature_c=None
 ) -> UncertaintyRanges:
-    """Ranges from a YAML ``uncertainty:`` block (missing keys keep the SPEC 9 defaults).
+    """Ranges from a YAML ``uncertainty:`` block (missing keys keep the model.md §15 defaults).
 
     Each key is a field of :class:`UncertaintyRanges`: ``[low, high]`` or one number (a
     fixed value); ``line_lengths_m`` a list of lengths.  ``all_off: true`` starts from
@@ -231,14 +231,14 @@ def uncertainty_from_dict(
 def ranges_around(
     template: PlantParams, temperature_c: float, off: bool = False
 ) -> UncertaintyRanges:
-    """SPEC 9's default ranges moved onto another rig (a rig file without its own block).
+    """The default ranges of model.md §15 moved onto another rig (a rig file without its own block).
 
     The ranges that are ratios (bulk modulus, stiffness, valve gain, damping), the depth,
     the oil temperature and the sensors stay as they are.  The three absolute ones scale
     with the rig: supply pressure by p_s / 15 MPa (+-1/15 of it), the two line lengths by
     l / 3.474 m (the paper's 3.474 / 3.747 m spread), Coulomb friction by the stall force
-    p_s A_1 over the paper's (SPEC 9's ~1 % of stall).  For Table 2 every factor is exactly
-    1, so these are the defaults to the bit.
+    p_s A_1 over the paper's (the default 300 N is ~1 % of stall).  For Table 2 every factor is
+    exactly 1, so these are the defaults to the bit.
 
     ``off``: every uncertainty off at the rig's own values (its temperature, supply, line
     length and friction), ideal sensors, the depth still drawn.
@@ -416,7 +416,7 @@ def clip_scenario(s: Scenario, ranges: UncertaintyRanges) -> Scenario:
 class RigBase(NamedTuple):
     """The rig that scenarios are drawn around, when it is not the paper's (a pytree).
 
-    Built by ``hydrajax.rig.Rig.base()`` from a rig file (issue 16).  The scenario's
+    Built by ``hydrajax.rig.Rig.base()`` from a rig file.  The scenario's
     mismatches then scale this rig's values (``beta_scale`` its bulk modulus,
     ``stiffness_scale`` its load stiffness, ...), and the controller's nominal model is
     this rig at the scenario's depth.
@@ -441,7 +441,7 @@ def _rig_at(base: RigBase | None, depth_m, temperature_c) -> PlantParams:
 
 
 def truth_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:
-    """The true rig of one scenario (leaves ()): SPEC 1 oil at its depth and temperature,
+    """The true rig of one scenario (leaves ()): model.md §1 oil at its depth and temperature,
     then the mismatches: beta_e, stiffness, damping and k_q scaled, supply pressure, line
     length and Coulomb friction set.  ``base``: the rig they apply to (default: Table 2)."""
     p = _rig_at(base, s.depth_m, s.temperature_c)
@@ -463,8 +463,8 @@ def truth_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:
 
 
 def nominal_plant(s: Scenario, base: RigBase | None = None) -> PlantParams:
-    """What the controller is built from: the nominal rig (Table 2, SPEC 1 oil at the
-    SPEC's 2 C; or ``base`` at its stated temperature) at the scenario's depth.  Nothing
+    """What the controller is built from: the nominal rig (Table 2, model.md §1 oil at
+    its 2 C; or ``base`` at its stated temperature) at the scenario's depth.  Nothing
     else of the scenario is read."""
     if base is None:
         return plant_params_at_depth(s.depth_m)

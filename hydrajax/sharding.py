@@ -1,4 +1,4 @@
-"""Shard a batch of independent trajectories over local devices (issue 5, "scale out").
+"""Shard a batch of independent trajectories over local devices ("scale out").
 
 Every batched job in hydrajax (the tuning loss, a sweep) is a function of arrays that all
 lead with one batch axis of independent closed loops.  :func:`map_over_devices` splits
@@ -77,7 +77,7 @@ def map_over_devices(fn: Callable[..., Any], devices: int, *args: Any) -> Any:
         return fn(*args)
     from jax.sharding import AxisType, PartitionSpec
 
-    # PERF_NOTES: the mesh needs explicit Auto axes, otherwise tracing fails.
+    # The mesh needs explicit Auto axes, otherwise tracing fails (docs/performance.md).
     mesh = jax.make_mesh(
         (devices,), (BATCH_AXIS,), axis_types=(AxisType.Auto,), devices=jax.devices()[:devices]
     )

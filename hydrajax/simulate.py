@@ -1,4 +1,4 @@
-"""Open-loop simulation: a sampled valve command in, sampled plant outputs out (SPEC 3-4).
+"""Open-loop simulation: a sampled valve command in, sampled plant outputs out (model.md §6-7).
 
 The time loop is a ``jax.lax.scan`` over control periods (outer) with RK4 substeps inside
 (``integrate.hold_period``).  Outputs are taken at the sampling instants t_k = k Ts, before
@@ -86,7 +86,7 @@ class SimConfig:
         plant_precision: the closed loop's plant arithmetic (static): "default" (JAX's
             default float, float64 where x64 is on) or "float32" (the RK4 substeps, where
             nearly all the time goes, in float32; the controller, the sensors and the
-            trajectory stay in the default float; issue 15's "float32 forward with
+            trajectory stay in the default float: "float32 forward with
             float64 where it matters").  Measured at batch 64, 2 s sine, 0-11,000 m: the
             force within 0.12 N of float64's (the 40-substep discretisation error is
             0.10-0.15 N, the budget 0.4 N) and the forward about 2x faster
@@ -285,7 +285,7 @@ def simulate_open_loop_batch(
     chunk_size: int = OPEN_LOOP_CHUNK,
     devices: int = 1,
 ) -> PlantOutputs:
-    """B open-loop runs from rest in the closed loop's fast layout (issue 15).
+    """B open-loop runs from rest in the closed loop's fast layout.
 
     The plant state of a block of trajectories is held batch-last (each state a (C,) row),
     so one RK4 substep is a few elementwise loops over C, exactly as inside

@@ -1,4 +1,4 @@
-"""Specifications an engineer signs off, and the statistics that verify them (issue 14, SPEC 9).
+"""Specifications an engineer signs off, and the statistics that verify them (model.md §14, §16).
 
 A :class:`Specs` states limits on the whole-run indices (``hydrajax.metrics``) of the test
 runs: the overshoot and settling time of every edge of the stepped references (square and
@@ -10,7 +10,7 @@ settles (a phase that does not hold the band, or an oscillation or sustained sat
 named by the health verdict) violates every spec: its other indices describe a loop that
 is not in control.
 
-Verification is Monte-Carlo on independent scenarios (SPEC 9): with k violations in N,
+Verification is Monte-Carlo on independent scenarios (model.md §16): with k violations in N,
 the violation probability is below ``violation_bound(k, N, beta)`` with confidence
 1 - beta (the exact binomial tail, i.e. the one-sided Clopper-Pearson bound); with k = 0
 that needs ``scenarios_needed(eps, beta)`` = ceil(ln(1/beta) / ln(1/(1 - eps))) runs,
@@ -43,10 +43,10 @@ class Specs:
         command_rms_ma: RMS valve command of each run <= this, mA (default off).
     """
 
-    overshoot_pct: float | None = 5.0  # issue 14: square overshoot 5 %
-    settling_time_s: float | None = 0.3  # issue 14: t_s 0.3 s into the SPEC 6 5 % band
-    sine_max_error_n: float | None = 60.0  # issue 14: sine M_e 60 N
-    command_rms_ma: float | None = None  # issue 14: optional, off by default
+    overshoot_pct: float | None = 5.0  # model.md §14: square overshoot 5 %
+    settling_time_s: float | None = 0.3  # model.md §14: t_s 0.3 s into the 5 % band of §13
+    sine_max_error_n: float | None = 60.0  # model.md §14: sine M_e 60 N
+    command_rms_ma: float | None = None  # model.md §14: optional, off by default
 
     def __post_init__(self):
         for name in SPEC_NAMES:
@@ -236,7 +236,7 @@ def scenarios_needed(eps: float, beta: float, k: int = 0) -> int:
     """Fewest independent scenarios that can show a violation probability below ``eps``
     with confidence 1 - ``beta`` when at most ``k`` of them violate.
 
-    k = 0: ceil(ln(1/beta) / ln(1/(1 - eps))) (SPEC 9; 299 for 1 % at 95 %); k > 0: the
+    k = 0: ceil(ln(1/beta) / ln(1/(1 - eps))) (model.md §16; 299 for 1 % at 95 %); k > 0: the
     smallest n with ``violation_bound(k, n, beta) <= eps`` (search from the k = 0 count).
     """
     eps = _check_probability(eps, "eps")

@@ -1,4 +1,4 @@
-"""XLA:CPU options that compile hydrajax's time loops into single functions (issue 15).
+"""XLA:CPU options that compile hydrajax's time loops into single functions.
 
 XLA:CPU runs a program as a sequence of kernels ("thunks"), one per fused operation.  A
 closed-loop block of 32 trajectories dispatches about 50 kernels per RK4 substep, each

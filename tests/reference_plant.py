@@ -1,12 +1,12 @@
 """Independent numpy/scipy reference of the hydraulic plant, for tests only.
 
 This module is *not* part of the ``hydrajax`` library and never imports it (or JAX). It
-re-implements the truth plant of ``SPEC.md`` sections 2-3 from the specification text alone,
+re-implements the truth plant of ``docs/model.md`` §2-6 from the model's text alone,
 so that the JAX simulator can be checked against a second, independently written model
 integrated with a high-order adaptive solver (``scipy.integrate.solve_ivp``, DOP853, tight
 tolerances) instead of fixed-step RK4.
 
-Plant (SPEC sections 2-3, paper eqs. 1-16):
+Plant (model.md §2-6, paper eqs. 1-16):
 
 * two modal transmission lines in the eq. (2) causality (valve port -> chamber), each with
   ``n_modes`` second-order modes and the steady-state input modifier G;
@@ -32,7 +32,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.special import ive
 
-# --- Constants (SPEC sections 2-3) --------------------------------------------------------
+# --- Constants (model.md §2-6) - --------------------------------------------------------
 LINE_DIAMETER_M = 4e-3  # d, Table 2
 LINE_LENGTH_M = 3.474  # l, Table 2 (not the text's 3.747 m)
 
@@ -41,7 +41,7 @@ P_RETURN_PA = 0.0  # P_0, gauge
 TAU_V_S = 1.0 / 1068.0  # spool time constant, eq. (15)
 K_I_M_PER_MA = 6e-6  # spool gain, eq. (15)
 K_Q = 4.66e-4  # flow gain, m^2 s^-1 Pa^-1/2, eq. (13)
-DP_T_PA = 1e4  # sroot transition pressure (SPEC section 3)
+DP_T_PA = 1e4  # sroot transition pressure (model.md §4)
 
 V10_M3 = 7.55e-5  # chamber dead volumes, eq. (12)
 V20_M3 = 7.55e-5
@@ -62,7 +62,7 @@ _SCALE_X_V = 1e-5
 _SCALE_Q = 1e-5
 
 
-# --- Transmission line (SPEC section 2) -----------------------------------------------------
+# --- Transmission line (model.md §2-3) - -----------------------------------------------------
 def line_constants(
     nu: float,
     beta_e: float,
@@ -70,7 +70,7 @@ def line_constants(
     d: float = LINE_DIAMETER_M,
     l: float = LINE_LENGTH_M,  # noqa: E741 (the paper's symbol)
 ) -> dict[str, float]:
-    """Scalar line constants of SPEC section 2 (eqs. 5-8).
+    """Scalar line constants of model.md §2 (eqs. 5-8).
 
     Args:
         nu: Kinematic viscosity [m^2/s].
@@ -92,7 +92,7 @@ def line_constants(
 def modal_factors(
     nu: float, omega_c: np.ndarray, method: str, d: float = LINE_DIAMETER_M
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Per-mode frequency-dependent modification factors alpha_i, beta_i (SPEC section 2).
+    """Per-mode frequency-dependent modification factors alpha_i, beta_i (model.md §3).
 
     Args:
         nu: Kinematic viscosity [m^2/s].
@@ -131,7 +131,7 @@ def line_matrices_eq1(
     d: float = LINE_DIAMETER_M,
     l: float = LINE_LENGTH_M,  # noqa: E741 (the paper's symbol)
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Modal matrices of one line in the eq. (1) causality (SPEC section 2).
+    """Modal matrices of one line in the eq. (1) causality (model.md §3).
 
     Mode i has states (P_di, Q_ui) and inputs (P_u, Q_d); x_i' = A_i x_i + B_i G u, and the
     outputs (P_d, Q_u) are the sums of the modal states over i.
@@ -160,7 +160,7 @@ def line_matrices_eq1(
     a[:, 0, 1] = sigma * z0 * omega_c
     a[:, 1, 0] = -sigma * omega_c / (z0 * alpha**2)
     a[:, 1, 1] = -32.0 * nu * beta / (d**2 * alpha)
-    # B_i with the self-consistent signs of SPEC section 2 (B12 < 0, B21 > 0).
+    # B_i with the self-consistent signs of model.md §3 (B12 < 0, B21 > 0).
     b = np.zeros((n_modes, 2, 2))
     b[:, 0, 1] = -8.0 * nu * z0 / (d**2 * dn)
     b[:, 1, 0] = 8.0 * nu / (d**2 * z0 * dn * alpha**2)
@@ -180,7 +180,7 @@ def line_matrices_eq2(
     d: float = LINE_DIAMETER_M,
     l: float = LINE_LENGTH_M,  # noqa: E741 (the paper's symbol)
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Modal matrices of one line in the mirrored eq. (2) causality (plant lines, SPEC section 2).
+    """Modal matrices of one line in the mirrored eq. (2) causality (plant lines, model.md §3).
 
     States per mode (P_ui, Q_di), inputs (P_d, Q_u), outputs (P_u, Q_d) = sums over modes.
     Obtained from eq. (1) by T = diag(1, -1): A' = T A T, B' = T B T, G' = T G T. The DC
@@ -227,7 +227,7 @@ def line_block_matrices(
 
 
 def line_steady_state(p_c_pa: float, n_modes: int) -> np.ndarray:
-    """No-flow modal steady state of an eq. (2) line at chamber pressure P_c (SPEC section 2).
+    """No-flow modal steady state of an eq. (2) line at chamber pressure P_c (model.md §3).
 
     P_ui = sigma_i 4 / (pi (2i - 1)) P_c / S_n, Q_di = 0, with S_n the sum of the weights, so
     that sum_i P_ui = P_c. This is exact for any alpha_i, beta_i since -A_i^-1 B_i is upper
@@ -247,9 +247,9 @@ def line_steady_state(p_c_pa: float, n_modes: int) -> np.ndarray:
     return z
 
 
-# --- Plant (SPEC section 3) -------------------------------------------------------------------
+# --- Plant (model.md §4-6) - -------------------------------------------------------------------
 def sroot(dp_pa: float, dp_t_pa: float = DP_T_PA) -> float:
-    """Smooth sign-preserving square root dp / (dp^2 + dp_t^2)^(1/4) (SPEC section 3).
+    """Smooth sign-preserving square root dp / (dp^2 + dp_t^2)^(1/4) (model.md §4).
 
     Args:
         dp_pa: Pressure drop [Pa].
@@ -262,7 +262,7 @@ def sroot(dp_pa: float, dp_t_pa: float = DP_T_PA) -> float:
 
 
 def valve_flows(x_v_m: float, p1s_pa: float, p2s_pa: float) -> tuple[float, float]:
-    """Metering-edge flows of eq. (13) (SPEC section 3).
+    """Metering-edge flows of eq. (13) (model.md §4).
 
     Args:
         x_v_m: Spool displacement [m].
@@ -283,7 +283,7 @@ def valve_flows(x_v_m: float, p1s_pa: float, p2s_pa: float) -> tuple[float, floa
 
 
 def initial_state(n_modes: int = 6) -> np.ndarray:
-    """Rig at rest, F = 0 with equal metering-edge drops (SPEC section 3).
+    """Rig at rest, F = 0 with equal metering-edge drops (model.md §6).
 
     P1c = A2 P_s / (A1 + A2), P2c = P_s - P1c, piston and spool at zero, line modes at their
     no-flow steady state for the chamber pressures (which does not depend on the fluid).
@@ -321,7 +321,7 @@ def make_rhs(
     n_modes: int = 6,
     method: str = "jw",
 ) -> Callable[[float, np.ndarray, float], np.ndarray]:
-    """Build the plant vector field f(t, y, u_ma) -> y' (SPEC sections 2-3).
+    """Build the plant vector field f(t, y, u_ma) -> y' (model.md §2-6).
 
     Args:
         nu_m2_per_s: Kinematic viscosity [m^2/s].
@@ -343,7 +343,7 @@ def make_rhs(
         x_p, v_p, p1c, p2c, x_v = y[0], y[1], y[2], y[3], y[4]
         za = y[ia]
         zb = y[ib]
-        # Line outputs are sums of the modal states (SPEC section 2, eq. 2 causality).
+        # Line outputs are sums of the modal states (model.md §3, eq. 2 causality).
         p1s = za[0::2].sum()  # port A pressure
         q1c = za[1::2].sum()  # flow into chamber 1
         p2s = zb[0::2].sum()  # port B pressure
@@ -360,7 +360,7 @@ def make_rhs(
         dy[3] = beta_e / (V20_M3 - A2_M2 * x_p) * (-q2c + A2_M2 * v_p)
         # eq. (15): first-order spool.
         dy[4] = (K_I_M_PER_MA * u_ma - x_v) / TAU_V_S
-        # Lines: line A inputs [P1c, Q1s]; line B inputs [P2c, -Q2s] (SPEC section 2).
+        # Lines: line A inputs [P1c, Q1s]; line B inputs [P2c, -Q2s] (model.md §3).
         dy[ia] = big_l @ za + big_m @ np.array([p1c, q1s])
         dy[ib] = big_l @ zb + big_m @ np.array([p2c, -q2s])
         return dy
@@ -382,7 +382,7 @@ def simulate_reference(
     """Simulate the open-loop plant from rest under a zero-order-held command.
 
     Each period [k ts, (k+1) ts) is integrated separately with DOP853 (restarting where the
-    command jumps), from the SPEC section 3 initial state. The command is used as given (no
+    command jumps), from the model.md §6 initial state. The command is used as given (no
     saturation is applied here).
 
     Args:

@@ -1,4 +1,4 @@
-"""Hand-written discrete RK4 adjoint (issue 5): the same derivative as JAX's autodiff."""
+"""Hand-written discrete RK4 adjoint: the same derivative as JAX's autodiff."""
 
 import jax
 import jax.numpy as jnp
@@ -84,6 +84,8 @@ def _three_periods(period, x, u):
 
 
 @pytest.mark.parametrize(("flatten", "store"), [(False, True), (True, False), (True, True)])
+# slow: JAX autodiff of a plant period next to the adjoint (50 s cold, 24 s warm)
+@pytest.mark.slow
 def test_period_adjoint_equals_autodiff(flatten, store):
     plant, x0 = _block([0.0, 5000.0, 11000.0])
     u = jnp.asarray([3.0, -2.0, 0.5])
@@ -148,6 +150,8 @@ def beta_gradients():
     return float(g_adj), float(g_ref)
 
 
+# slow: its fixture compiles plant-parameter gradients in both modes (63 s)
+@pytest.mark.slow
 def test_plant_parameter_gradient_falls_back_to_autodiff(beta_gradients):
     """With a plant parameter perturbed the backward pass must cover it too (jax.vjp path)."""
     g_adj, g_ref = beta_gradients
@@ -156,6 +160,8 @@ def test_plant_parameter_gradient_falls_back_to_autodiff(beta_gradients):
     np.testing.assert_allclose(g_adj, g_ref, rtol=1e-10)
 
 
+# slow: forward-mode closed loop (62 s)
+@pytest.mark.slow
 def test_forward_mode_needs_autodiff(beta_gradients):
     """jax.jvp is undefined for the custom VJP; adjoint="autodiff" is the escape hatch."""
     beta = BETA_E_PA
@@ -166,6 +172,8 @@ def test_forward_mode_needs_autodiff(beta_gradients):
         jax.jvp(_open_loop_loss("stored"), (beta,), (1.0,))
 
 
+# slow: JAX's own reverse mode of the closed loop, compiled for the comparison (150 s)
+@pytest.mark.slow
 def test_closed_loop_gradient_equals_autodiff():
     depths = jnp.asarray([0.0, 4500.0, 11000.0])
     plants = jax.vmap(plant_params_at_depth)(depths)

@@ -1,4 +1,4 @@
-"""``hydrajax bench``: the keys issue 5 asks for are there and every number is finite.
+"""``hydrajax bench``: the keys the benchmark promises are there and every number is finite.
 
 The benchmark itself is slow (it compiles and times the real loop), so the run is marked
 ``slow``; speed is never asserted in tests, only that the measurement is well formed.

@@ -1,4 +1,4 @@
-"""Calibration from logs (issue 16, 4): the solver, the covariance, the command's contract."""
+"""Calibration from logs: the solver, the covariance, the command's contract."""
 
 import dataclasses
 
@@ -52,6 +52,9 @@ def _ideal_log(truth: rig.Rig, u: np.ndarray, noise_pa: float, seed: int) -> log
     )
 
 
+# slow: compiles the residual and Jacobian programs of a fit (~40 s); the solver, the argument
+# and log refusals stay
+@pytest.mark.slow
 def test_calibration_recovers_two_parameters_within_three_standard_errors():
     # Valve steps on a rig with 15 % less bulk modulus and a 6 % stronger valve, 10 kPa
     # pressure noise, 2 s: both found to well under 5 %, the truth inside 3 s.e. (the
@@ -75,6 +78,8 @@ def test_calibration_recovers_two_parameters_within_three_standard_errors():
     assert rms[1] < rms[0] and rms[1] == pytest.approx(1e4, rel=0.2)  # 200 samples: ~10 %
 
 
+# slow: another fit's programs (~30 s)
+@pytest.mark.slow
 def test_a_constant_command_is_reported_not_identifiable():
     # The rig at rest under u = 0: every sensitivity is exactly zero (the state never
     # leaves the equilibrium), so nothing may be "fitted".

@@ -1,4 +1,4 @@
-"""Command-line edge (hydrajax.cli): JSON contents against SPEC 1-2, plot file, error contract."""
+"""Command-line edge (hydrajax.cli): JSON against model.md §1-3, plot file, error contract."""
 
 import json
 import math
@@ -12,7 +12,7 @@ import pytest
 from hydrajax import cli
 from hydrajax.physics import fluid, line
 
-# The SPEC 2 reference line: nu 44e-6, beta_e 7e8, rho 850, default geometry (Table 2).
+# Reference line of the exact checks: nu 44e-6, beta_e 7e8, rho 850, default geometry (Table 2).
 REF_FLUID = ["--nu", "44e-6", "--beta-e", "7e8", "--rho", "850"]
 REF_LINE = ["line", *REF_FLUID, "--modes", "6", "--method", "jw", "--freq-hz", "10,57.88,100"]
 FLUID_KEYS = {
@@ -59,7 +59,7 @@ def without_option(argv, option):
 
 
 def laminar_resistance(nu, rho, length=3.474, d=0.004):
-    """R = 128 mu l / (pi d^4), the DC resistance of eq. (1) (SPEC 2)."""
+    """R = 128 mu l / (pi d^4), the DC resistance of eq. (1) (model.md §2)."""
     return 128.0 * nu * rho * length / (math.pi * d**4)
 
 
@@ -75,7 +75,7 @@ def laminar_resistance(nu, rho, length=3.474, d=0.004):
 def test_fluid_json_matches_spec_table(capsys, depth_m, nu_cst, beta_gpa, rho):
     got = run_json(capsys, ["fluid", "--depth-m", f"{depth_m:g}"])
     assert set(got) == FLUID_KEYS
-    # SPEC 1 prints these to 3-4 significant figures and asks for 1 %.
+    # model.md §1 gives these to 3-4 significant figures; 1 % tolerance.
     np.testing.assert_allclose(got["nu_m2_per_s"] * 1e6, nu_cst, rtol=1e-2)
     np.testing.assert_allclose(got["beta_e_pa"] / 1e9, beta_gpa, rtol=1e-2)
     np.testing.assert_allclose(got["rho_kg_per_m3"], rho, rtol=1e-2)
@@ -123,7 +123,7 @@ def test_installed_module_runs_in_a_fresh_process():
     assert proc.returncode == 0, proc.stderr
     got = json.loads(proc.stdout)
     assert set(got) == FLUID_KEYS
-    # Same SPEC 1 tolerance as above; a fresh process sets float64 itself (CLI edge).
+    # Same 1 % tolerance as above; a fresh process sets float64 itself (CLI edge).
     np.testing.assert_allclose(got["beta_e_pa"], 0.70e9, rtol=1e-2)
 
 
@@ -159,10 +159,11 @@ def test_line_json_layout(ref_report):
 def test_line_reference_peak_matches_spec(ref_report):
     f_exact = ref_report["first_peak_hz"]["exact"]
     g_exact = ref_report["first_peak_gain"]["exact"]
-    # SPEC 2 prints 57.88 Hz / 4.548; allow its rounding plus the parabola refinement error.
+    # The exact line's first peak is 57.88 Hz / 4.548 (4 figures); allow their rounding plus
+    # the parabola refinement error.
     assert abs(f_exact - 57.88) <= 0.05
     assert abs(g_exact - 4.548) <= 0.01
-    # SPEC 2 acceptance for jw with n >= 4 at nu <= 93e-6: first peak within 2.5 %.
+    # Acceptance for jw with n >= 4 at nu <= 93e-6: first peak within 2.5 %.
     assert abs(ref_report["first_peak_hz"]["modal"] / f_exact - 1.0) <= 0.025
 
 
@@ -174,7 +175,7 @@ def test_line_response_at_peak_equals_peak_gain(ref_report):
 
 def test_exact_response_is_reciprocal(ref_report):
     ex = {k: np.array([complex(*p) for p in v]) for k, v in ref_report["exact"].items()}
-    # Exact line: H11 = H22 = sech(Gamma) and det H = sech^2 + tanh^2 = 1 (SPEC 2);
+    # Exact line: H11 = H22 = sech(Gamma) and det H = sech^2 + tanh^2 = 1 (model.md §2);
     # the entries span 1e-11 .. 3e11, so rounding leaves ~1e-12 in the determinant.
     np.testing.assert_allclose(ex["pd_pu"], ex["qu_qd"], rtol=1e-12)
     det = ex["pd_pu"] * ex["qu_qd"] - ex["pd_qd"] * ex["qu_pu"]
@@ -185,7 +186,7 @@ def test_line_dc_modal_is_laminar_resistance(ref_report):
     r = laminar_resistance(44e-6, 850.0)
     dc = np.array(ref_report["dc_modal"])
     assert dc.shape == (2, 2)
-    # G makes the modal DC gain exact (SPEC 2 asks 1e-12); 1e-10 leaves room for rounding.
+    # G makes the modal DC gain exact (model.md §3: to 1e-12); 1e-10 leaves room for rounding.
     np.testing.assert_allclose(dc[[0, 1, 0], [0, 1, 1]], [1.0, 1.0, -r], rtol=1e-10)
     # The zero entry, on the scale 1/R of a flow per pressure, to the same relative 1e-10.
     assert abs(dc[1, 0]) * r <= 1e-10
@@ -205,7 +206,7 @@ def test_line_from_depth_and_override(capsys):
     dc = run_json(capsys, base)["dc_modal"]
     # DC exact by construction of G (see above); here it checks which fluid was used.
     np.testing.assert_allclose(dc[0][1], -r_depth, rtol=1e-10)
-    # --nu on top of --depth-m overrides only the viscosity (SPEC 1: overridable).
+    # --nu on top of --depth-m overrides only the viscosity (model.md §1: overridable).
     dc_nu = run_json(capsys, [*base, "--nu", "93e-6"])["dc_modal"]
     r_nu = laminar_resistance(93e-6, float(props.rho_kg_per_m3))
     np.testing.assert_allclose(dc_nu[0][1], -r_nu, rtol=1e-10)
@@ -253,7 +254,7 @@ def test_plot_with_json_keeps_stdout_pure_json(capsys, tmp_path):
 
 
 def test_line_runs_with_a_depth_alone_and_plots_magnitude_and_phase(capsys, tmp_path):
-    # Issue 17: `hydrajax line --depth-m 6000 --plot F.png` needs no other option.
+    # `hydrajax line --depth-m 6000 --plot F.png` needs no other option.
     target = tmp_path / "bode.png"
     rc, out, err = run_cli(capsys, ["line", "--depth-m", "6000", "--plot", str(target)])
     assert rc == 0 and err == "", err

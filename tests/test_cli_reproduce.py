@@ -1,8 +1,13 @@
 """``hydrajax reproduce``: writes the report; accepts tuned gain files; one-line errors."""
 
+import pytest
+
 from hydrajax import cli, gains_io
 
 
+# slow: the whole 3-controller comparison through the CLI (270 s); the library path is covered
+# by test_reproduce.py
+@pytest.mark.slow
 def test_reproduce_writes_tables_and_figures(capsys, tmp_path):
     g = tmp_path / "eabc.yaml"
     gains_io.save_gains(g, gains_io.load_preset("paper_literal", "eabc"))

@@ -20,6 +20,8 @@ def run(capsys, *argv):
     return code, out, err
 
 
+# slow: a CLI subprocess (26 s)
+@pytest.mark.slow
 def test_simulate_json_matches_library(capsys, tmp_path):
     png = tmp_path / "run.png"
     code, out, _ = run(
@@ -39,8 +41,9 @@ def test_simulate_json_matches_library(capsys, tmp_path):
     )
     assert code == 0
     rep = json.loads(out)
-    assert set(rep["metrics"]) == {"M_e_n", "mu_n", "sigma_n"}
-    assert set(rep["metrics_estimated"]) == {"M_e_n", "mu_n", "sigma_n"}
+    # The paper's Table 4 indices and the whole-run ones (metrics.names).
+    assert set(rep["metrics"]) == {"M_e_n", "mu_n", "sigma_n", "never_settled"}
+    assert set(rep["metrics_estimated"]) == set(rep["metrics"])
     tr = simulate_closed_loop(
         plant_params_at_depth(4500.0),
         gains_io.load_preset("baseline", "pi"),
@@ -52,6 +55,8 @@ def test_simulate_json_matches_library(capsys, tmp_path):
     assert png.stat().st_size > 1000
 
 
+# slow: (22 s); the simulate command's argument and gain-file refusals stay
+@pytest.mark.slow
 def test_simulate_square_keys_and_gains_file(capsys, tmp_path):
     path = tmp_path / "g.yaml"
     gains_io.save_gains(path, gains_io.load_preset("baseline", "eabc"))
@@ -71,7 +76,14 @@ def test_simulate_square_keys_and_gains_file(capsys, tmp_path):
     assert code == 0
     rep = json.loads(out)
     assert rep["controller"] == "eabc"
-    assert set(rep["metrics"]) == {"t_s_s", "e_s_pct", "delta_pct"}
+    # Table 3's first-rising-phase indices, then the whole-run ones and where they were.
+    from hydrajax import metrics
+
+    assert list(rep["metrics"]) == list(metrics.names("square"))
+    assert {"t_s_s", "e_s_pct", "delta_pct", "overshoot_pct", "never_settled"} <= set(
+        rep["metrics"]
+    )
+    assert rep["metrics"]["n_edges"] == 1  # 10 s of the 0.05 Hz square: the rise alone
 
 
 @pytest.mark.parametrize(
@@ -125,7 +137,7 @@ def test_simulate_malformed_and_mismatched_gains(capsys, tmp_path):
     assert code == 2 and "holds 'pi' gains" in err
 
 
-# --- issue 17: noise, reference options, log, health, definitions, errors -----------------
+# --- noise, reference options, log, health, definitions, errors -----------------
 
 NOISY = [
     "simulate",
@@ -165,6 +177,8 @@ def noisy_run(tmp_path_factory):
     return {"log": log, "api": api, "clean": clean}
 
 
+# slow: a noisy CLI run shared with the next (15 s)
+@pytest.mark.slow
 def test_noise_options_change_the_metrics(capsys, noisy_run):
     code, out, err = run(capsys, *NOISY, "--json")
     rep = json.loads(out)
@@ -178,6 +192,8 @@ def test_noise_options_change_the_metrics(capsys, noisy_run):
     assert noisy["M_e_n"] > 2 * clean["M_e_n"] and noisy["sigma_n"] > 2 * clean["sigma_n"]
 
 
+# slow: shares it
+@pytest.mark.slow
 def test_log_out_round_trips_through_the_log_reader(noisy_run):
     from hydrajax import logs
 
@@ -195,6 +211,8 @@ def test_log_out_round_trips_through_the_log_reader(noisy_run):
     assert not np.array_equal(log.p1s_pa, np.asarray(tr.p1s_pa))  # noise is on
 
 
+# slow: (14 s)
+@pytest.mark.slow
 def test_json_reports_health_and_definitions(capsys):
     code, out, err = run(
         capsys,
@@ -217,6 +235,8 @@ def test_json_reports_health_and_definitions(capsys):
     assert rep["health"]["window_start_s"] == pytest.approx(4.0, abs=1e-12)  # sample times
 
 
+# slow: (12 s)
+@pytest.mark.slow
 def test_unhealthy_run_warns_on_one_stderr_line(capsys):
     # The baseline gains with the noisy sensors: error RMS ~240 N over the last second.
     argv = [*NOISY]

@@ -1,4 +1,4 @@
-"""Closed loop (issue 3): baseline stability, adaptation, gradients, vmap, references."""
+"""Closed loop: baseline stability, adaptation, gradients, vmap, references."""
 
 import jax
 import jax.numpy as jnp
@@ -63,6 +63,8 @@ def baseline_runs():
 
 
 @pytest.mark.parametrize("kind", CONTROLLER_KINDS)
+# slow: 3 controllers x 2 references x 3 depths, 20 s (51 s)
+@pytest.mark.slow
 def test_baseline_gains_are_stable_at_all_depths(baseline_runs, kind):
     for ref in ("square", "sine"):
         tr = baseline_runs[kind, ref]
@@ -76,6 +78,8 @@ def test_baseline_gains_are_stable_at_all_depths(baseline_runs, kind):
         assert np.all(np.asarray(m.M_e_n) < 400.0)  # acceptance: EFABC sine M_e < 400 N
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_pipeline_force_tracks_true_force_in_closed_loop(baseline_runs):
     tr = baseline_runs["efabc", "sine"]
     est_err = np.abs(np.asarray(tr.force_pipeline_n - tr.force_n)).max()
@@ -83,9 +87,11 @@ def test_pipeline_force_tracks_true_force_in_closed_loop(baseline_runs):
     assert est_err < 0.1 * port_err  # the paper's Figs. 8-10 point, measured here ~100x
 
 
+# slow: (50 s)
+@pytest.mark.slow
 def test_adaptation_helps_against_a_stiffer_oil():
     # At 11,000 m, true beta_e 1.8x the oil the controller assumes.  Measured on the fitted
-    # truth lines (issue 18): adaptation helps at 11,000 m (13.5 vs 24.7 N) and against a
+    # truth lines: adaptation helps at 11,000 m (13.5 vs 24.7 N) and against a
     # softer oil at 0 m (x0.6: 3.6 vs 27.3 N), but not against x1.8 at 0 m (9.73 vs 9.72 N;
     # with the old jw truth lines it did there, 11.4 vs 16.0 N), so the check runs deep.
     nominal = fluid_at_depth(11000.0)
@@ -111,6 +117,8 @@ def test_adaptation_helps_against_a_stiffer_oil():
 
 
 @pytest.mark.parametrize("how", ["vmap", "batch_last"])
+# slow: (27 s); batched against a loop stays for the sweep (test_sweep.py)
+@pytest.mark.slow
 def test_batched_over_depths_equals_separate_calls(how):
     ref = make_reference("sine", 1.0)
     c = ControllerParams(kind="efabc")
@@ -133,6 +141,8 @@ def test_batched_over_depths_equals_separate_calls(how):
         np.testing.assert_allclose(batched.u_ma[i], one.u_ma, rtol=0, atol=1e-9)
 
 
+# slow: compiles every controller kind's closed loop once more (81 s)
+@pytest.mark.slow
 def test_changing_gain_values_does_not_recompile(xla_compiles):
     ref = make_reference("sine", 0.2)
     p = plant_params_at_depth(0.0)
@@ -156,6 +166,8 @@ def test_changing_gain_values_does_not_recompile(xla_compiles):
     assert len(xla_compiles) == before
 
 
+# slow: (12 s)
+@pytest.mark.slow
 def test_nan_measurement_is_held_not_propagated():
     from hydrajax.control.controller import controller_init, controller_step
     from hydrajax.control.model import controller_model

@@ -1,4 +1,4 @@
-"""Closed-loop gradients w.r.t. every tunable (issue 3): finite, and equal to finite differences."""
+"""Closed-loop gradients w.r.t. every tunable: finite, and equal to finite differences."""
 
 import jax
 import jax.numpy as jnp
@@ -30,6 +30,8 @@ grad_loss = jax.jit(jax.grad(loss))
 
 
 @pytest.mark.parametrize("kind", CONTROLLER_KINDS)
+# slow: a differentiated 1 s closed loop per controller kind (70-190 s each)
+@pytest.mark.slow
 def test_gradient_finite_for_every_tunable(kind):
     g = grad_loss(ControllerParams(kind=kind))
     leaves, _ = jax.tree_util.tree_flatten_with_path(g)

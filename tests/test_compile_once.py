@@ -1,4 +1,4 @@
-"""One compiled program per shape (issue 15): inputs that differ only in weak typing or in
+"""One compiled program per shape: inputs that differ only in weak typing or in
 an inherited sharding must not make ``jit`` trace and compile a second program.
 
 A robust main job called its validation program first with the preset's Python floats

@@ -1,4 +1,4 @@
-"""The benchmark's yardstick (issue 15): the batch-last open-loop plant and the numba plant.
+"""The benchmark's yardstick: the batch-last open-loop plant and the numba plant.
 
 Both must compute the same thing as ``simulate_open_loop``; otherwise the speed ratio
 ``hydrajax bench`` reports compares different work.
@@ -60,7 +60,7 @@ def test_open_loop_batch_refuses_bad_arguments():
 
 @pytest.mark.slow  # numba compiles its parallel kernel (~20 s cold) beside the JAX reference
 def test_numba_plant_agrees_with_jax_to_1e9_over_one_second():
-    """Issue 15: the compiled plant's force within 1e-9 relative of the JAX plant over 1 s.
+    """The compiled plant's force within 1e-9 relative of the JAX plant over 1 s.
 
     Same rhs, same operation order, IEEE arithmetic on both sides (fastmath off); the
     differences left are XLA's own rounding choices (e.g. rsqrt), ~1e-13 per step, which

@@ -1,4 +1,4 @@
-"""Pipeline-model chamber-pressure estimate vs the truth on open-loop runs (SPEC 2, issue 3)."""
+"""Pipeline-model chamber-pressure estimate vs the truth on open-loop runs (model.md §8)."""
 
 import jax
 import jax.numpy as jnp
@@ -26,6 +26,8 @@ def run_front_end(depth_m, inflow_model="velocity_compression", freq_hz=5.0, amp
 
 
 @pytest.mark.parametrize("depth_m", [0.0, 4500.0, 11000.0])
+# slow: an open-loop 5 Hz run per depth (56 s)
+@pytest.mark.slow
 def test_pipeline_estimate_beats_valve_port_pressure(depth_m):
     y, e, model = run_front_end(depth_m)
     rms = lambda x: float(np.sqrt(np.mean(np.asarray(x) ** 2)))  # noqa: E731
@@ -37,6 +39,8 @@ def test_pipeline_estimate_beats_valve_port_pressure(depth_m):
     assert rms(e.force_n - y.force_n) * 3.0 < rms(f_port - y.force_n)
 
 
+# slow: (16 s)
+@pytest.mark.slow
 def test_estimate_exact_at_rest_and_finite():
     y, e, _ = run_front_end(4500.0, amp_ma=0.0)
     # At rest there is no flow: the estimate must equal the truth to rounding of 1e7 Pa.
@@ -44,8 +48,11 @@ def test_estimate_exact_at_rest_and_finite():
     np.testing.assert_allclose(e.force_n, y.force_n, atol=1e-4)
 
 
+# slow: (19 s); the estimator's accuracy against the port pressure is already slow, its rest
+# state stays in test_observer
+@pytest.mark.slow
 def test_inflow_forms_estimate_equally_well_where_both_are_stable():
-    # SPEC 2 asks which inflow form estimates better.  With the 4-mode jw estimator the
+    # model.md §8 offers two inflow forms; which estimates better?  With the 4-mode jw estimator the
     # velocity-only form is unstable (see test_observer); with 'linear' modes it is stable
     # at 0 m, which allows a like-for-like comparison.  Measured: 0.51 N (velocity) vs
     # 0.54 N (velocity + compression) RMS force error, against 131 N for the port force:

@@ -1,4 +1,4 @@
-"""Plant and sensor faults (issue 6): each scenario does what its documentation says, the
+"""Plant and sensor faults: each scenario does what its documentation says, the
 controller never turns a bad reading into a NaN command, and divergence is flagged."""
 
 import json
@@ -32,6 +32,8 @@ SURFACE = plant_params_at_depth(0.0)
 TS = 0.01
 
 
+# slow: (11 s); all-off = nominal bit for bit stays (test_scenarios.py)
+@pytest.mark.slow
 def test_default_scenario_is_the_healthy_rig_to_rounding():
     ref = make_reference("sine", 1.0)
     a = simulate_closed_loop(SURFACE, EFABC, ref)
@@ -50,6 +52,8 @@ def test_default_scenario_is_the_healthy_rig_to_rounding():
             np.testing.assert_allclose(x, y, rtol=0, atol=1e-11 * scale, err_msg=name)
 
 
+# slow: (14 s)
+@pytest.mark.slow
 def test_dropout_is_held_and_flagged_and_never_reaches_the_command():
     ref = make_reference("sine", 1.0)
     tr = simulate_closed_loop(SURFACE, EFABC, ref, faults=parse_fault("dropout:p1s:0.5"))
@@ -84,6 +88,8 @@ def test_sensor_freeze_saturation_and_drift_follow_their_definitions():
     np.testing.assert_allclose(float(before.p2s_pa), 7e6 + 2e5 * 0.4, rtol=1e-15)
 
 
+# slow: (113 s)
+@pytest.mark.slow
 def test_supply_sag_law_and_its_effect_on_the_chambers():
     f = parse_fault("supply-sag:0.8:1:0.1")
     p_s = 15e6
@@ -105,6 +111,8 @@ def test_supply_sag_law_and_its_effect_on_the_chambers():
     assert np.all(np.isfinite(np.asarray(sagged.u_ma)))
 
 
+# slow: (41 s)
+@pytest.mark.slow
 def test_stuck_spool_blocks_the_force_until_it_frees():
     ref = make_reference("square", 1.0)
     tr = simulate_closed_loop(SURFACE, PI, ref, faults=parse_fault("spool-stuck:0:0.3"))
@@ -125,6 +133,8 @@ def _open_loop_minimum_pressure(faults):
     return float(jnp.min(res.outputs.p1c_pa))
 
 
+# slow: the projection path with JAX autodiff (96 s)
+@pytest.mark.slow
 def test_cavitation_clamp_keeps_chambers_at_or_above_vapour_pressure():
     plant = plant_mod.build_plant(SURFACE)
     f = parse_fault("cavitation")
@@ -148,6 +158,8 @@ def test_cavitation_clamp_keeps_chambers_at_or_above_vapour_pressure():
     assert np.isfinite(float(g))
 
 
+# slow: its own fault program (136 s)
+@pytest.mark.slow
 def test_numerical_blow_up_is_flagged_with_its_time_never_silent():
     # One RK4 step per 10 ms on lines whose modes are ~1e4 rad/s: explicitly unstable.
     tr = simulate_closed_loop(
@@ -216,6 +228,8 @@ def test_every_documented_fault_parses_and_changes_its_field(kind):
     }, (spec, others)
 
 
+# slow: (15 s)
+@pytest.mark.slow
 def test_simulate_cli_reports_faults_and_rejects_bad_ones(capsys):
     run = ["simulate", "--depth-m", "0", "--reference", "sine", "--duration-s", "1"]
     code = cli.main([*run, "--controller", "efabc", "--fault", "dropout:p2s:0.5", "--json"])

@@ -1,4 +1,4 @@
-"""SPEC 0: the library runs in float32 (JAX's default) without NaN for the default scenarios.
+"""The library runs in float32 (JAX's default) without NaN for the default scenarios.
 
 The suite itself runs in float64 (conftest), so this check runs in a fresh interpreter.
 """
@@ -12,6 +12,9 @@ import textwrap
 import jax
 import numpy as np
 import pytest
+
+# The whole module is slow: a fresh float32 interpreter compiling the plant (114 s)
+pytestmark = pytest.mark.slow
 
 
 def test_open_loop_runs_in_float32_without_nan():
@@ -62,7 +65,7 @@ _ROBUST_WORKER = textwrap.dedent(
 
 @pytest.mark.slow  # two compiles of the robust value-and-grad, one per dtype (~3 min)
 def test_robust_loss_gradient_in_float32_is_finite_and_parallel_to_float64(tmp_path):
-    """Issue 15: the float32 path on the main job's robust loss gives finite values and a
+    """The float32 path on the main job's robust loss gives finite values and a
     gradient with cosine >= 0.99 against float64 (same sampled rigs, cast; the sensor
     noise drawn inside the loop differs between the dtypes, so the two are not the same
     sum: measured at 2 s windows, experiments/results/float32_robust.md)."""

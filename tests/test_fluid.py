@@ -1,4 +1,4 @@
-"""Fluid model (SPEC 1): expected values, differentiability, overrides."""
+"""Fluid model (model.md §1): expected values, differentiability, overrides."""
 
 import jax
 import jax.numpy as jnp
@@ -14,14 +14,14 @@ from hydrajax.physics import fluid
 )
 def test_expected_values_within_one_percent(depth_m, nu_cst, beta_gpa, rho):
     f = fluid.fluid_at_depth(depth_m)
-    # SPEC 1 prints these to 3-4 significant figures and asks for 1 %.
+    # model.md §1 gives these to 3-4 significant figures; 1 % tolerance.
     np.testing.assert_allclose(f.nu_m2_per_s * 1e6, nu_cst, rtol=1e-2)
     np.testing.assert_allclose(f.beta_e_pa / 1e9, beta_gpa, rtol=1e-2)
     np.testing.assert_allclose(f.rho_kg_per_m3, rho, rtol=1e-2)
 
 
 def test_barus_law_reproduces_paper_viscosities():
-    # SPEC 1: the Barus fit reproduces the paper's two data points within 0.1 %.
+    # model.md §1: the Barus fit reproduces the paper's two data points within 0.1 %.
     np.testing.assert_allclose(fluid.kinematic_viscosity_m2_per_s(45e6) * 1e6, 92.96, rtol=1e-3)
     np.testing.assert_allclose(fluid.kinematic_viscosity_m2_per_s(115e6) * 1e6, 297.74, rtol=1e-3)
 

@@ -1,4 +1,4 @@
-"""The optional front-end terms (issue 14): DC anchor of the pipeline force, measurement
+"""The optional front-end terms: DC anchor of the pipeline force, measurement
 pre-filters.  Off by default, so every gain file without them runs as before."""
 
 from __future__ import annotations
@@ -66,6 +66,8 @@ def stiff_rig_runs():
     return simulate_closed_loop_batch(truth, ctrl, ref, controller_plant=nominal)
 
 
+# slow: stiff-rig closed loops (21 s); the pre-filter's exact lag stays
+@pytest.mark.slow
 def test_dc_anchor_removes_the_slow_force_bias_of_a_stiffness_mismatch(stiff_rig_runs):
     # The finding behind the anchor: with the load twice as stiff as the model, the ESO's
     # disturbance estimate settles through the line resistance (a ~2e5 N s/m damper on the
@@ -76,9 +78,11 @@ def test_dc_anchor_removes_the_slow_force_bias_of_a_stiffness_mismatch(stiff_rig
     f = np.asarray(stiff_rig_runs.force_n)
     off, on = f[0, 200:300], f[1, 200:300]  # 2-3 s after the step
     assert np.max(np.abs(off - 4000.0)) > 0.5 * 4000.0
-    assert np.max(np.abs(on - 4000.0)) < 0.05 * 4000.0  # SPEC 6's settling band
+    assert np.max(np.abs(on - 4000.0)) < 0.05 * 4000.0  # the settling band of model.md §13
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_anchor_off_is_the_paper_front_end(stiff_rig_runs):
     # Off, the force the law used (diagnostic force_pipeline_n) is the pipeline estimate
     # itself: at 3 s it is on the reference while the true force is not (the bias above).
@@ -118,7 +122,7 @@ def test_bad_front_end_entries_name_the_key(tmp_path, text, key):
 
 
 def test_estimator_on_fitted_lines_is_the_fitted_model_and_stays_close_to_jw():
-    # Issue 18: ControllerParams.estimator_lines picks the estimator's line model.  The
+    # ControllerParams.estimator_lines picks the estimator's line model.  The
     # closed loop must build the controller from exactly that model, and on the ideal rig
     # the two estimators give nearly the same tracking (the line model is one part of the
     # front end; the DC is exact in both), so a large difference would be a wiring error.

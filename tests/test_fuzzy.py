@@ -89,7 +89,7 @@ def test_rule_base_equals_table_1():
 def test_default_memberships_cross_at_one_half():
     fp = fuzzy.default_fuzzy_params()
     mu = fuzzy.memberships(jnp.asarray(-5.0), fp.centres_in[0], fp.widths_in[0])
-    # SPEC 5: neighbours (2 apart) cross at 0.5 halfway between centres.
+    # model.md §11 defaults: neighbours (2 apart) cross at 0.5 halfway between centres.
     np.testing.assert_allclose(mu[0], 0.5, rtol=1e-12)
     np.testing.assert_allclose(mu[1], 0.5, rtol=1e-12)
 

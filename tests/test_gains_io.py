@@ -1,4 +1,4 @@
-"""Gain files (SPEC 8): exact round trips, shipped presets, atomic writes, strict loading."""
+"""Gain files (gains/v1 schema): exact round trips, shipped presets, atomic writes, strict load."""
 
 from __future__ import annotations
 
@@ -152,7 +152,7 @@ def test_save_load_round_trip_is_bit_exact(tmp_path, kind):
     loaded = gains_io.load_gains(path)
     assert_bitwise_equal(loaded.params, file_view(params))
     assert loaded.partial is True
-    # Recorded metrics come back exactly (SPEC 8), +inf settling time and -0.0 included.
+    # Recorded metrics come back exactly, +inf settling time and -0.0 included.
     assert loaded.metrics == METRICS
     assert math.copysign(1.0, loaded.metrics["4500m"]["after"]["square"]["delta_pct"]) == -1.0
     for k, v in PROVENANCE.items():
@@ -200,7 +200,7 @@ def test_options_default_when_absent(tmp_path):
     loaded = gains_io.load_gains(write_doc(tmp_path, doc))
     d = ControllerParams()
     assert loaded.params.inflow_model == d.inflow_model and loaded.params.adapt == d.adapt
-    # Files from before issue 18 name no estimator lines: they ran the paper's jw.
+    # Files from before `fitted` lines name no estimator lines: they ran the paper's jw.
     assert loaded.params.estimator_lines == "jw"
     assert loaded.partial is False
 

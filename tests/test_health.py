@@ -124,6 +124,8 @@ def test_short_run_is_judged_on_divergence_and_saturation_only():
     assert not h.healthy and h.numbers["saturating"] and not h.numbers["oscillating"]
 
 
+# slow: (9 s)
+@pytest.mark.slow
 def test_health_arrays_vmap_equals_single_runs():
     runs = [
         fake_run(),
@@ -205,6 +207,8 @@ def _row(traj, i, n_samples=None):
     return jax.tree_util.tree_map(lambda x: x[i, :n_samples], traj)
 
 
+# slow: 20 s EFABC runs (25 s)
+@pytest.mark.slow
 def test_issue_limit_cycle_is_unhealthy(efabc_runs):
     traj, names = efabc_runs
     i = len(names) + names.index("issue rig sine")  # the tuned set is the second block
@@ -220,6 +224,8 @@ def test_issue_limit_cycle_is_unhealthy(efabc_runs):
     assert base.healthy, base.reasons
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_shipped_efabc_gains_are_healthy_on_the_paper_rig(efabc_runs):
     traj, names = efabc_runs
     n = len(names)

@@ -1,4 +1,4 @@
-"""Interruptions of ``hydrajax tune`` in real subprocesses (issue 6).
+"""Interruptions of ``hydrajax tune`` in real subprocesses.
 
 * SIGKILL at random moments never leaves a truncated or invalid gain YAML, CSV log, report
   or checkpoint at the target paths (every write is temp file + ``os.replace``);
@@ -27,6 +27,9 @@ import pytest
 import yaml
 
 from hydrajax import gains_io
+
+# The whole module is slow: six `hydrajax tune` subprocesses with kills (300 s)
+pytestmark = pytest.mark.slow
 
 # A tiny job: PI at two depths, 0.5 s windows, a checkpoint after every iteration so that
 # the kills land between, during and after checkpoint writes.  Every kill is triggered

@@ -1,4 +1,4 @@
-"""The package's import graph: floors without cycles or upward arrows (STYLE 6, issue 13).
+"""The package's import graph: floors without cycles or upward arrows (STYLE 6).
 
 Read from the source with ``ast`` (function-level imports included), so a lazy import
 cannot hide an upward arrow.  Nothing is imported or run.
@@ -158,7 +158,7 @@ def test_no_import_cycle():
 
 
 def test_private_names_are_not_used_across_modules():
-    # bench and the CLI use public functions only (issue 13): no ``mod._name`` access to
+    # bench and the CLI use public functions only: no ``mod._name`` access to
     # another hydrajax module's private function.
     offenders = []
     for path in ROOT.rglob("*.py"):

@@ -1,4 +1,4 @@
-"""Transmission line (SPEC 2): exact model, Bessel ratio, modal approximation, causalities."""
+"""Transmission line (model.md §2-3): exact model, Bessel ratio, modal approximation, causality."""
 
 import jax
 import jax.numpy as jnp
@@ -9,7 +9,7 @@ from scipy import special
 from hydrajax.physics import line
 from hydrajax.physics.fluid import FluidProps
 
-# SPEC 2 reference conditions (rho = 850, beta_e = 7e8) and the three viscosities.
+# Reference conditions of the exact-line checks (rho = 850, beta_e = 7e8) and the three viscosities.
 NUS = (44e-6, 93e-6, 298e-6)
 
 
@@ -75,7 +75,7 @@ def test_exact_dc_limit_is_laminar_resistance(nu):
     h = np.asarray(line.exact_transfer_eq1(1e-9j, c))
     r = float(c.resistance_pa_s_per_m3)
     mu = nu * 850.0
-    # R = 8 Z0 Dn = 128 mu l / (pi d^4) (SPEC 2), exact identity.
+    # R = 8 Z0 Dn = 128 mu l / (pi d^4) (model.md §2), exact identity.
     np.testing.assert_allclose(r, 128 * mu * 3.474 / (np.pi * 0.004**4), rtol=1e-12)
     # At omega = 1e-9 rad/s the deviation from DC is O(s_bar) ~ 1e-10.
     np.testing.assert_allclose(h[0, 0], 1.0, atol=1e-8)
@@ -89,7 +89,7 @@ def test_exact_dc_limit_is_laminar_resistance(nu):
 )
 def test_exact_first_resonance_matches_spec(nu, f_ref, g_ref):
     f_pk, g_pk = exact_peak(nu)
-    # SPEC prints 4 significant figures; acceptance asks +-0.05 Hz and +-0.01 in gain.
+    # The reference values have 4 significant figures; acceptance asks +-0.05 Hz and +-0.01 in gain.
     assert abs(f_pk - f_ref) < 0.05
     assert abs(g_pk - g_ref) < 0.01
 
@@ -123,14 +123,14 @@ def test_modal_dc_gain_wrong_without_g():
 def test_jw_first_peak_within_2p5_percent(nu, n):
     f_exact, _ = exact_peak(nu)
     f_modal, _ = modal_peak(nu, n)
-    assert abs(f_modal / f_exact - 1.0) < 0.025  # SPEC 2 / acceptance
+    assert abs(f_modal / f_exact - 1.0) < 0.025  # acceptance: jw within 2.5 % at n >= 4
 
 
 def test_jw_peak_error_falls_with_modes_at_high_viscosity():
     f_exact, _ = exact_peak(298e-6)
     errs = [abs(modal_peak(298e-6, n)[0] / f_exact - 1.0) for n in (2, 4, 8)]
     assert errs[0] > errs[1] > errs[2]
-    assert errs[2] < 0.06  # acceptance: below 6 % at n = 8 (SPEC: about 5.3 %)
+    assert errs[2] < 0.06  # acceptance: below 6 % at n = 8 (expected: about 5.3 %)
 
 
 @pytest.mark.parametrize("nu", NUS)
@@ -160,7 +160,7 @@ def test_eq2_is_the_mirror_of_eq1():
     np.testing.assert_allclose(h2, t @ h1 @ t, rtol=1e-12, atol=0)
     dc2 = np.asarray(line.modal_dc_gain(m2))
     np.testing.assert_allclose(dc2[0, 1] / r, 1.0, rtol=1e-12)  # positive line resistance
-    assert float(m2.g[0, 1]) < 0.0  # SPEC 2: G'_12 < 0
+    assert float(m2.g[0, 1]) < 0.0  # model.md §3: G'_12 < 0
 
 
 def test_modal_rest_state_matches_spec_formula():
@@ -190,6 +190,8 @@ def test_linear_method_has_unit_factors_and_jw_factors_exceed_one():
         line.modal_factors(0.04, 4, "bogus")
 
 
+# slow: (58 s)
+@pytest.mark.slow
 def test_modal_matrices_differentiable_in_viscosity():
     def peak_damping(nu):
         m = line.modal_line_eq1(consts(nu), 6)
@@ -204,7 +206,7 @@ def test_modal_matrices_differentiable_in_viscosity():
 
 
 # ----------------------------------------------------------------------------------------
-# Method `fitted` (issue 18): exact poles, fitted residues, friction block
+# Method `fitted`: exact poles, fitted residues, friction block
 # ----------------------------------------------------------------------------------------
 
 BAND_HZ = np.linspace(0.5, 200.0, 2000)  # the issue's band, 0.1 Hz spacing
@@ -228,7 +230,7 @@ def normalised_errors(nu, n, method="fitted", beta=7e8):
 @pytest.mark.parametrize("nu", NUS)
 def test_fitted_converges_to_exact_line_in_all_four_entries(nu):
     errs = {n: normalised_errors(nu, n) for n in (2, 4, 6, 8, 16)}
-    # Acceptance (issue 18): <= 2 % at n = 6 and <= 0.5 % at n = 16 on every entry
+    # Acceptance: <= 2 % at n = 6 and <= 0.5 % at n = 16 on every entry
     # (measured: <= 1.2 % and <= 0.06 %, experiments/results/line_fitted.md).
     assert np.all(errs[6] <= 0.02), errs[6]
     assert np.all(errs[16] <= 0.005), errs[16]

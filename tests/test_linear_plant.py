@@ -1,4 +1,4 @@
-"""The assembled plant's lines against the exact (Bessel) line, in the whole chain (issue 18).
+"""The assembled plant's lines against the exact (Bessel) line, in the whole chain.
 
 ``studies.line_chain`` linearises the JAX plant at rest (lines and all) and solves the same
 linear chain with the exact eq. (1) line (``exact_transfer_eq1``, itself checked against an
@@ -16,6 +16,10 @@ from hydrajax.excitation import standard_command_ma
 from hydrajax.physics import plant as plant_mod
 from hydrajax.simulate import DEFAULT_SUBSTEPS, SimConfig, simulate_open_loop
 from hydrajax.studies import line_chain as lc
+
+# The whole module is slow: linearised plants with 6-mode lines and the exact-line chain, 4000
+# frequencies (40 s)
+pytestmark = pytest.mark.slow
 
 FREQ_HZ = np.linspace(0.5, 200.0, 4000)  # the issue's band; 0.05 Hz steps resolve the peaks
 
@@ -41,7 +45,7 @@ def test_fitted_plant_matches_the_exact_line_chain(responses):
     assert lc.normalised_error(fit, exact) < 0.01, depth
     # Pointwise too (measured <= 0.9 %): the low-frequency plateau is not hidden by the peak.
     assert np.max(np.abs(fit / exact - 1.0)) < 0.02, depth
-    # The chain's first resonance within 0.5 % (issue 18's peak bound; grid step 0.1 %).
+    # The chain's first resonance within 0.5 % (the peak bound; grid step 0.1 %).
     f_exact = lc.resonance_peaks_hz(FREQ_HZ, exact)[0]
     f_fit = lc.resonance_peaks_hz(FREQ_HZ, fit)[0]
     assert abs(f_fit / f_exact - 1.0) < 0.005, (depth, f_fit, f_exact)
@@ -75,9 +79,9 @@ def test_exact_chain_agrees_with_the_modal_chain_as_modes_are_added():
 
 @pytest.mark.parametrize("depth_m", [0.0, 11000.0])
 def test_fitted_lines_keep_the_default_substeps_accurate(depth_m):
-    # Issue 18 item 2: the fitted realisation adds a real "friction" block per line (a fast
+    # The fitted realisation adds a real "friction" block per line (a fast
     # first-order pole at s l/c = -Dn j_{2,1}^2); the plant must stay explicit and the default
-    # RK4 substep accurate.  SPEC 3 budget: force within 1e-4 x 4000 N of a 4x finer run.
+    # RK4 substep accurate.  model.md §6 budget: force within 1e-4 x 4000 N of a 4x finer run.
     params = plant_mod.plant_params_at_depth(depth_m, modal_method="fitted")
     u = standard_command_ma(20.0)
     coarse = simulate_open_loop(params, u, SimConfig(n_substeps=DEFAULT_SUBSTEPS))

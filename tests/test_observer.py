@@ -56,7 +56,7 @@ def test_eso_estimates_converge_to_constant_disturbance(w0):
     np.testing.assert_allclose(hist[:, 0], ref[:, 1], atol=1e-9 * d2 / w0)  # velocity error
     np.testing.assert_allclose(hist[:, 1] - d2, ref[:, 2], atol=1e-9 * d2)  # disturbance
     # Converged: disturbance within 1 % and velocity error within 1 % of d2/w0 (its natural
-    # scale; the true velocity is 0) by t = 12/w0.  SPEC's "1 % after 5/w0" cannot hold:
+    # scale; the true velocity is 0) by t = 12/w0.  A "1 % after 5/w0" target cannot hold:
     # even the ideal triple pole gives e^-5 (1 + 5 + 12.5) = 12.5 % there, and theta2 = b/m
     # splits the triple pole so the slowest mode is slower still (-4.5 1/s at w0 = 10).
     assert abs(hist[-1, 1] - d2) < 0.01 * d2
@@ -72,6 +72,8 @@ def test_fused_front_end_stable(depth_m, w0):
     assert rho < 1.0  # exact discretisation of a Hurwitz system
 
 
+# slow: (8 s: the only user of the velocity-only front end); its stable twin stays
+@pytest.mark.slow
 def test_velocity_only_inflow_makes_the_fused_front_end_unstable_at_0m():
     # Documented finding (estimator.py): with Q_d = A v_hat only, the truncated jw line
     # model loaded by the estimated mass is unstable; the compression form fixes it.
@@ -92,6 +94,8 @@ def test_front_end_rest_state_reproduces_measured_pressures():
     np.testing.assert_allclose(s2.z, s.z, rtol=1e-9, atol=1e-12)
 
 
+# slow: (11 s)
+@pytest.mark.slow
 def test_front_end_gradient_in_w0_finite():
     def f(w0):
         mats = est.frontend_matrices(w0, MODEL)

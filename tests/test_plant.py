@@ -1,4 +1,4 @@
-"""Plant (SPEC 3): rest state, mass balance, RK4 order, substeps, vmap, gradients, NaN safety."""
+"""Plant (model.md §6): rest state, mass balance, RK4 order, substeps, vmap, grads, NaN safety."""
 
 from typing import NamedTuple
 
@@ -22,11 +22,11 @@ DEPTHS_M = (0.0, 4500.0, 11000.0)
 def test_rest_state_stays_put(depth_m):
     res = simulate_open_loop(plant_params_at_depth(depth_m), jnp.zeros(100))
     f = np.asarray(res.outputs.force_n)
-    # SPEC 3 initial state: F = 0 and P1 + P2 = P_s; acceptance: drift < 1e-6 N over 1 s.
+    # model.md §6 initial state: F = 0 and P1 + P2 = P_s; acceptance: drift < 1e-6 N over 1 s.
     assert abs(f[0]) < 1e-6
     assert np.max(np.abs(f - f[0])) < 1e-6
-    np.testing.assert_allclose(res.outputs.p1c_pa[0], 6.637e6, rtol=1e-4)  # SPEC: 6.637 MPa
-    np.testing.assert_allclose(res.outputs.p2c_pa[0], 8.363e6, rtol=1e-4)  # SPEC: 8.363 MPa
+    np.testing.assert_allclose(res.outputs.p1c_pa[0], 6.637e6, rtol=1e-4)  # model.md §6: 6.637 MPa
+    np.testing.assert_allclose(res.outputs.p2c_pa[0], 8.363e6, rtol=1e-4)  # model.md §6: 8.363 MPa
     # No flow, so the valve-port pressure equals the chamber pressure (rounding only).
     np.testing.assert_allclose(res.outputs.p1s_pa, res.outputs.p1c_pa, rtol=1e-12)
 
@@ -125,10 +125,12 @@ def test_default_substeps_within_1e4_of_a_4x_finer_run(depth_m):
     u = standard_command_ma(20.0)
     coarse = simulate_open_loop(params, u, SimConfig(n_substeps=DEFAULT_SUBSTEPS))
     fine = simulate_open_loop(params, u, SimConfig(n_substeps=4 * DEFAULT_SUBSTEPS))
-    # SPEC 3: the default must keep the force within 1e-4 * 4000 N of a 4x finer run.
+    # model.md §6: the default must keep the force within 1e-4 * 4000 N of a 4x finer run.
     assert float(jnp.max(jnp.abs(coarse.outputs.force_n - fine.outputs.force_n))) < 0.4
 
 
+# slow: (13 s)
+@pytest.mark.slow
 def test_vmap_over_depth_equals_loop():
     depths = jnp.array(DEPTHS_M)
     u = standard_command_ma(1.0)
@@ -149,6 +151,9 @@ def _loss(beta_e, nu, scale):
     return jnp.mean((res.outputs.force_n / 1000.0) ** 2) + jnp.mean(res.outputs.p1s_pa / 1e7)
 
 
+# slow: differentiated plant runs (44 s); the closed-loop gradients are checked by test_tune.py
+# and test_robust.py
+@pytest.mark.slow
 def test_gradients_match_central_differences():
     x = np.array([7.6e8, 93e-6, 3.0])
     grad = np.asarray(jax.grad(lambda v: _loss(v[0], v[1], v[2]))(jnp.asarray(x)))
@@ -185,6 +190,8 @@ def test_no_nan_at_zero_spool_and_zero_pressure_difference():
     assert q1 < 0  # P_1s above supply pushes oil back into the supply edge, not clipped
 
 
+# slow: (13 s)
+@pytest.mark.slow
 def test_gradient_through_spool_zero_crossing_is_finite():
     def loss(amp):
         # A sine command makes the spool cross zero repeatedly.

@@ -1,5 +1,5 @@
 """``SimConfig.plant_precision="float32"``: the plant's RK4 substeps in float32, the
-controller and the trajectory in float64 (issue 15, "float32 forward with float64 where it
+controller and the trajectory in float64 ("float32 forward with float64 where it
 matters").
 
 The whole-float32 closed loop is not an option: its force departs from float64's by up
@@ -26,7 +26,7 @@ from hydrajax.references import make_reference
 from hydrajax.simulate import SimConfig
 
 DEPTHS_M = (0.0, 4500.0, 11000.0)
-BUDGET_N = 0.4  # SPEC 3: the default integration's force error budget, 1e-4 x 4000 N
+BUDGET_N = 0.4  # model.md §6: the default integration's force error budget, 1e-4 x 4000 N
 
 
 def _runs(config: SimConfig, horizon_s: float = 1.0, gains=None):

@@ -1,4 +1,4 @@
-"""Property tests (hypothesis, issue 6).
+"""Property tests (hypothesis).
 
 * Random valid plant / controller parameters inside their documented ranges give finite
   trajectories and finite gradients over 1 s.
@@ -13,6 +13,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -70,6 +71,8 @@ def _loss_and_grad(z, depth_m, temperature_c, beta_scale, stiffness_scale, suppl
     supply_pa=st.floats(10e6, 21e6),  # rated range of the pump around P_s = 15 MPa
     gain_step=st.lists(st.floats(-0.7, 0.7), min_size=Z0.size, max_size=Z0.size),
 )
+# slow: hypothesis draws of closed-loop runs and gradients (28 s)
+@pytest.mark.slow
 def test_random_valid_parameters_give_finite_runs_and_gradients(
     depth_m, temperature_c, beta_scale, stiffness_scale, supply_pa, gain_step
 ):

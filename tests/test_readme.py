@@ -30,6 +30,9 @@ def cli_call_after(all_blocks: list[tuple[str, str]], index: int) -> list[str]:
     raise AssertionError("no `hydrajax simulate` block after the Python example")
 
 
+# slow: (25 s): a 20 s closed loop through the Python API and the CLI; the API's own tests
+# (test_api.py) stay
+@pytest.mark.slow
 def test_readme_python_example_matches_the_cli(capsys, monkeypatch):
     monkeypatch.chdir(ROOT)  # the example names files relative to the repository
     all_blocks = blocks((ROOT / "README.md").read_text(encoding="utf-8"))

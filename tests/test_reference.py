@@ -1,9 +1,9 @@
-"""Independent reference: the JAX plant vs a numpy ODE integrated by scipy DOP853 (issue 2).
+"""Independent reference: the JAX plant vs a numpy ODE integrated by scipy DOP853.
 
-``tests/reference_plant.py`` re-implements SPEC 2-3 from scratch in numpy (its own line
+``tests/reference_plant.py`` re-implements model.md §2-6 from scratch in numpy (its own line
 matrices, with scipy's Bessel functions for the `jw` factors) and integrates it with
 adaptive DOP853 at rtol 1e-12, restarting at each ZOH command jump.  The reference knows only
-the paper's `jw` lines, so this check pins ``modal_method="jw"`` (issue 18: the truth plant's
+the paper's `jw` lines, so this check pins ``modal_method="jw"`` (the truth plant's
 default is `fitted`; its cross-check is the linearised plant against exact lines,
 tests/test_linear_plant.py).
 """
@@ -17,7 +17,16 @@ from hydrajax.physics.plant import plant_params_at_depth
 from hydrajax.simulate import REFERENCE_SUBSTEPS, SimConfig, simulate_open_loop
 
 
-@pytest.mark.parametrize("depth_m", [0.0, 4500.0, 11000.0])
+# slow: 4,500 and 11,000 m (8 s each, a reference solve per depth); 0 m stays in the default
+# suite.
+@pytest.mark.parametrize(
+    "depth_m",
+    [
+        0.0,
+        pytest.param(4500.0, marks=pytest.mark.slow),
+        pytest.param(11000.0, marks=pytest.mark.slow),
+    ],
+)
 def test_jax_plant_matches_scipy_dop853(depth_m):
     params = plant_params_at_depth(depth_m, modal_method="jw")
     u = np.asarray(standard_command_ma(1.0, scale=3.0))  # 1 s, force swings of ~2 kN

@@ -49,6 +49,8 @@ def _scale(field: str, single: np.ndarray, plant) -> float:
     return own
 
 
+# slow: the separate runs (25 s)
+@pytest.mark.slow
 def test_batched_equals_separate_runs(result):
     ref = make_reference(REFERENCE, DURATION_S)
     for kind in KINDS:
@@ -74,6 +76,8 @@ def test_batched_equals_separate_runs(result):
                 np.testing.assert_allclose(b, s, rtol=0.0, atol=1e-9 * scale, err_msg=field)
 
 
+# slow: the three-controller comparison (29 s) and the checks on it
+@pytest.mark.slow
 def test_metrics_match_metrics_module(result):
     for kind in KINDS:
         tr = result["trajectories"][kind][REFERENCE]
@@ -89,6 +93,8 @@ def test_metrics_match_metrics_module(result):
                 ), name
 
 
+# slow: shares it
+@pytest.mark.slow
 def test_tables_have_no_nan(result):
     text = reproduce.table3_markdown(result) + reproduce.table3_markdown(result, on="estimated")
     text += reproduce.diagnostics_markdown(result, REFERENCE)
@@ -106,6 +112,8 @@ def test_format_value_conventions():
     assert reproduce.format_value("mu_n", math.nan, True) == "n/a"
 
 
+# slow: shares it (4 s)
+@pytest.mark.slow
 def test_write_report_writes_files(result, tmp_path):
     paths = reproduce.write_report(result, tmp_path / "out", "test", "a note")
     names = sorted(p.split("/")[-1] for p in paths)
@@ -141,6 +149,8 @@ def test_rejects_unknown_reference():
         reproduce.run_comparison({"pi": ControllerParams(kind="pi")}, references=("ramp",))
 
 
+# slow: shares it
+@pytest.mark.slow
 def test_batched_call_is_one_compile_per_kind(result, xla_compiles):
     # A second comparison with other gain values of the same kinds compiles nothing new:
     # the batch's programs and the indices are reused (values are arguments, not constants).
@@ -151,6 +161,8 @@ def test_batched_call_is_one_compile_per_kind(result, xla_compiles):
     assert xla_compiles == []
 
 
+# slow: shares it (4 s)
+@pytest.mark.slow
 def test_diverged_run_is_reported_not_nan(result, tmp_path):
     # Fake a divergence of EFABC at 11,000 m from sample 50 on (no new simulation needed).
     bad = copy.deepcopy(result)

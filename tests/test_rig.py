@@ -1,4 +1,4 @@
-"""Rig files (schema hydrajax.rig/v1, issue 16): round trips, derived quantities, bad files."""
+"""Rig files (schema hydrajax.rig/v1): round trips, derived quantities, bad files."""
 
 import dataclasses
 import json
@@ -54,7 +54,7 @@ def test_modified_rig_round_trips_and_changes_the_plant(tmp_path):
     assert back == r
     assert rig.content_hash(back) == rig.content_hash(r) != rig.content_hash(rig.Rig())
     p = back.plant_params(0.0)
-    # beta_e_scale multiplies the depth model's bulk modulus (exactly; SPEC 1 oil otherwise).
+    # beta_e_scale multiplies the depth model's bulk modulus (exactly; model.md §1 oil otherwise).
     assert float(p.fluid.beta_e_pa) == 0.8 * float(plant_params_at_depth(0.0).fluid.beta_e_pa)
     assert float(p.line.length_m) == 10.0 and p.modal_method == "fitted"
 
@@ -94,7 +94,7 @@ def test_derived_quantities_follow_their_formulas():
     c = base.cylinder
     k_h = d0["oil_beta_e_pa"] * (c.a1_m2**2 / c.v10_m3 + c.a2_m2**2 / c.v20_m3)
     assert d0["hydraulic_stiffness_n_per_m"] == pytest.approx(k_h, rel=1e-12)
-    # Full-spool flow of one edge at Ps / 2 (SPEC 3 orifice law); 4.59 L/min on Table 2.
+    # Full-spool flow of one edge at Ps / 2 (model.md §4 orifice law); 4.59 L/min on Table 2.
     assert d0["valve_flow_full_m3_per_s"] * 6e4 == pytest.approx(4.594, abs=1e-3)
 
 
@@ -154,6 +154,8 @@ def test_missing_rig_file_and_bad_template_path_exit_2(capsys, tmp_path):
     assert code == 2 and "--out" in err and err.count("\n") == 1
 
 
+# slow: three CLI runs (18 s); the rig's plant equals the default's bit for bit stays
+@pytest.mark.slow
 def test_simulate_with_the_template_rig_equals_the_default_and_a_10_m_line_differs(
     capsys, tmp_path
 ):
@@ -177,6 +179,8 @@ def test_simulate_with_the_template_rig_equals_the_default_and_a_10_m_line_diffe
     assert outs["long"]["metrics"]["M_e_n"] > outs["default"]["metrics"]["M_e_n"] * 1.1
 
 
+# slow: three 2-point sweep batches (30 s)
+@pytest.mark.slow
 def test_sweep_with_the_template_rig_equals_the_default_and_follows_a_changed_rig():
     from hydrajax import gains_io
     from hydrajax.studies import sweep
@@ -193,7 +197,7 @@ def test_sweep_with_the_template_rig_equals_the_default_and_follows_a_changed_ri
     assert np.all(changed["sine"]["M_e_n"] > default["sine"]["M_e_n"])
 
 
-# --- rigs in the robust job, verification, reproduce and bench (issue 16, 2) ------------
+# --- rigs in the robust job, verification, reproduce and bench ------------
 
 
 def _long_rig(**changes):
@@ -231,7 +235,7 @@ def test_paper_rig_keeps_the_spec9_ranges_to_the_bit_and_another_rig_moves_them(
     # Keys given in a block stay absolute; the rest are the rig's.
     given = _long_rig().uncertainty_ranges({"coulomb_n": [0, 50]})
     assert given.coulomb_n == (0.0, 50.0) and given.line_lengths_m == r.line_lengths_m
-    # A rig file that states its sensors replaces SPEC 9's noise by them.
+    # A rig file that states its sensors replaces the noise of model.md §15 by them.
     noisy = _long_rig(sensors=dataclasses.replace(rig.Rig().sensors, noise_p_pa=5e4))
     assert noisy.uncertainty_ranges().noise_p_pa == (5e4, 5e4)
 
@@ -295,8 +299,8 @@ def test_gains_from_another_rig_warn_in_one_line_and_the_same_rig_is_silent():
     assert rig.gains_rig_warning({}, None, "g.yaml") is None
     msg = rig.gains_rig_warning({}, long, "g.yaml")
     assert "g.yaml" in msg and "ten-metre lines" in msg and "\n" not in msg
-    # A file tuned on the paper's rig with the paper's `jw` truth lines (before issue 18
-    # made `fitted` the default) names the line model that differs.
+    # A file tuned on the paper's rig with the paper's `jw` truth lines (before
+    # `fitted` became the default) names the line model that differs.
     jw_paper = rig.provenance(rig.Rig(modal_method="jw"))
     msg = rig.gains_rig_warning({"rig": jw_paper}, None, "g.yaml")
     assert "truth lines jw, n = 6, here fitted, n = 6" in msg and "\n" not in msg
@@ -317,6 +321,8 @@ def test_tune_verify_reproduce_refuse_a_bad_rig_in_one_line(capsys, tmp_path):
         assert err.count("\n") == 1 and "valve.k_qq" in err and "did you mean 'k_q'" in err, err
 
 
+# slow: a quick robust tune, two verifications and a reproduce on a 10 m rig (6 min)
+@pytest.mark.slow
 def test_tune_verify_and_reproduce_run_on_a_modified_rig(capsys, tmp_path):
     long = _long_rig()
     rig.save_rig(tmp_path / "long.yaml", long)

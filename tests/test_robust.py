@@ -1,4 +1,4 @@
-"""Robust tuning loss (issue 14): spec penalties, the risk measure, its gradient.
+"""Robust tuning loss: spec penalties, the risk measure, its gradient.
 
 The penalty and risk tests run on synthetic trajectories (no simulation): a spec's
 violation is a function of the force signal alone.  One closed-loop test checks the
@@ -152,6 +152,8 @@ def test_settings_are_validated():
         robust.RobustSettings(cvar_alpha=0.0)
 
 
+# slow: the robust value-and-grad over rigs with noise and friction (2 min compile)
+@pytest.mark.slow
 def test_robust_gradient_matches_central_differences():
     # Two sampled rigs (mismatch, friction, sensor noise; no quantisation: a rounded reading
     # is piecewise constant in the gains, so finite differences would see its steps while

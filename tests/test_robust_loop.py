@@ -1,4 +1,4 @@
-"""The robust tuning loop (issue 14): resume, worst-case search, validation rigs."""
+"""The robust tuning loop: resume, worst-case search, validation rigs."""
 
 from __future__ import annotations
 
@@ -40,6 +40,8 @@ def runs(tmp_path_factory):
     return {"dir": d, "full": full, "first": first, "second": second}
 
 
+# slow: three tiny robust jobs: value-and-grad, validation and worst-case programs (3 min)
+@pytest.mark.slow
 def test_resume_gives_the_same_parameters_bit_for_bit(runs):
     # The checkpoint holds the loop state and the worst-case rigs; the fresh rigs of
     # iteration i come from fold_in(key, i): a resumed run repeats the uninterrupted one.
@@ -49,6 +51,8 @@ def test_resume_gives_the_same_parameters_bit_for_bit(runs):
     assert runs["second"].worst_case == runs["full"].worst_case
 
 
+# slow: the rig-coordinate gradient's compile (60 s)
+@pytest.mark.slow
 def test_worst_case_rigs_are_recorded_inside_the_ranges(runs):
     found = runs["full"].worst_case
     assert len(found) == TINY.robust.worst_case  # one stage: one search
@@ -60,6 +64,8 @@ def test_worst_case_rigs_are_recorded_inside_the_ranges(runs):
         assert np.isfinite(w["loss_start"]) and np.isfinite(w["loss_found"])
 
 
+# slow: shares the three tiny jobs above
+@pytest.mark.slow
 def test_front_end_terms_start_where_stated_and_are_tuned(runs):
     res = runs["full"]
     assert {"w0_rad_per_s", "dc_anchor_rad_per_s", "prefilter_tau_p_s"} <= set(res.spec.names)
@@ -77,6 +83,8 @@ def test_validation_uses_fixed_rigs_of_their_own_seed():
     )
 
 
+# slow: the rig-coordinate gradient's compile (60 s)
+@pytest.mark.slow
 def test_worst_case_search_climbs_and_stays_inside_the_ranges():
     # Signed-gradient ascent on the rig coordinates: the per-rig loss of the rigs found
     # is at least that of their start (the step is small against the loss's curvature
@@ -104,6 +112,8 @@ def test_all_off_ranges_leave_nothing_to_search():
     assert spans["depth_m"] > 0 and all(v == 0.0 for k, v in spans.items() if k != "depth_m")
 
 
+# slow: a tiny robust job plus its report programs (2 min)
+@pytest.mark.slow
 def test_tune_writes_the_robust_report(tmp_path):
     rl._simulate_jit.clear_cache()
     rl._per_rig_loss_grad.clear_cache()
@@ -120,4 +130,31 @@ def test_tune_writes_the_robust_report(tmp_path):
         assert 0.0 <= s["pass_rate"] <= 1.0 and s["limit"] == getattr(TINY.robust.specs, name)
     text = (tmp_path / "t.md").read_text()
     assert "Specs on the 3 validation rigs" in text and "Worst-case search" in text
+    # Every PI parameter acts on the loss: none may have a structurally zero gradient.
+    assert summary["zero_gradient"]["parameters"] == {}
+    assert "Parameters the loss cannot move" in text
     assert res.completed
+
+
+# slow: two more tiny robust jobs (a second seed) next to the fixture's (60-90 s)
+@pytest.mark.slow
+def test_multi_start_keeps_the_best_start_and_each_start_is_a_plain_run(runs, tmp_path):
+    from hydrajax.tune import _multi_start, start_path
+    from hydrajax.tune import optimizer as opt_mod
+
+    cfg = dataclasses.replace(TINY, robust=dataclasses.replace(TINY.robust, starts=2))
+    out = tmp_path / "multi.yaml"
+    best, rows = _multi_start(cfg, out, False, None, None, None, 1)
+    assert [r["seed"] for r in rows] == [TINY.seed, TINY.seed + 1]
+    # Start 0 is the plain job with the same seed, bit for bit (the fixture's run).
+    np.testing.assert_array_equal(
+        np.load(opt_mod.checkpoint_path(start_path(out, 0)))["best_vector"],
+        runs["full"].best_vector,
+    )
+    # The kept start has the lowest validation loss of all, and its log is the job's log.
+    losses = [r["validation_loss"] for r in rows]
+    kept = [r["start"] for r in rows if r["kept"]]
+    assert kept == [int(np.argmin(losses))] and best.best_loss == min(losses)
+    assert (
+        opt_mod.log_path(out).read_text() == opt_mod.log_path(start_path(out, kept[0])).read_text()
+    )

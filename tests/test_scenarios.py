@@ -1,4 +1,4 @@
-"""The uncertain rig (issue 14, SPEC 9): draws, plants, sensors, friction, all-off = nominal."""
+"""The uncertain rig (model.md §15): draws, plants, sensors, friction, all-off = nominal."""
 
 import dataclasses
 
@@ -295,16 +295,20 @@ def runs():
     }
 
 
+# slow: four scenario batches, 20 s (36 s); the draws and ranges stay
+@pytest.mark.slow
 def test_all_off_equals_the_nominal_run_bit_for_bit(runs):
     # The scenario path (truth and nominal plants built from the scenario, controller from
     # ``controller_plant``, per-run zero-noise sensors through the low-pass) against the
-    # path that existed before issue 14 (``controller_plant=None``, ``sensors=None``).
+    # path without scenarios (``controller_plant=None``, ``sensors=None``).
     # Before committing, the latter was also checked against main's code to the bit.
     got, want = runs["off_run"], runs["nominal"]
     for name in got._fields:
         np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_realistic_rig_runs_and_differs(runs):
     tr = runs["rig_run"]
     assert np.all(np.isfinite(np.asarray(tr.force_n)))
@@ -313,6 +317,8 @@ def test_realistic_rig_runs_and_differs(runs):
     assert np.max(np.abs(np.asarray(tr.u_ma) - np.asarray(runs["nominal"].u_ma))) > 1e-3
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_controller_model_is_built_from_the_nominal_rig(runs):
     s = runs["rig"]
     args = _start_args(s, runs["ref"])
@@ -330,6 +336,8 @@ def test_controller_model_is_built_from_the_nominal_rig(runs):
     assert np.all(np.asarray(truth.fluid.beta_e_pa) != np.asarray(m.beta_e_pa))
 
 
+# slow: shares them
+@pytest.mark.slow
 def test_friction_dissipates_on_a_trajectory(runs):
     tr = runs["friction_run"]
     cyl = CylinderParams(f_coulomb_n=300.0)
@@ -343,6 +351,8 @@ def test_friction_dissipates_on_a_trajectory(runs):
 
 
 @pytest.mark.slow  # its own differentiated program: ~30-70 s to compile on 2 shared cores
+# slow: shares them
+@pytest.mark.slow
 def test_closed_loop_gradient_wrt_coulomb_is_finite(runs):
     ref = runs["ref"]
     base = runs["off"]

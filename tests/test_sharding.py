@@ -1,4 +1,4 @@
-"""Sharding the batch over devices (issue 5): same results as one device, batch order kept.
+"""Sharding the batch over devices: same results as one device, batch order kept.
 
 Multi-device checks (loss and gradient, a batch of 128, the sweep) run in one fresh
 interpreter with 4 forced host devices (the flag must be set before JAX starts).
@@ -142,6 +142,9 @@ def test_device_count_is_checked():
         check_devices(10_000)
 
 
+# slow: one 4-device interpreter compiling the loss, a 128-batch and a sweep (110 s cold, 31 s
+# warm)
+@pytest.mark.slow
 def test_sharded_loss_and_gradient_equal_one_device_to_the_bit(four_devices):
     # The default job's loss (3 depths x 2 references = 6 runs, padded to 8 = 2 per
     # device), 0.5 s horizon.  loss_and_grad builds every run's start in one program on one
@@ -151,13 +154,16 @@ def test_sharded_loss_and_gradient_equal_one_device_to_the_bit(four_devices):
     # (relative), on 4 devices.  Not a loose check:
     # when the start was built inside the sharded program, rounding lifted by the closed
     # loop gave 2.5e-9 (J) and 3.8e-8 (gradient) -- the size of the loss's response to a
-    # 1e-15 relative change of the plant parameters on one device (issue 5 note).
+    # 1e-15 relative change of the plant parameters on one device.
     r = _result(four_devices, "loss_and_grad")
     assert r["finite"] and r["grad_norm"] > 0
     assert r["rel_dj"] <= 1e-12 and r["rel_dgrad"] <= 1e-12
     assert r["max_rel_dterm"] <= 1e-12  # each run in its (reference, depth) place
 
 
+# slow: one 4-device interpreter compiling the loss, a 128-batch and a sweep (110 s cold, 31 s
+# warm)
+@pytest.mark.slow
 def test_sharded_batch_of_128_finishes_and_equals_one_device(four_devices):
     # Regression: building the start matrices of 14+ trajectories per device in one piece
     # deadlocked XLA on 2 CPU host devices (they share one thread pool); they are built in
@@ -173,8 +179,11 @@ def test_sharded_batch_of_128_finishes_and_equals_one_device(four_devices):
     assert _result(four_devices, "batch_128")["worst_rel_leaf"] <= 1e-10
 
 
+# slow: one 4-device interpreter compiling the loss, a 128-batch and a sweep (110 s cold, 31 s
+# warm)
+@pytest.mark.slow
 def test_sharded_sweep_over_four_host_devices_equals_one_device(four_devices):
-    # Issue 5: the 5-point grid is padded to 8 and split 2 per device.  The sweep builds
+    # The 5-point grid is padded to 8 and split 2 per device.  The sweep builds
     # every run's start in one program on one device and shards only the time loops
     # (hydrajax.closed_loop), so each run's arithmetic is the same: measured equal to the
     # bit (when the start was built inside the sharded program: 9.7e-10 relative on M_e).

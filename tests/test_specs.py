@@ -1,4 +1,4 @@
-"""Specifications and the verification statistics (issue 14, SPEC 9)."""
+"""Specifications and the verification statistics (model.md §14, §16)."""
 
 import math
 
@@ -78,7 +78,7 @@ def test_violation_bound_is_the_exact_binomial_tail(k, n, beta):
 
 
 def test_zero_violations_closed_form_and_scenario_counts():
-    assert sp.scenarios_needed(0.01, 0.05) == 299  # SPEC 9
+    assert sp.scenarios_needed(0.01, 0.05) == 299  # model.md §16
     # k = 0: (1 - eps)^n = beta, eps = 1 - beta^(1/n); 299 runs show < 1 %.
     np.testing.assert_allclose(sp.violation_bound(0, 299, 0.05), 1 - 0.05 ** (1 / 299), rtol=1e-12)
     assert sp.violation_bound(0, 299, 0.05) < 0.01 < sp.violation_bound(0, 298, 0.05)

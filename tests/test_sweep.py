@@ -4,6 +4,7 @@ import csv
 import io
 
 import numpy as np
+import pytest
 
 from hydrajax import cli, gains_io, metrics
 from hydrajax.closed_loop import simulate_closed_loop
@@ -30,6 +31,8 @@ def test_batched_sweep_equals_loop_at_three_depths():
         np.testing.assert_allclose(res["sine"]["sigma_n"][i, 0], float(m.sigma_n), rtol=5e-8)
 
 
+# slow: (25 s)
+@pytest.mark.slow
 def test_second_parameter_grid_shape_and_effect():
     res = sweep(
         CTRL,
@@ -45,6 +48,8 @@ def test_second_parameter_grid_shape_and_effect():
     assert not np.allclose(res["sine"]["M_e_n"][:, 0], res["sine"]["M_e_n"][:, 1], rtol=1e-3)
 
 
+# slow: (9 s); the library sweep stays
+@pytest.mark.slow
 def test_sweep_cli_writes_csv_and_png(capsys, tmp_path):
     code = cli.main(
         [
@@ -70,6 +75,8 @@ def test_sweep_cli_writes_csv_and_png(capsys, tmp_path):
     assert [r["sine_health_reasons"] for r in rows] == ["", ""]
 
 
+# slow: (27 s)
+@pytest.mark.slow
 def test_sweep_with_sensor_noise_differs_and_reports_health():
     from hydrajax.control.sensors import SensorParams
     from hydrajax.studies import sweep as sweep_mod
@@ -95,6 +102,8 @@ def test_sweep_cli_rejects_bad_ranges(capsys, tmp_path):
         assert code == 2 and err.startswith("hydrajax: error:") and err.count("\n") == 1, argv
 
 
+# slow: (30 s); the batched sweep against a loop stays
+@pytest.mark.slow
 def test_sweep_interrupt_keeps_finished_calls_and_marks_partial(capsys, tmp_path, monkeypatch):
     import yaml
 

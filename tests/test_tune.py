@@ -1,4 +1,4 @@
-"""Gradient tuning (issue 4): transforms, loss gradient vs finite differences, divergence,
+"""Gradient tuning: transforms, loss gradient vs finite differences, divergence,
 resume, reproducible metrics in the gain file, the command line.
 
 Compiles are shared: every test that runs the loss uses the same static settings and
@@ -200,6 +200,9 @@ FD_PARAMS = [
 ]
 
 
+# slow: the default loss's value-and-grad plus finite differences (61 s); the closed loop's
+# gradient against central differences stays (test_closed_loop_grad.py [k1])
+@pytest.mark.slow
 def test_loss_gradient_matches_central_differences(problem):
     vg, z0, spec = problem["vg"], problem["z0"], problem["spec"]
     j0, g, aux = vg(z0)
@@ -221,6 +224,8 @@ def test_loss_gradient_matches_central_differences(problem):
         np.testing.assert_allclose(g[i], fd_h2, rtol=1e-4, err_msg=name)
 
 
+# slow: compiles the one-program value-and-grad next to the staged one (38-180 s)
+@pytest.mark.slow
 def test_staged_gradient_equals_one_program_autodiff(problem):
     # loss_and_grad runs as three programs and pulls back only the controller's start state
     # and the parameter copies (tune/loss.py); jax.value_and_grad of the one-program
@@ -230,7 +235,7 @@ def test_staged_gradient_equals_one_program_autodiff(problem):
     # rounding lifted by the loop (README Findings 5): measured on this 2 s problem J 3e-10,
     # the gradient 8e-9 and its w0 element 4e-8 relative (5e-12 / 5e-11 at 0.5 s), the size
     # of the loss's response to a 1e-15 change of its inputs.  With the fitted truth lines
-    # (issue 18) the w0 element is -2.2e-5 (1.5e-5 of the gradient norm) and differs by
+    # the w0 element is -2.2e-5 (1.5e-5 of the gradient norm) and differs by
     # 2.7e-4 relative, while a 1e-15 relative change of z moves it by up to 1.1e-3 in either
     # program: rounding, again.  Asserted at 1e-8 of J, 1e-7 of the gradient norm and 1e-2
     # of w0's element (10x that sensitivity); a dropped dependency would be O(1).
@@ -263,6 +268,8 @@ def test_staged_gradient_equals_one_program_autodiff(problem):
     )
 
 
+# slow: shares that loss
+@pytest.mark.slow
 def test_divergence_gives_a_large_finite_loss_and_finite_gradients(problem):
     vg, z0, spec = problem["vg"], problem["z0"], problem["spec"]
     batch = problem["batch"]
@@ -319,10 +326,11 @@ def test_efabc_main_job_trains_below_the_stated_bulk_modulus_and_nowhere_else():
 
     stated = UncertaintyRanges()
     trained = cfg.default_config().robust.uncertainty
-    # SPEC 9's 0.7 lowered by the margin, exactly (the YAML says 0.62, not 0.6199...).
+    # model.md §15's 0.7 lowered by the margin, exactly (the YAML says 0.62, not 0.6199...).
     assert trained.beta_scale == (0.62, stated.beta_scale[1])
     assert dataclasses.replace(trained, beta_scale=stated.beta_scale) == stated
-    # EABC and PI keep the stated ranges (session 12 measured no gain for them).
+    # EABC and PI keep the stated ranges (``experiments/beta_margin_study.py`` measured no
+    # gain for EABC).
     for kind in ("eabc", "pi"):
         assert cfg.default_config(kind).robust.uncertainty == stated
     # A rig whose ratio starts low keeps a positive bound: at most half of it is taken off.
@@ -402,6 +410,8 @@ def resumed(tmp_path_factory, problem):
     return {"dir": d, "full": full, "first": first, "interrupted": interrupted, "second": second}
 
 
+# slow: a tiny tuning job run whole and resumed (81 s)
+@pytest.mark.slow
 def test_resume_gives_the_same_parameters(resumed):
     full, first, second = resumed["full"], resumed["first"], resumed["second"]
     assert not first.completed and first.optimisation.iterations_done == 2
@@ -420,8 +430,10 @@ def test_resume_gives_the_same_parameters(resumed):
     assert res.best_loss < 1.0
 
 
+# slow: shares it (4 s)
+@pytest.mark.slow
 def test_same_config_and_seed_give_bit_identical_results(resumed, tmp_path):
-    # Issue 6, determinism: the loop has no hidden state (the PRNG key and Adam moments are
+    # Determinism: the loop has no hidden state (the PRNG key and Adam moments are
     # in the checkpointed carry), so a second run on the same machine repeats every float.
     again = optimizer.optimise(TINY, tmp_path / "again.yaml", progress=None)
     full = resumed["full"]
@@ -453,6 +465,8 @@ def _interrupt_then_resume(resumed, monkeypatch, name, suffixes, target, attr, r
     )
 
 
+# slow: two interrupted copies of that job (19 s)
+@pytest.mark.slow
 def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkeypatch):
     # SIGTERM after the last iteration (the report's 20 s metric runs take seconds): the
     # checkpoint is final, so the best gains must still land on disk, marked partial, and
@@ -471,6 +485,8 @@ def test_interrupt_while_writing_the_report_keeps_a_partial_file(resumed, monkey
     )
 
 
+# slow: two interrupted copies of that job (19 s)
+@pytest.mark.slow
 def test_interrupt_during_the_final_checkpoint_keeps_a_partial_file(resumed, monkeypatch):
     # SIGTERM can land after the last iteration, while the loop writes its final checkpoint
     # (seen in CI once iterations got fast): the best gains must still reach the disk.  No
@@ -497,12 +513,16 @@ def test_interrupt_during_the_final_checkpoint_keeps_a_partial_file(resumed, mon
     assert len(calls) == 2
 
 
+# slow: a tiny tuning job run whole and resumed (81 s)
+@pytest.mark.slow
 def test_resume_refuses_a_checkpoint_of_another_config(resumed):
     other = cfg.replace(TINY, learning_rate=0.01)
     with pytest.raises(ValueError, match="different config"):
         optimizer.optimise(other, resumed["dir"] / "resumed.yaml", resume=True, progress=None)
 
 
+# slow: shares it (4 s)
+@pytest.mark.slow
 def test_gain_file_metrics_are_reproducible(resumed):
     path = resumed["dir"] / "resumed.yaml"
     loaded = gains_io.load_gains(path)
@@ -539,6 +559,8 @@ def _tune_command() -> list[str]:
     return [sys.executable, "-m", "hydrajax", "tune"]
 
 
+# slow: a `hydrajax tune --quick` subprocess: imports, 2-device compiles, report (95 s)
+@pytest.mark.slow
 def test_cli_quick_writes_a_loadable_gain_file(tmp_path):
     out = tmp_path / "quick.yaml"
     env = {**os.environ, "JAX_PLATFORMS": "cpu"}
@@ -575,8 +597,10 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path):
     assert len(lines) == 1 and "learnig_rate" in lines[0] and "error" in lines[0]
 
 
+# slow: compiles the loss gradient at two depth counts (34 s)
+@pytest.mark.slow
 def test_new_parameter_values_and_depths_reuse_the_compiled_gradient(xla_compiles):
-    # Issue 5: no retracing in the hot path.  The tuning loop calls loss_and_grad with a
+    # No retracing in the hot path.  The tuning loop calls loss_and_grad with a
     # new vector every iteration (and the CLI may pass other depths of the same count):
     # both are array values, so its three programs are traced and compiled once.
     base = loss_mod.canonical(gains_io.load_preset("baseline", "efabc"))
@@ -645,7 +669,7 @@ else:
 
 
 def test_tuning_script_uses_the_same_devices_as_the_cli():
-    # Issue 13: tuning/tune_efabc.py went through cli_tune.main, which skipped the CLI's
+    # tuning/tune_efabc.py once went through cli_tune.main, which skipped the CLI's
     # one-host-device-per-core start, so it ran on one device where `hydrajax tune` used
     # two.  Both now enter through hydrajax.cli.main; the job itself is replaced by a
     # report of the devices it would get (no compile), in fresh interpreters (the device

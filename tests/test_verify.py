@@ -1,4 +1,4 @@
-"""``hydrajax verify`` (issue 14): bad inputs exit 2 before simulating; the statistics of a
+"""``hydrajax verify``: bad inputs exit 2 before simulating; the statistics of a
 verification; one tiny end-to-end run (slow)."""
 
 import json
@@ -181,7 +181,7 @@ def test_verification_statistics_on_synthetic_runs(monkeypatch, tmp_path):
 
 
 def test_report_states_the_truth_and_the_estimator_line_models(monkeypatch):
-    # Issue 18: every result says which line models made it; the estimator's is the gain
+    # Every result says which line models made it; the estimator's is the gain
     # file's option, not the library default.
     monkeypatch.setattr(v, "run_rows", _fake_rows(2, 0))
     for method in ("jw", "fitted"):

@@ -1,4 +1,4 @@
-"""The CLI's XLA:CPU loop options (hydrajax.xla_flags, issue 15): how they are added, and
+"""The CLI's XLA:CPU loop options (hydrajax.xla_flags): how they are added, and
 that the compiled closed loop they produce is what they promise.
 
 Their speed is measured in experiments/xla_flags.py, never asserted here.

@@ -1,4 +1,4 @@
-# The robust main job (issue 14): `hydrajax tune` with no --config runs exactly this
+# The robust main job: `hydrajax tune` with no --config runs exactly this
 # (tests/test_tune.py keeps them equal).  --controller pi|eabc switches the controller
 # (the freeze list is the controller's default: tune.config.ROBUST_FREEZE) but keeps this
 # file's ranges; `hydrajax tune --controller eabc` alone is EABC's main job (the stated
@@ -36,7 +36,7 @@ robust:
   # aims at 3 % for margin on rigs it never drew.  `hydrajax verify` judges 5 % by default;
   # `verify --uncertainty tuning/robust.yaml` judges these targets (on the training ranges).
   specs: {overshoot_pct: 3.0, settling_time_s: 0.3, sine_max_error_n: 60.0, command_rms_ma: null}
-  # Training rigs (tune.config.training_ranges): SPEC 9's ranges with the bulk-modulus
+  # Training rigs (tune.config.training_ranges): model.md §15's ranges with the bulk-modulus
   # ratio's lower bound 0.08 below the stated 0.7, for margin at the soft-oil edge (trained
   # on 0.7-1.3, the EFABC job's gains fell into a 50 Hz limit cycle on 2 of 1,000 fresh
   # rigs, both at 0.72; README, The bulk-modulus margin).  `hydrajax verify` judges the
@@ -69,4 +69,6 @@ robust:
   worst_case_steps: 4
   worst_case_step: 0.1
   falling_sine: true
-  training_plant_precision: default  # or float32: RK4 substeps in float32 (issue 15)
+  training_plant_precision: default  # or float32: RK4 substeps in float32
+  # Two runs (seeds 0 and 1), the better by validation loss kept (tune.config.MAIN_JOB_STARTS).
+  starts: 2

@@ -1,8 +1,8 @@
 # The robust main job (tuning/robust.yaml) with its training batches on the float32 plant
-# (robust.training_plant_precision; issue 15).  Run:
+# (robust.training_plant_precision).  Run:
 #   hydrajax tune --config tuning/robust_plant_float32.yaml --out DIR/tuned_efabc.yaml
 # Not the default: experiments/training_precision_study.py found the seed-0 result changed
-# (overshoot > 5 % on 6 of the 299 verify rigs) for a 1.12x shorter job (session 11, on the
+# (overshoot > 5 % on 6 of the 299 verify rigs) for a 1.12x shorter job (experiments/results/training_precision/, on the
 # then main job's training ranges, bulk-modulus ratio 0.7-1.3; now 0.62-1.3 as robust.yaml).
 # Validation, the report and verify run the default (float64) plant.
 controller: efabc

@@ -1,4 +1,4 @@
-# The main tuning job of issue 4 (= the built-in default of `hydrajax tune`; a test keeps
+# The nominal tuning job (= the built-in default of `hydrajax tune`; a test keeps
 # them equal).  EFABC from the `baseline` preset at 0, 4500 and 11,000 m on the square and
 # sine references of Tables 3-4.  Loss: per (depth, reference) ISE of the true force / A^2
 # plus settle_weight x the ISE counted from settle_time_s after each square edge, normalised

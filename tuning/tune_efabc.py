@@ -1,9 +1,9 @@
-"""Tune EFABC robustly (the main job, issue 14) -- same job, same budget for every controller.
+"""Tune EFABC robustly (the main job) -- same job, same budget for every controller.
 
 Robust gradient tuning through the whole closed loop against the default specs (square
 overshoot <= 5 %, t_s <= 0.3 s, sine M_e <= 60 N) over rigs drawn from the default
 uncertainty (depth 0-11,000 m, sensor noise, bulk-modulus / stiffness / valve / supply
-mismatch, friction; SPEC 9), starting from the ``baseline`` preset, with the config in
+mismatch, friction; model.md §15), starting from the ``baseline`` preset, with the config in
 ``tuning/robust.yaml`` (the built-in default of ``hydrajax tune``).  Writes
 ``tuning/results/tuned_efabc.yaml`` (gain file with provenance, ideal-rig metrics and the
 validation rigs' spec table), ``tuned_efabc.md`` (report), ``tuned_efabc_*.png`` (plots),

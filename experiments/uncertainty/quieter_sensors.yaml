@@ -1,5 +1,5 @@
-# `hydrajax verify --uncertainty` file: the default rig (SPEC 9) but with the sensor noise and
-# the displacement A/D step drawn from zero up to the default levels instead of fixed at them
+# `hydrajax verify --uncertainty` file: the default rig (model.md §15) but with the sensor noise
+# and the displacement A/D step drawn from zero up to the default levels instead of fixed at them
 # (rigs with better sensors than the tuning assumed: gains must not rely on the noise level).
 uncertainty:
   noise_p_pa: [0.0, 10000.0]

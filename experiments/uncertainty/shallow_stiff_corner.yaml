@@ -1,6 +1,7 @@
-# `hydrajax verify --uncertainty` file: the default rig (SPEC 9) restricted to the corner where
-# robust EFABC's overshoot failures gathered in the training-precision study (session 11: every
-# verify rig over 5 % lay at 240-3,240 m with load stiffness x1.1-2.0).  Every other range is
+# `hydrajax verify --uncertainty` file: the default rig (model.md §15) restricted to the corner
+# where robust EFABC's overshoot failures gathered in the training-precision study
+# (experiments/results/training_precision/: every verify rig over 5 % lay at 240-3,240 m with
+# load stiffness x1.1-2.0).  Every other range is
 # the default.  Under the default uniform draws this corner is (3500 / 11000) x (0.9 / 1.5) =
 # 19.1 % of the rigs (experiments/corner_verify.py).
 uncertainty:

@@ -1,4 +1,4 @@
-"""``hydrajax calibrate``: fit rig-file parameters to logged runs (issue 16, 4).
+"""``hydrajax calibrate``: fit rig-file parameters to logged runs.
 
     hydrajax calibrate --rig R --depth-m Z --log L1.csv [--log L2.csv ...]
                        --fit NAME[,NAME...] --out R_fit.yaml [--json] [--plot F.png]

@@ -280,7 +280,7 @@ def sensors_report(args: argparse.Namespace) -> dict[str, float]:
 
 
 def add_reference_arguments(parser: argparse.ArgumentParser) -> None:
-    """--amplitude-n and --frequency-hz of the SPEC 6 references (defaults: Tables 3-4)."""
+    """--amplitude-n and --frequency-hz of the model.md §12 references (defaults: Tables 3-4)."""
     parser.add_argument(
         "--amplitude-n",
         type=positive_number("N"),
@@ -374,7 +374,7 @@ def report_error(message: str) -> int:
 
 def persistent_compilation_cache() -> str | None:
     """Keep compiled programs on disk between runs (a second ``hydrajax tune`` loads its
-    programs instead of compiling them: issue 15).
+    programs instead of compiling them).
 
     ``HYDRAJAX_CACHE=off`` disables it, ``HYDRAJAX_CACHE=DIR`` moves it; JAX's own
     ``JAX_COMPILATION_CACHE_DIR`` wins if set.  Default ``~/.cache/hydrajax/xla`` (or under
@@ -394,7 +394,7 @@ def persistent_compilation_cache() -> str | None:
     jax.config.update("jax_compilation_cache_dir", folder)
     # Every program, however small: a quick robust tune compiles 357 programs, 344 of them
     # under 0.5 s, and with a 0.5 s threshold its second run still spent 34.9 s compiling
-    # those (experiments/second_tune_compile.py, issue 15).
+    # those (experiments/second_tune_compile.py).
     if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
         jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
     return folder
@@ -416,8 +416,8 @@ SPARE_EXECUTE_THREADS = 2
 """Threads beyond one per device in XLA's CPU execute pool when the CLI adds devices
 (``PJRT_NPROC``, read by ``xla::DefaultThreadPoolSize``; by default the pool has one thread
 per core, i.e. exactly one per device here).  2-device main jobs hung at 0 % CPU four
-times in sessions 7-9 (three with nothing else of ours running); the native stacks of the
-two in session 9 (gdb) showed both pool threads blocked: one running device 0's half of a
+times (three with nothing else of ours running); the native stacks of two of
+them (gdb) showed both pool threads blocked: one running device 0's half of a
 sharded program, which sat in its all-reduce waiting for device 1's half, the other
 launching the next program and waiting for a slot of device 1's in-flight limit (32),
 whose holders were queued for a pool thread.  With spare threads the queued work still
@@ -439,7 +439,7 @@ def cpu_cores_as_devices() -> None:
     pool of cores + :data:`SPARE_EXECUTE_THREADS` threads (unless ``PJRT_NPROC`` or
     ``NPROC`` is set), against the hang described there.  Always added
     (unless XLA_FLAGS sets the same options): ``hydrajax.xla_flags.FAST_CPU_LOOP_FLAGS``,
-    which compile each time loop as one function (issue 15).  Nothing changes if a backend
+    which compile each time loop as one function.  Nothing changes if a backend
     has already started (the flags are read once, when JAX creates its CPU client); other
     platforms (GPU) ignore them.
     """

@@ -1,4 +1,4 @@
-"""``hydrajax fluid``: oil properties at a working depth (SPEC 1) and the default line's Dn."""
+"""``hydrajax fluid``: oil properties at a working depth (model.md §1) and the default line's Dn."""
 
 from __future__ import annotations
 
@@ -95,7 +95,7 @@ def format_fluid(report: dict[str, float], header: str) -> str:
 
 
 def run_fluid(args: argparse.Namespace) -> int:
-    """``hydrajax fluid``: oil properties at a depth (SPEC 1)."""
+    """``hydrajax fluid``: oil properties at a depth (model.md §1)."""
     depth = checked_depth_m(args.depth_m, args.allow_extrapolation)
     warn_if_extrapolated(depth)
     report = depth_report(depth, args.temperature_c)

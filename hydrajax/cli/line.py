@@ -109,7 +109,7 @@ def line_fluid(args: argparse.Namespace) -> FluidChoice:
         depth = checked_depth_m(args.depth_m, args.allow_extrapolation)
         warn_if_extrapolated(depth)
         temp = fluid.T_REF_C if args.temperature_c is None else args.temperature_c
-        # SPEC 1: every property may be overridden directly, also on top of a depth.
+        # model.md §1: every property may be overridden directly, also on top of a depth.
         props = fluid.fluid_at_depth(
             depth, temp, nu_m2_per_s=args.nu, beta_e_pa=args.beta_e, rho_kg_per_m3=args.rho
         )
@@ -235,7 +235,8 @@ def format_line(report: dict[str, Any], summary: str, n_modes: int, method: str)
     lines.append("")
     lines.append(f"first peak of |Pd/Pu|, exact: {_peak_text(peak_f['exact'], peak_g['exact'])}")
     modal_line = f"first peak of |Pd/Pu|, modal: {_peak_text(peak_f['modal'], peak_g['modal'])}"
-    # The relative peak shift is the figure of merit of SPEC 2 (2.5 % for jw, n >= 4).
+    # The relative peak shift is the figure of merit for the modal lines (model.md §3; 2.5 %
+    # asked of jw at n >= 4).
     if peak_f["exact"] is not None and peak_f["modal"] is not None:
         modal_line += f" (frequency {100.0 * (peak_f['modal'] / peak_f['exact'] - 1.0):+.2f} %)"
     lines.append(modal_line)
@@ -449,7 +450,7 @@ def add_line_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         "--method",
         choices=line.MODAL_METHODS,
         default=DEFAULT_METHOD,
-        help=f"alpha/beta method (SPEC 2; default {DEFAULT_METHOD}, the plant's)",
+        help=f"alpha/beta method (model.md §3; default {DEFAULT_METHOD}, the plant's)",
     )
     p_line.add_argument(
         "--freq-hz",

@@ -1,4 +1,4 @@
-"""``hydrajax rig``: rig description files (schema ``hydrajax.rig/v1``, issue 16).
+"""``hydrajax rig``: rig description files (schema ``hydrajax.rig/v1``).
 
     hydrajax rig template [--out F]           the paper's rig as a rig file
     hydrajax rig show F [--depth-m Z] [--json]  a rig file with derived quantities
@@ -67,7 +67,7 @@ def add_rig_argument(parser: argparse.ArgumentParser, help: str = RIG_HELP) -> N
 
 def warn_if_gains_from_another_rig(gains_path: str | None, rig) -> None:
     """One stderr line when ``--gains`` was tuned on another rig than ``rig`` (None: the
-    paper's); issue 16: a warning, never a refusal.  A gain file that cannot be read is
+    paper's); a warning, never a refusal.  A gain file that cannot be read is
     left to the command's own loading, which reports it."""
     if gains_path is None:
         return

@@ -1,9 +1,9 @@
-"""``hydrajax tune``: the main job (issue 4) from the command line.
+"""``hydrajax tune``: the main job from the command line.
 
     hydrajax tune [--config FILE] [--controller pi|eabc|efabc] [--out FILE.yaml]
                   [--iterations N] [--resume] [--quick] [--devices N]
 
-Without options it runs the robust main job (issue 14): EFABC from the ``robust_start``
+Without options it runs the robust main job: EFABC from the ``robust_start``
 preset, tuned against the training specs (overshoot 3 %, t_s 0.3 s, sine M_e 60 N) over
 rigs drawn from the default uncertainty with the bulk-modulus margin
 (``tune.config.training_ranges``; the built-in config, = ``tuning/robust.yaml``),
@@ -49,7 +49,8 @@ def add_tune_parser(subparsers, parents: Sequence[argparse.ArgumentParser] = ())
         parents=list(parents),
         help="gradient-tune a controller across depths (writes a gain YAML)",
         description="Gradient-tune a controller across depths; writes the gain YAML "
-        "(SPEC 8) with before/after metrics, a markdown report and plots next to it.",
+        "(schema hydrajax.gains/v1) with before/after metrics, a markdown report and plots next "
+        "to it.",
     )
     p.add_argument("--config", metavar="FILE", help="tuning config YAML (default: built-in)")
     p.add_argument(

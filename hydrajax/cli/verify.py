@@ -1,14 +1,14 @@
-"""``hydrajax verify``: Monte-Carlo verification of a gain file against specs (issue 14).
+"""``hydrajax verify``: Monte-Carlo verification of a gain file against specs.
 
     hydrajax verify --gains F [--uncertainty FILE] [--scenarios N] [--seed S] [--out DIR]
                     [--json] [--eps E] [--beta B] [--spec NAME=VALUE ...] [--devices N]
                     [--duration-s D] [--grid-depths-m A:B:STEP|none] [--stratified]
 
 N fresh scenarios of the uncertain rig x {square, staircase, sine} plus the nominal depth
-grid (``hydrajax.studies.verify``), judged on the whole run: every edge, both directions.  Exit 0 when every spec holds at the stated level (violation
-probability below E with confidence 1 - B, and no grid run diverged or failed to settle),
-1 when not, 2 on bad input (before anything is simulated) with one line
-``hydrajax: error: ...``.
+grid (``hydrajax.studies.verify``), judged on the whole run: every edge, both directions.
+Exit 0 when every spec holds at the stated level (violation probability below E with
+confidence 1 - B, and no grid run diverged or failed to settle), 1 when not, 2 on bad
+input (before anything is simulated) with one line ``hydrajax: error: ...``.
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
         metavar="FILE",
         help="YAML with an 'uncertainty:' block (a tuning config may be given; its other "
         "keys are not read; a 'specs:' block there sets the specs) or the block itself "
-        "(default: the SPEC 9 ranges)",
+        "(default: the model.md §15 ranges)",
     )
     p.add_argument(
         "--scenarios",
@@ -162,7 +162,7 @@ def add_verify_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
     add_rig_argument(
         p,
         help="rig file (schema hydrajax.rig/v1): verify on rigs drawn around yours (its "
-        "sensors, if set, replace SPEC 9's; an --uncertainty block's keys stay absolute)",
+        "sensors, if set, replace model.md §15's; an --uncertainty block's keys stay absolute)",
     )
     p.set_defaults(handler=run_verify)
 

@@ -11,7 +11,7 @@ and the open-loop spool estimate x4h:
 Adaptive laws from V = e3^2/2 + lam1 th4~^2/2 + lam2 th5~^2/2 + e4^2/(2 gamma) + s^2/2
 (eq. 45; th~ = th_hat - th):  th4' = -e3 f1 x2h / lam1 and th5' = +e3 f2 x4d / lam2 (the
 printed th5 law has the wrong sign), projected onto their bounds and frozen while u is
-saturated.  SPEC 5: the cross term of eq. (33) mixes Pa and m, hence the weight gamma.
+saturated.  As model.md §10 says, the cross term of eq. (33) mixes Pa and m, hence the weight gamma.
 
 ``kappa`` (1 in the paper, the default) weights the velocity compensation of eq. (28).
 The term is as large as the reference feed-forward (about two thirds of the chamber inflow
@@ -44,7 +44,7 @@ class BacksteppingGains:
         lambda2: adaptation weight of theta5 (beta_e k_q).
         tau_s: DSC filter time constant.
         kappa: weight of the velocity compensation term of eq. (28), dimensionless.
-        gamma: weight of the e3 cross term in eq. (33), m^2/Pa^2 (SPEC 5: it mixes Pa and
+        gamma: weight of the e3 cross term in eq. (33), m^2/Pa^2 (model.md §10: it mixes Pa and
             m; 1e-24 keeps it below 1 % of the spool-rate terms at e3 ~ 0.1 MPa).
         theta4_init, theta4_min, theta4_max: initial value and bounds of theta4_hat, Pa.
         theta5_init, theta5_min, theta5_max: the same for theta5_hat.
@@ -101,7 +101,7 @@ def pressure_coefficients(
 
     R1, R2 are the metering-edge roots at the measured port pressures, switched on the sign
     of the spool estimate (eq. 14).  With ``include_line_volume`` each chamber volume gets
-    the oil of its line added (SPEC 5: without it only ~0.63 of the commanded pressure rate
+    the oil of its line added (without it only ~0.63 of the commanded pressure rate
     is reached).  f2 is floored at 1 % of its null-point value: a port at supply pressure
     would otherwise make the virtual control of eq. (28) divide by ~0.
     """

@@ -1,4 +1,4 @@
-"""The three force controllers behind one init/step interface (SPEC 5).
+"""The three force controllers behind one init/step interface (model.md §8-11).
 
 Every controller runs the same front end each sample: the eq. (1) pipeline estimator turns
 the measured valve-port pressures into chamber pressures (the "pipeline-model force"), and
@@ -74,7 +74,7 @@ class ControllerParams:
             displacement and on both measured pressures before the front end, s (0: off).
         inflow_model: estimator chamber-inflow form (static), see ``estimator``.
         estimator_lines: modal method of the estimator's two lines (static): the paper's
-            ``"jw"`` (default) or ``"fitted"`` (issue 18; ``control.model``).
+            ``"jw"`` (default) or ``"fitted"`` (``control.model``).
         include_line_volume: add the line oil to V1, V2 in f1, f2 (static).
         adapt: run the adaptive laws (static; False freezes theta at its initial value).
     """

@@ -1,4 +1,4 @@
-"""Pipeline-model chamber-pressure estimator fused with the ESO (SPEC 2 eq. 1, SPEC 5 eq. 22).
+"""Pipeline-model chamber-pressure estimator fused with the ESO (model.md §8).
 
 Each line is the eq. (1) modal model: inputs the measured valve-port pressure P_u and the
 flow Q_d at the cylinder end, output the cylinder-end pressure P_d.  Q_d comes from the
@@ -14,7 +14,8 @@ lines (2 x 2n states) -- is assembled as ONE linear time-invariant system in the
 inputs (x_p, P_1s, P_2s) and discretised exactly (ZOH) once per run: stable whenever the
 continuous system is, for any Ts.
 
-Chamber inflow (SPEC 2 asks for both and a measurement of which estimates better):
+Chamber inflow, both forms of model.md §8 (``tests/test_estimator.py`` measures which
+estimates better):
 
 * ``velocity``: Q_1c = A1 v_hat, Q_2c = A2 v_hat (paper);
 * ``velocity_compression``: adds the compression flow V/beta dP_c/dt of each chamber, with

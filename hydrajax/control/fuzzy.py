@@ -90,7 +90,7 @@ def default_fuzzy_params(
     scale_de3_s_per_pa: float = 6.0 / 2.0e7,
     firing: str = "product",
 ) -> FuzzyParams:
-    """SPEC 5 defaults: centres -6, -4, .., 6; widths crossing at 0.5; even output centres.
+    """Defaults (model.md §11): centres -6, -4, .., 6; widths crossing at 0.5; even output centres.
 
     The default scales put |e3| = 1 MPa (about 2.4 kN of force error) and |de3/dt| =
     20 MPa/s at the edge of the universe.

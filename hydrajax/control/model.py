@@ -17,7 +17,7 @@ from hydrajax.physics.plant import PlantParams
 
 DEFAULT_ESTIMATOR_MODES = 4  # see estimator.py: n = 2 leaves the fused observer unstable at 0 m
 DEFAULT_ESTIMATOR_METHOD = "jw"
-"""The estimator's line method: the paper's ``jw`` (issue 18 item 3 keeps it).  At 4 modes
+"""The estimator's line method: the paper's ``jw`` (kept after measuring ``fitted``).  At 4 modes
 ``fitted`` is closer to the exact line (3-4 % against 11-27 % in the linearised chain), but on
 the realistic rig it changes little under the tuned gains and a retune with it is not better
 for every controller (experiments/results/estimator_lines/estimator_lines.md); it is the

@@ -1,6 +1,6 @@
 """Extended state observer for piston velocity and lumped disturbance (eq. 22, corrected).
 
-Continuous form (SPEC 5), with x1 the measured displacement and x3 = P_L the load pressure
+Continuous form (model.md §8), with x1 the measured displacement and x3 = P_L the load pressure
 from the pipeline estimator:
 
     x1h' = x2h - 3 w0 (x1h - x1)

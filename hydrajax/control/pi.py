@@ -1,4 +1,4 @@
-"""PI force controller with conditional-integration anti-windup (SPEC 5)."""
+"""PI force controller with conditional-integration anti-windup (model.md §9)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""What the xPC target sees each sample (SPEC 4, 9): x_p, P_1s, P_2s, with optional noise,
+"""What the xPC target sees each sample (model.md §7, §15): x_p, P_1s, P_2s, with optional noise,
 an optional first-order low-pass per channel and quantisation.
 
 Velocity, chamber pressures, spool position and force are not measured.
@@ -6,7 +6,7 @@ Velocity, chamber pressures, spool position and force are not measured.
 The signal chain of one channel at sample t_k (``sense``)::
 
     true output y_k  ->  + Gaussian noise  ->  first-order low-pass  ->  quantiser  ->  m_k
-                        (sigma, SPEC 9)       (tau; 0 = off)           (step; 0 = off)
+                        (sigma, model.md §15) (tau; 0 = off)           (step; 0 = off)
 
 The low-pass is the first-order filter 1 / (tau s + 1) discretised at the sample rate with
 its pole mapped exactly, z_k = a z_{k-1} + (1 - a) s_k, a = exp(-Ts / tau) (unit DC gain,

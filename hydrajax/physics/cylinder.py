@@ -9,7 +9,7 @@ from hydrajax._pytree import pytree_dataclass
 
 @pytree_dataclass
 class CylinderParams:
-    """Cylinder, piston and load data (Table 2 and SPEC 3).
+    """Cylinder, piston and load data (Table 2 and model.md §5).
 
     Attributes:
         a1_m2, a2_m2: piston areas facing chamber 1 (bore) and chamber 2 (annulus), m^2.
@@ -125,7 +125,7 @@ def piston_force_n(p1c_pa: jnp.ndarray, p2c_pa: jnp.ndarray, cyl: CylinderParams
 
 
 def load_force_n(x_p_m: jnp.ndarray, v_p_m_per_s: jnp.ndarray, cyl: CylinderParams) -> jnp.ndarray:
-    """External load F_l: smooth Coulomb + viscous friction + constant force (SPEC 3)."""
+    """External load F_l: smooth Coulomb + viscous friction + constant force (model.md §5)."""
     coulomb = cyl.f_coulomb_n * jnp.tanh(v_p_m_per_s / cyl.v_coulomb_m_per_s)
     return coulomb + cyl.b_load_n_s_per_m * v_p_m_per_s + cyl.f_external_n
 

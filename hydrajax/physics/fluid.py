@@ -1,4 +1,4 @@
-"""Working depth -> hydraulic-oil properties (SPEC section 1).
+"""Working depth -> hydraulic-oil properties (model.md §1).
 
 The rig is pressure compensated: ambient sea pressure does not load the pistons, it only
 changes the oil.  Viscosity follows Barus' law in ambient pressure, the effective bulk
@@ -22,16 +22,16 @@ _P_AMB_KNEE_DEPTH_M = 4_500.0
 _P_AMB_KNEE_PA = 45e6  # paper: 45 MPa at 4500 m
 _P_AMB_MAX_PA = 115e6  # paper: 115 MPa at 11,000 m
 
-NU0_M2_PER_S = 43.99e-6  # SPEC 1: 10# aviation oil at 2 C, atmospheric pressure
-BARUS_PER_PA = 0.016634e-6  # SPEC 1: a = 0.016634 /MPa
-K_OIL0_PA = 1.73e9  # SPEC 1: oil bulk modulus at zero gauge pressure
-K_OIL_SLOPE = 10.0  # SPEC 1: dK/dp of the oil (dimensionless)
-K_COMPLIANCE_PA = 1.143e9  # SPEC 1: hose + seal compliance, beta_e(0 m) = 0.70 GPa
-P_MEAN_CHAMBER_PA = 7.5e6  # SPEC 1: mean chamber gauge pressure (P_s / 2)
-RHO0_KG_PER_M3 = 862.9  # SPEC 1: density at 2 C, atmospheric pressure
-T_REF_C = 2.0  # SPEC 1: deep-sea default temperature
+NU0_M2_PER_S = 43.99e-6  # model.md §1: 10# aviation oil at 2 C, atmospheric pressure
+BARUS_PER_PA = 0.016634e-6  # model.md §1: a = 0.016634 /MPa
+K_OIL0_PA = 1.73e9  # model.md §1: oil bulk modulus at zero gauge pressure
+K_OIL_SLOPE = 10.0  # model.md §1: dK/dp of the oil (dimensionless)
+K_COMPLIANCE_PA = 1.143e9  # model.md §1: hose + seal compliance, beta_e(0 m) = 0.70 GPa
+P_MEAN_CHAMBER_PA = 7.5e6  # model.md §1: mean chamber gauge pressure (P_s / 2)
+RHO0_KG_PER_M3 = 862.9  # model.md §1: density at 2 C, atmospheric pressure
+T_REF_C = 2.0  # model.md §1: deep-sea default temperature
 
-# Temperature sensitivity is not fixed by SPEC.  Assumption (documented in README):
+# Temperature sensitivity is an assumption (model.md §1):
 # viscosity-temperature exponent fitted to 44 cSt at 2 C and the YH-10 / MIL-H-5606
 # class rating of ~10 cSt at 50 C, ln(4.4)/48 K; thermal expansion of a mineral oil.
 VISCOSITY_TEMP_COEFF_PER_K = 0.0309
@@ -80,13 +80,13 @@ def ambient_pressure_pa(depth_m: jnp.ndarray) -> jnp.ndarray:
 def kinematic_viscosity_m2_per_s(
     p_amb_pa: jnp.ndarray, temperature_c: jnp.ndarray = T_REF_C
 ) -> jnp.ndarray:
-    """Barus law nu = nu0(T) exp(a p_amb) (SPEC 1)."""
+    """Barus law nu = nu0(T) exp(a p_amb) (model.md §1)."""
     nu0 = NU0_M2_PER_S * jnp.exp(-VISCOSITY_TEMP_COEFF_PER_K * (temperature_c - T_REF_C))
     return nu0 * jnp.exp(BARUS_PER_PA * p_amb_pa)
 
 
 def effective_bulk_modulus_pa(p_amb_pa: jnp.ndarray) -> jnp.ndarray:
-    """1/beta_e = 1/K_oil + 1/K_c with K_oil at the mean chamber pressure (SPEC 1)."""
+    """1/beta_e = 1/K_oil + 1/K_c with K_oil at the mean chamber pressure (model.md §1)."""
     k_oil = K_OIL0_PA + K_OIL_SLOPE * (p_amb_pa + P_MEAN_CHAMBER_PA)
     return 1.0 / (1.0 / k_oil + 1.0 / K_COMPLIANCE_PA)
 

@@ -1,4 +1,4 @@
-"""Hydraulic transmission line: exact dissipative model and modal approximation (SPEC 2).
+"""Hydraulic transmission line: exact dissipative model and modal approximation (model.md §2-3).
 
 Two causalities of the same line appear in hydrajax:
 
@@ -12,7 +12,7 @@ frequency domain.  The modal model (Hullender/Yang type, eqs. 4-10) is a sum of 
 second-order modes with frequency-dependent correction factors alpha_i, beta_i and the
 input modifier G that makes the DC gain exact (methods ``jw``, ``linear``).
 
-Method ``fitted`` (issue 18) keeps the same realisation, n blocks x_i' = A_i x_i + B_i G u
+Method ``fitted`` keeps the same realisation, n blocks x_i' = A_i x_i + B_i G u
 with outputs sum_i x_i (no feedthrough, so the plant stays explicit and the eq. (2) outputs
 stay states), but chooses A_i and B_i G so that all four entries of eq. (1) converge to the
 exact line.  In lambda = s l / c and (P, Z0 Q) units the exact matrix depends on Dn only:
@@ -135,7 +135,7 @@ def line_constants(fluid: FluidProps, geometry: LineGeometry) -> LineConstants:
 
 
 def _bessel_ratio_series(s_bar: jnp.ndarray) -> jnp.ndarray:
-    """I0(sqrt s)/I2(sqrt s) from the two entire power series in q = s/4 (SPEC 2).
+    """I0(sqrt s)/I2(sqrt s) from the two entire power series in q = s/4 (model.md §2).
 
     I0 = sum q^k/(k!)^2 and I2 = q sum q^k/(k!(k+2)!), both summed in nested (Horner)
     form so that no factorial is ever formed (no overflow, also in float32).
@@ -154,7 +154,7 @@ def _bessel_ratio_hankel(s_bar: jnp.ndarray) -> jnp.ndarray:
 
     I_v(z) ~ e^z / sqrt(2 pi z) * sum_k (-1)^k a_k(v) / z^k with
     a_k/a_{k-1} = (4 v^2 - (2k - 1)^2) / (8 k); the common prefactor cancels in the ratio.
-    To first orders this is SPEC's N ~ 1 + 2/z + 3/z^2; the full 20 terms are used so that
+    To first orders this is N ~ 1 + 2/z + 3/z^2; the full 20 terms are used so that
     the switch from the series is seamless to ~1e-15.
     """
     z = jnp.sqrt(s_bar)
@@ -238,7 +238,7 @@ def modal_factors(
 ) -> tuple[jnp.ndarray, jnp.ndarray]:
     """Frequency-dependent modification factors alpha_i, beta_i, shape (n,) each.
 
-    They depend only on Dn and the mode index (SPEC 2): the dimensionless modal frequency
+    They depend only on Dn and the mode index (model.md §3): the dimensionless modal frequency
     is w_i = omega_ci r0^2 / nu = (i - 1/2) pi / Dn.
 
     * ``jw``: match the exact friction at s = j w_i: alpha_i^2 = Re N(j w_i),
@@ -276,14 +276,14 @@ def _inv2(m: jnp.ndarray) -> jnp.ndarray:
 def modal_line_eq1(
     const: LineConstants, n_modes: int, method: ModalMethod = "jw", *, use_g: bool = True
 ) -> ModalLine:
-    """Modal matrices for the eq. (1) causality (eqs. 4, 9, with SPEC's corrected B_i).
+    """Modal matrices for the eq. (1) causality (eqs. 4, 9, with the corrected B_i of model.md §3).
 
     Args:
         const: line constants.
         n_modes: number of modes n >= 1.
         method: alpha/beta method, see ``modal_factors``; or ``fitted`` (exact poles and
             fitted residues, ``fitted_blocks_dimless``).
-        use_g: apply the input modifier G (SPEC: not optional; False only to show why).
+        use_g: apply the input modifier G (model.md §3: not optional; False only to show why).
             For ``fitted`` it is the final DC correction of the last block instead (G = I).
     """
     if n_modes < 1:
@@ -305,7 +305,7 @@ def modal_line_eq1(
         ],
         -2,
     )
-    # SPEC 2: 8 nu / (d^2 Dn) = 2 c / l; both printed B21 signs are wrong.
+    # model.md §3: 8 nu / (d^2 Dn) = 2 c / l; both printed B21 signs are wrong.
     k_in = 8.0 * nu / (d**2 * const.dissipation_number)
     b = jnp.stack(
         [
@@ -326,7 +326,7 @@ def modal_line_eq1(
 
 
 # ----------------------------------------------------------------------------------------
-# Fitted modal line (issue 18): exact poles, fitted residues, one friction block
+# Fitted modal line: exact poles, fitted residues, one friction block
 # ----------------------------------------------------------------------------------------
 
 FITTED_MAX_MODES = 16
@@ -506,7 +506,7 @@ def _fitted_line_eq1(const: LineConstants, n_modes: int, *, use_g: bool = True) 
 def mirror_to_eq2(line: ModalLine) -> ModalLine:
     """Eq. (2) causality from eq. (1): u <-> d and Q -> -Q, i.e. T (.) T with T = diag(1, -1).
 
-    States become (P_ui, Q_di); inputs (P_d, Q_u); outputs (P_u, Q_d).  SPEC 2: reusing the
+    States become (P_ui, Q_di); inputs (P_d, Q_u); outputs (P_u, Q_d).  Reusing the
     eq. (1) matrices unchanged would give a negative line resistance.
     """
     if line.causality != "eq1":

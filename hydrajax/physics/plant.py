@@ -1,4 +1,4 @@
-"""Valve + two modal lines + cylinder + stiff load, composed into one plant (SPEC 2-3).
+"""Valve + two modal lines + cylinder + stiff load, composed into one plant (model.md §6).
 
 Data flow inside ``rhs`` (one evaluation, no algebraic loop because line outputs are states):
 
@@ -27,9 +27,9 @@ from hydrajax.physics.fluid import FluidProps, fluid_at_depth
 from hydrajax.physics.line import LineGeometry, ModalLine
 from hydrajax.physics.valve import ValveParams
 
-DEFAULT_TRUTH_MODES = 6  # SPEC 2: plant lines; n = 6 places the first peak within 1.3 %
+DEFAULT_TRUTH_MODES = 6  # model.md §3: plant lines; n = 6 places the first peak within 1.3 %
 DEFAULT_TRUTH_METHOD = "fitted"
-"""The truth plant's line method (issue 18 item 3).  ``fitted`` at n = 6 is within 1.2 % of
+"""The truth plant's line method.  ``fitted`` at n = 6 is within 1.2 % of
 the exact (Bessel) line in all four eq. (1) entries at 44-298 cSt and passive; the paper's
 ``jw`` is 20-24 % off in two entries however many modes are used.  Inside the plant the
 linearised chain is 0.2-0.3 % from the exact-line chain with ``fitted`` and 14-26 % with
@@ -86,7 +86,7 @@ class Plant:
 
 
 def build_plant(params: PlantParams) -> Plant:
-    """Precompute the depth-dependent line matrices (SPEC 2, eq. 2 causality)."""
+    """Precompute the depth-dependent line matrices (model.md §3, eq. 2 causality)."""
     const = line_mod.line_constants(params.fluid, params.line)
     lines = line_mod.modal_line_eq2(const, params.n_modes, params.modal_method)
     return Plant(params=params, line_eq2=lines)
@@ -135,7 +135,7 @@ def _line_outputs(state: PlantState) -> tuple[jnp.ndarray, ...]:
     """Valve-port pressures and chamber-end flows from the modal states (eq. 2 outputs)."""
     p1s, q1c = line_mod.modal_output(state.line_a)
     p2s, minus_q2c = line_mod.modal_output(state.line_b)
-    return p1s, q1c, p2s, -minus_q2c  # SPEC 2: line B's flow output is -Q_2c
+    return p1s, q1c, p2s, -minus_q2c  # model.md §3: line B's flow output is -Q_2c
 
 
 def outputs(state: PlantState, plant: Plant) -> PlantOutputs:
@@ -170,7 +170,7 @@ def rhs(state: PlantState, u_ma: jnp.ndarray, plant: Plant) -> PlantState:
     p = plant.params
     p1s, q1c, p2s, q2c = _line_outputs(state)
     q1s, q2s = valve_mod.valve_flows(state.x_v_m, p1s, p2s, p.valve)
-    # SPEC 2 flow signs: line A inputs [P_1c, Q_1s]; line B inputs [P_2c, -Q_2s].
+    # model.md §3 flow signs: line A inputs [P_1c, Q_1s]; line B inputs [P_2c, -Q_2s].
     d_line_a = line_mod.modal_rhs(state.line_a, jnp.stack([state.p1c_pa, q1s]), plant.line_eq2)
     d_line_b = line_mod.modal_rhs(state.line_b, jnp.stack([state.p2c_pa, -q2s]), plant.line_eq2)
     dp1, dp2 = cyl_mod.chamber_pressure_rates(
@@ -197,7 +197,7 @@ def rhs(state: PlantState, u_ma: jnp.ndarray, plant: Plant) -> PlantState:
 
 
 def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
-    """The rig at rest (SPEC 3): static equilibrium at ``force_n`` with P1 + P2 = P_s.
+    """The rig at rest (model.md §6): static equilibrium at ``force_n`` with P1 + P2 = P_s.
 
     Equal metering-edge drops (P_s - P1 = P2 - P0 with P0 = 0) give P1 + P2 = P_s; with
     A1 P1 - A2 P2 = F this fixes both pressures.  The piston sits where the spring (and a
@@ -226,7 +226,7 @@ def equilibrium_state(plant: Plant, force_n: jnp.ndarray = 0.0) -> PlantState:
 
 class RhsPoint(NamedTuple):
     """What the Jacobian of ``rhs`` depends on at a state: its five scalar leaves and the
-    four line outputs.  The modal states enter ``rhs`` linearly (SPEC 2, eq. 2), so the
+    four line outputs.  The modal states enter ``rhs`` linearly (model.md §3, eq. 2), so the
     (n, 2) line leaves are not needed; the adjoint stores 9 numbers per RK4 stage instead
     of the 5 + 4n of a state and re-sums no modes (``hydrajax.adjoint``)."""
 
@@ -295,7 +295,7 @@ def rhs_vjp_at(
         s.x_p_m, s.v_p_m_per_s, p.cylinder, lam.v_p_m_per_s
     )
     valve = p.valve
-    # Line outputs are sums over the modes: their cotangents reach every mode (SPEC 2:
+    # Line outputs are sums over the modes: their cotangents reach every mode (model.md §3:
     # line B's flow output is -Q_2c).
     line_a_bar = line_a_bar + jnp.stack([p1s_bar, q1c_bar])[None]
     line_b_bar = line_b_bar + jnp.stack([p2s_bar, -q2c_bar])[None]

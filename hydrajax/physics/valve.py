@@ -1,6 +1,6 @@
 """Servo valve: first-order spool and critically lapped four-way metering edges (eqs. 13-15).
 
-The command ``u_ma`` is a current in mA, the only non-SI quantity in hydrajax (SPEC 0).
+The command ``u_ma`` is a current in mA, the only non-SI quantity in hydrajax.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from hydrajax._pytree import pytree_dataclass
 
 @pytree_dataclass
 class ValveParams:
-    """Servo-valve data (Table 2 and SPEC 3).
+    """Servo-valve data (Table 2 and model.md §4).
 
     Attributes:
         tau_v_s: spool time constant, s (1/1068).
@@ -40,7 +40,7 @@ def spool_rhs(x_v_m: jnp.ndarray, u_ma: jnp.ndarray, valve: ValveParams) -> jnp.
 
 
 def signed_root(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarray:
-    """Sign-preserving square root dp / (dp^2 + dp_t^2)^(1/4) (SPEC 3).
+    """Sign-preserving square root dp / (dp^2 + dp_t^2)^(1/4) (model.md §4).
 
     Smooth (C-infinity) through dp = 0 with slope 1/sqrt(dp_t) there, equal to
     sign(dp) sqrt|dp| within 0.25 (dp_t/dp)^2 relative (5e-5 at the 0.7 MPa minimum
@@ -48,7 +48,7 @@ def signed_root(dp_pa: jnp.ndarray, dp_transition_pa: jnp.ndarray) -> jnp.ndarra
 
     Evaluated as dp * rsqrt(sqrt(.)): two vectorised square-root instructions instead of a
     general ``pow``, which XLA's CPU backend evaluates far more slowly (measured while
-    profiling issue 5: the batch-64 plant step went from 1.6 to 2.7 M trajectory-steps/s).
+    profiling: the batch-64 plant step went from 1.6 to 2.7 M trajectory-steps/s).
     """
     radicand = dp_pa * dp_pa + dp_transition_pa * dp_transition_pa
     return dp_pa * jax.lax.rsqrt(jnp.sqrt(radicand))

@@ -1,4 +1,4 @@
-"""Benchmark of the real closed loop (issue 5): ``hydrajax bench [--json] [--quick]``.
+"""Benchmark of the real closed loop: ``hydrajax bench [--json] [--quick]``.
 
 Every timing is the median of ``repeats`` runs after one warm-up call, each ended with
 ``block_until_ready``; compile time is the first call minus that median.  The tuning loss's
@@ -11,8 +11,8 @@ machine conditions.  Measured:
   simulated seconds per wall second, at batch 1, 3, 64 and 1024;
 * the default main job's robust loss (16 + 4 sampled rigs x square, sine, falling sine,
   on the first stage's 2 s windows, all local devices) forward and value-and-grad: its
-  ratio is ``grad_over_forward`` (issue 15); the nominal loss (3 depths x 2 references,
-  the main job before issue 14) beside it, with the XLA temp memory of its gradient;
+  ratio is ``grad_over_forward``; the nominal loss (3 depths x 2 references,
+  the main job before the robust one) beside it, with the XLA temp memory of its gradient;
 * peak RSS: of the whole benchmark process, and of a fresh process that runs one tuning
   iteration (compile + one ``loss_and_grad``, what ``hydrajax tune`` does per step);
 * the two performance defaults against their alternatives: the state layout of the RK4
@@ -25,7 +25,7 @@ machine conditions.  Measured:
   per-state atol, restarted every 10 ms period; the faster counts), as per-trajectory speed
   ratios against batch 64.
   They need the repository checkout (``tests/``) and scipy; otherwise they are null;
-* the compiled yardstick (issue 15): the JAX open-loop plant in the closed loop's
+* the compiled yardstick: the JAX open-loop plant in the closed loop's
   batch-last layout against the same rhs and RK4 hand-written in numba
   (``compiled_baseline``), per trajectory-step at batch 1, 64 (and 1024), on one core and
   on all; ``vs_numba`` (null without the ``bench`` extra).
@@ -201,8 +201,8 @@ def tuning_loss(
 def robust_tuning_loss(
     horizon_s: float, repeats: int, devices: int = 1, sim: SimConfig | None = None
 ) -> dict[str, Any]:
-    """Forward and value-and-grad of the default main job's robust loss (issue 14's:
-    16 fresh + 4 worst-case rigs x square, sine, falling sine on ``horizon_s`` windows, at
+    """Forward and value-and-grad of the default main job's robust loss
+    (16 fresh + 4 worst-case rigs x square, sine, falling sine on ``horizon_s`` windows, at
     the start gains; ``robust_loop.training_problem``), alternating as :func:`tuning_loss`.
     ``sim`` replaces the batch's integration settings (e.g. fewer substeps)."""
     from hydrajax.tune import robust as rb
@@ -495,7 +495,7 @@ def _open_loop_commands(b: int, horizon_s: float) -> np.ndarray:
 
 
 def versus_numba(batches, horizon_s: float, repeats: int, sim: SimConfig = SimConfig()):
-    """JAX open-loop plant batch against the numba plant, per trajectory-step (issue 15).
+    """JAX open-loop plant batch against the numba plant, per trajectory-step.
 
     JAX: ``open_loop_from_start`` (the time loops of ``simulate_open_loop_batch``, the
     closed loop's batch-last layout) on one device and sharded over all local devices (at
@@ -572,7 +572,7 @@ def machine_info() -> dict[str, Any]:
 def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> dict[str, Any]:
     """Every measurement of the module docstring; ``quick`` shrinks batches and horizons.
 
-    ``rig`` (a rig file's ``Rig``, issue 16): the forward closed loop (one device and
+    ``rig`` (a rig file's ``Rig``): the forward closed loop (one device and
     sharded) and the tuning loss run on it, at its sampling period; the fresh-interpreter
     parts (one iteration's RSS, float32), the layout study and the numpy / scipy
     baselines stay on the paper's rig (the JSON's ``rig_applies_to`` says which).
@@ -633,8 +633,8 @@ def run_benchmark(quick: bool = False, progress=sys.stderr, rig: Any = None) -> 
         ),
         "tuning_loss": loss,
         "robust_loss": robust,
-        # Issue 15: grad_over_forward is the default tuning loss's, the robust one since
-        # issue 14; the nominal 6-run loss's stays beside it.
+        # grad_over_forward is the default tuning loss's, the robust one; the nominal
+        # 6-run loss's stays beside it.
         "grad_over_forward": robust["grad_over_forward"],
         "grad_over_forward_loss": robust["loss"] + f", {robust['horizon_s']:g} s windows",
         "grad_over_forward_nominal": loss["grad_over_forward"],

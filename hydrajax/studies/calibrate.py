@@ -1,4 +1,4 @@
-"""Calibration of a rig file from logged runs (issue 16, 4): least squares through the simulator.
+"""Calibration of a rig file from logged runs: least squares through the simulator.
 
 Given a rig file, its working depth and one or more logs (``hydrajax.logs``: the applied
 command and the sensed x_p, P_1s, P_2s, optionally the load cell), :func:`calibrate` fits
@@ -29,7 +29,7 @@ command reproduces its measurements:
 * Solver: Levenberg-Marquardt (Marquardt's diagonal scaling, Nielsen's damping update)
   on one jitted residual program and one jitted ``jax.jacfwd`` of it (one JVP per
   parameter, ``SimConfig(adjoint="autodiff")`` so that forward mode runs through the RK4
-  substeps).  Why not ``optimistix.LevenbergMarquardt``, as issue 16 preferred: measured
+  substeps).  Why not ``optimistix.LevenbergMarquardt``, the obvious choice: measured
   on this model (2 experiments x 4 s, 4 parameters, 2 cores), optimistix spent ~245 s
   compiling its solve (its step differentiates the model in both modes inside one while
   loop) and 1.5 s per step; the two programs here compile in ~32 s together and a step
@@ -107,7 +107,7 @@ REWEIGHT_ROUNDS = 3
 """Solves: the first with each channel's spread as its sigma, then the residual RMS.  Two
 re-weightings moved sigma by < 1 % in the worked example (experiments/calibration.py)."""
 
-MAX_CORRELATION = 0.95  # issue 16: |rho| above this is "not identifiable from these logs"
+MAX_CORRELATION = 0.95  # |rho| above this is "not identifiable from these logs"
 MAX_RELATIVE_SE = 0.5
 """Relative standard error above which a value is called not identifiable (a 1-sigma band
 reaching half the value says the logs hardly constrain it)."""

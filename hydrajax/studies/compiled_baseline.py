@@ -1,9 +1,9 @@
-"""A compiled yardstick for the JAX plant (issue 15): the same rhs and RK4 period in numba.
+"""A compiled yardstick for the JAX plant: the same rhs and RK4 period in numba.
 
 ``hydrajax bench`` asks how far JAX is from what this CPU does on this model.  The answer
 needs a hand-written, compiled version of exactly the same arithmetic: the plant vector
 field of ``hydrajax.physics.plant.rhs`` (spool, metering edges with the smooth signed
-root of SPEC 3, two eq. (2) modal lines, chamber continuity, piston and load), integrated
+root of model.md §4, two eq. (2) modal lines, chamber continuity, piston and load), integrated
 by classical RK4 with ``n_substeps`` substeps per sampling period and the command held
 (ZOH), open loop, from the rest state.  The modal matrices, the rest state and every
 parameter come from the JAX plant (``build_plant``, ``equilibrium_state``): they are
@@ -136,7 +136,7 @@ def kernels() -> dict[str, Any]:
 
     @njit
     def rhs(y, u, k, a, bg, out):
-        # The same data flow and operation order as physics.plant.rhs (SPEC 2-3).
+        # The same data flow and operation order as physics.plant.rhs (model.md §6).
         n = a.shape[0]
         tau_v, k_i, k_q, p_s, p_0, dp_t = k[0], k[1], k[2], k[3], k[4], k[5]
         a1, a2, v10, v20, c_i, c_e = k[7], k[8], k[9], k[10], k[11], k[12]

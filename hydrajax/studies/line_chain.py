@@ -1,4 +1,4 @@
-"""The whole plant's small-signal response with modal lines against the exact line (issue 18).
+"""The whole plant's small-signal response with modal lines against the exact line.
 
 ``modal_chain_response`` linearises the JAX plant (valve + two modal lines + chambers +
 piston and load) at rest by automatic differentiation and evaluates
@@ -27,7 +27,7 @@ from hydrajax.physics import valve as valve_mod
 from hydrajax.physics.plant import PlantParams
 
 REST_FORCE_N = 2000.0
-"""The operating point: SPEC 3 equilibrium under this piston force (spool at null)."""
+"""The operating point: model.md §6 equilibrium under this piston force (spool at null)."""
 
 
 def modal_chain_response(params: PlantParams, freq_hz, force_n: float = REST_FORCE_N):
@@ -89,7 +89,7 @@ def exact_chain_response(params: PlantParams, freq_hz, force_n: float = REST_FOR
 
     Unknowns per frequency: x_v, P1s, Q1s, P1c, Q1c, P2s, Q2s, P2c, Q2c, x_p, v_p for a
     1 mA command.  Line A in the eq. (2) causality: [P1s, Q1c] = H2 [P1c, Q1s]; line B:
-    [P2s, -Q2c] = H2 [P2c, -Q2s] (SPEC 2 signs), with H2 = T H1 T, T = diag(1, -1), the
+    [P2s, -Q2c] = H2 [P2c, -Q2s] (model.md §3 signs), with H2 = T H1 T, T = diag(1, -1), the
     eq. (1) matrix seen from the other end.
     """
     spool, edges, chambers, force, accel = _lumped_coefficients(params, force_n)
@@ -119,7 +119,7 @@ def exact_chain_response(params: PlantParams, freq_hz, force_n: float = REST_FOR
 
 
 def normalised_error(model, exact) -> float:
-    """max_f |model - exact| / max_f |exact| (issue 18's measure)."""
+    """max_f |model - exact| / max_f |exact| (the measure of the line-model checks)."""
     return float(np.max(np.abs(model - exact)) / np.max(np.abs(exact)))
 
 

@@ -2,7 +2,7 @@
 
 ``run_comparison`` runs every controller of a gain-set dictionary at every depth on every
 reference.  Per controller it makes ONE jitted call that ``vmap``s the closed loop over depths
-(``vmap(plant_params_at_depth)``) and over the stacked references, and computes the SPEC 6
+(``vmap(plant_params_at_depth)``) and over the stacked references, and computes the model.md §13
 indices on the true force (load cell) and on the fed-back pipeline-model force.  A controller
 kind is static (it selects code), so three kinds cost three compilations and three calls.
 
@@ -133,7 +133,7 @@ def _indices_of(
     frequency_hz: float = FREQUENCY_HZ,
     ts_s: float = 0.01,
 ) -> dict:
-    """SPEC 6 indices [ref][on][name] -> (n_depth,) of a (n_ref, n_depth, K) trajectory.
+    """The model.md §13 indices [ref][on][name] -> (n_depth,) of a (n_ref, n_depth, K) trajectory.
 
     Each [ref] also holds "health": the ``health.HealthArrays`` of every depth.
     """
@@ -238,15 +238,15 @@ def run_comparison(
 
     Args:
         gain_sets: controller name (normally its kind: "pi", "eabc", "efabc") -> parameters.
-        depths_m: working depths, m (the plant and the controller's model follow SPEC 1).
+        depths_m: working depths, m (the plant and the controller's model follow model.md §1).
         references: reference names ("square", "sine"), each of ``duration_s``.
         duration_s: horizon, s (the paper's: one 20 s period of the 0.05 Hz references).
-        config: sampling period and RK4 substeps (SPEC 3-4 defaults).
+        config: sampling period and RK4 substeps (model.md §6-7 defaults).
         progress: print one line per batched call (name, seconds) to stderr.
         sensors: sensor noise / quantisation of every run (None: ideal sensors).
         seed: its seed, the same for every run (common random numbers).
         amplitude_n, frequency_hz: the references' A and f.
-        rig: a rig file's ``hydrajax.rig.Rig`` (issue 16): its plant at every depth
+        rig: a rig file's ``hydrajax.rig.Rig``: its plant at every depth
             (``config`` should carry its sampling period); None: the paper's rig.
 
     Returns:
@@ -513,9 +513,9 @@ def _report_markdown(
         return "\n".join(out)
     defs = (
         't_s: time after which |F - r| <= 5 % of A for the rest of the phase (">10": never); '
-        "e_s: |mean(F - r)| over the phase's last 1 s, % of A; δ: (max F - A)/A, % (SPEC 6)."
+        "e_s: |mean(F - r)| over the phase's last 1 s, % of A; δ: (max F - A)/A, % (model.md §13)."
         if square
-        else "M_e = max |F - r|, μ = mean(F - r), σ = std(F - r), in N (SPEC 6)."
+        else "M_e = max |F - r|, μ = mean(F - r), σ = std(F - r), in N (model.md §13)."
     )
     out.append(defs + ' "diverged": the run left the finite numbers.\n')
     out.append("## On the true force (load cell)\n")

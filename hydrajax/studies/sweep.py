@@ -1,7 +1,7 @@
 """Vectorised sweeps: one gain set over many depths (and optionally a second parameter).
 
 Every (depth, value) point is one closed-loop run; all points of a reference run in ONE
-jitted batched call (``simulate_closed_loop_batch``) and only the SPEC 6 indices come back
+jitted batched call (``simulate_closed_loop_batch``) and only the model.md §13 indices come back
 (no trajectories), so a 45-depth sweep costs one compile and little memory.
 """
 
@@ -114,7 +114,7 @@ def _indices(
     rig_plant=None,
     config: SimConfig = SimConfig(),
 ):
-    """SPEC 6 indices of every grid point (depths[i], values[i]): one batched closed loop.
+    """The model.md §13 indices of every grid point (depths[i], values[i]): one batched closed loop.
 
     Called at the top level, so the batch runs as ``simulate_closed_loop_batch``'s two
     programs and the result does not depend on ``devices`` (``hydrajax.closed_loop``).

@@ -1,4 +1,4 @@
-"""Monte-Carlo verification of a gain set against specifications (issue 14, SPEC 9).
+"""Monte-Carlo verification of a gain set against specifications (model.md §14, §16).
 
 ``verify`` runs the controller on N fresh scenarios of the uncertain rig
 (``hydrajax.scenarios``), each on the square, the staircase and the sine reference, plus
@@ -65,9 +65,9 @@ from hydrajax.sharding import pad_batch
 from hydrajax.simulate import SimConfig
 from hydrajax.specs import (
     DEFINITIONS,
-    VERIFY_REFERENCES,
     SPEC_INDEX,
     SPEC_UNITS,
+    VERIFY_REFERENCES,
     Specs,
     scenarios_needed,
     spec_margins,
@@ -76,7 +76,7 @@ from hydrajax.specs import (
 )
 
 SCHEMA = "hydrajax.verify/v1"
-DEFAULT_SCENARIOS = 299  # SPEC 9: k = 0 in 299 shows < 1 % at 95 % confidence
+DEFAULT_SCENARIOS = 299  # model.md §16: k = 0 in 299 shows < 1 % at 95 % confidence
 DEFAULT_SEED = 914_014
 """Seed of the verification draws: not one the tuner uses (its seeds are small)."""
 DEFAULT_EPS = 0.01
@@ -89,7 +89,12 @@ SQUARE_PHASE_S = 10.0  # Table 3's first rising phase [0, 1/(2f))
 REFERENCES: tuple[str, ...] = VERIFY_REFERENCES
 TABLE_KEYS: tuple[str, ...] = ("t_s_s", "e_s_pct", "delta_pct", "M_e_n", "mu_n", "sigma_n")
 """The paper's indices (Tables 3-4), reported beside the whole-run ones."""
-STEP_KEYS: tuple[str, ...] = ("overshoot_pct", "settling_s", "never_settled", "worst_overshoot_at_s")
+STEP_KEYS: tuple[str, ...] = (
+    "overshoot_pct",
+    "settling_s",
+    "never_settled",
+    "worst_overshoot_at_s",
+)
 """Whole-run indices of each stepped run, kept per reference (``square_overshoot_pct``)."""
 INDEX_KEYS: tuple[str, ...] = (
     *TABLE_KEYS,
@@ -122,7 +127,7 @@ def _run_summary(traj: Trajectory, ts_s: float = 0.01) -> dict[str, jnp.ndarray]
     return out
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _summary_for(ts_s: float) -> Callable[[Trajectory], dict[str, jnp.ndarray]]:
     """One summary function per sampling period: the batched program takes it as a static
     argument, hashed by identity, so a new partial per call would compile anew."""
@@ -247,7 +252,7 @@ def verify(
 
     Args:
         ctrl: the controller (e.g. ``gains_io.load_gains(path).params``).
-        ranges: the uncertainty the scenarios are drawn from (default: SPEC 9's, or the
+        ranges: the uncertainty the scenarios are drawn from (default: model.md §15's, or the
             rig's ``Rig.uncertainty_ranges()``).
         specs: the limits.
         n_scenarios: N, independent scenarios (>= 1).
@@ -259,7 +264,7 @@ def verify(
         stratified: stratify the scenarios' depths (not i.i.d.: off by default).
         config: sampling and integration.
         chunk, devices, progress: as :func:`run_rows`.
-        rig: a rig file's ``hydrajax.rig.Rig`` (issue 16): the scenarios are drawn around
+        rig: a rig file's ``hydrajax.rig.Rig``: the scenarios are drawn around
             it and the grid is its nominal plant; ``config``'s sampling period should be
             the rig's.  None: the paper's rig.
 
@@ -305,9 +310,7 @@ def verify(
     runs = _per_run(idx, {r: j * n + np.arange(n) for j, r in enumerate(REFERENCES)})
     at = n_ref * n
     grid_runs = (
-        _per_run(idx, {r: at + j * g + np.arange(g) for j, r in enumerate(REFERENCES)})
-        if g
-        else []
+        _per_run(idx, {r: at + j * g + np.arange(g) for j, r in enumerate(REFERENCES)}) if g else []
     )
     coords = scenario_table(scen)
     for i, d in enumerate(runs):

@@ -1,8 +1,8 @@
-"""Gradient tuning of the force controllers across depths (SPEC 7, issue 4).
+"""Gradient tuning of the force controllers across depths.
 
 ``tune(config, out_path)`` runs the whole job: the horizon-curriculum Adam loop over one
 jitted value-and-grad of the batched loss (all depths x references in one ``vmap``), then
-the Table 3/4 metrics before/after, the gain file (SPEC 8), a markdown report and plots.
+the Table 3/4 metrics before/after, the gain file, a markdown report and plots.
 
 Modules, in data-flow order: ``params`` (unconstrained vector <-> ControllerParams),
 ``loss`` (batched loss, divergence handling), ``config`` (the job and its YAML),
@@ -68,6 +68,56 @@ class TuneResult(NamedTuple):
     wall_s: float
 
 
+def start_path(out: pathlib.Path, i: int) -> pathlib.Path:
+    """Where start ``i`` of a multi-start job keeps its checkpoint and CSV log."""
+    return out.with_name(f"{out.stem}_start{i}{out.suffix}")
+
+
+def _multi_start(config, out, resume, stop_after, progress, on_interrupt, devices):
+    """``config.robust.starts`` runs with seeds seed, seed + 1, ...; the best by validation
+    loss (the same validation rigs and start scales for all, so the losses compare).
+
+    Each start keeps its own checkpoint and CSV log (:func:`start_path`), so ``resume``
+    continues whichever was interrupted and reuses the finished ones.  The winner's CSV log
+    is copied to the job's own log path.  Returns (the winner's result, one row per start).
+    """
+    import dataclasses
+
+    from hydrajax import files
+    from hydrajax.tune import optimizer as opt_mod
+    from hydrajax.tune.robust_loop import optimise_robust
+
+    n = config.robust.starts
+    results, rows = [], []
+    for i in range(n):
+        cfg = dataclasses.replace(
+            config,
+            seed=config.seed + i,
+            robust=dataclasses.replace(config.robust, starts=1),
+        )
+        if progress is not None:
+            print(f"start {i + 1}/{n} (seed {cfg.seed})", file=progress)
+        res = optimise_robust(
+            cfg, start_path(out, i), resume, stop_after, progress, on_interrupt, devices
+        )
+        if not res.completed:
+            return res, rows
+        results.append(res)
+        rows.append(
+            {"start": i, "seed": cfg.seed, "validation_loss": float(res.best_loss),
+             "log": str(opt_mod.log_path(start_path(out, i)).name)}
+        )  # fmt: skip
+    best = min(range(n), key=lambda i: results[i].best_loss)
+    for row in rows:
+        row["kept"] = row["start"] == best
+    winner = opt_mod.log_path(start_path(out, best))
+    files.write_text(opt_mod.log_path(out), winner.read_text(encoding="utf-8"))
+    if progress is not None:
+        losses = ", ".join(f"{r['validation_loss']:.4g}" for r in rows)
+        print(f"multi-start: validation losses {losses}; kept start {best + 1}", file=progress)
+    return results[best], rows
+
+
 def tune(
     config: TuneConfig | None = None,
     out_path: str | os.PathLike[str] = DEFAULT_OUT,
@@ -126,7 +176,10 @@ def tune(
             else len(config.depths_m) * len(config.references)
         )
         devices = min(jax.local_device_count(), runs)
-    if config.robust is not None:
+    starts: list[dict[str, Any]] = []
+    if config.robust is not None and config.robust.starts > 1:
+        res, starts = _multi_start(config, out, resume, stop_after, progress, on_interrupt, devices)
+    elif config.robust is not None:
         from hydrajax.tune.robust_loop import optimise_robust
 
         res = optimise_robust(config, out, resume, stop_after, progress, on_interrupt, devices)
@@ -142,7 +195,7 @@ def tune(
         params = report.best_params(res)
         return TuneResult(params, res.best_loss, False, paths, {}, res, time.perf_counter() - t0)
     try:
-        files = report.write_report(res, out, t0)
+        files = report.write_report(res, out, t0, starts=starts)
     except KeyboardInterrupt:
         # Interrupted while simulating the before/after metrics: the loop is finished and
         # checkpointed, so keep its best gains as a partial file; --resume writes the report.

@@ -1,6 +1,6 @@
 """Tuning job configuration: a frozen dataclass, its YAML form and its validation.
 
-The defaults *are* the main job (issue 4): EFABC from the ``baseline`` preset at 0, 4500
+The defaults *are* the main job: EFABC from the ``baseline`` preset at 0, 4500
 and 11,000 m on square + sine, worst-case loss, a 2 -> 5 -> 10 -> 20 s horizon curriculum.
 ``tuning/three_depths.yaml`` holds the same values (a test keeps them equal).
 
@@ -40,13 +40,13 @@ DEFAULT_FREEZE: dict[str, tuple[str, ...]] = {
     # every job (``params.off_frontend``); the robust job switches them on.
     "pi": ("w0_rad_per_s",),
     # eq. (36)'s upper clips stay at the preset's 60 / 1500 1/s: one main-job run with them
-    # free ended at validation loss 0.042 against 0.022 with them fixed (issue 4 note; the
+    # free ended at validation loss 0.042 against 0.022 with them fixed (the
     # landscape is multi-modal).  ``freeze: []`` opens them.
     "efabc": ("k1_max_per_s", "k2_max_per_s"),
 }
 
 
-# The robust job tunes the front end too (issue 14: under noise its bandwidth is part of
+# The robust job tunes the front end too (under noise its bandwidth is part of
 # the trade-off): w0, the DC anchor and the measurement pre-filters are open.
 ROBUST_FREEZE: dict[str, tuple[str, ...]] = {
     "efabc": ("k1_max_per_s", "k2_max_per_s"),
@@ -78,7 +78,7 @@ RISKS: tuple[str, ...] = ("cvar", "soft_worst", "mean")  # tune.robust.RISKS
 
 @dataclasses.dataclass(frozen=True)
 class RobustConfig:
-    """The robust job's part of a config (issue 14; YAML block ``robust:``).
+    """The robust job's part of a config (YAML block ``robust:``).
 
     With it, the loss is ``hydrajax.tune.robust``'s: specs as exact penalties over sampled
     rigs, reduced by a risk measure; ``depths_m``, ``references`` and the nominal loss's
@@ -103,8 +103,12 @@ class RobustConfig:
         training_plant_precision: the plant arithmetic of the training batches and the
             worst-case search (``SimConfig.plant_precision``): "default" (float64 with
             x64) or "float32" (the RK4 substeps in float32, the controller in float64;
-            issue 15, ``experiments/results/plant_float32.md``).  Validation, the report
+            ``experiments/results/plant_float32.md``).  Validation, the report
             and ``verify`` always run the default.
+        starts: independent runs of the job, with seeds ``seed``, ``seed + 1``, ...
+            (other training rigs and noise; the same start gains and validation rigs):
+            the one with the best validation loss is kept (``hydrajax.tune.tune``), so a
+            single poor basin does not decide the result.
     """
 
     specs: Specs = Specs()
@@ -122,9 +126,10 @@ class RobustConfig:
     worst_case_step: float = 0.1
     falling_sine: bool = True
     training_plant_precision: str = "default"
+    starts: int = 1
 
     def __post_init__(self):
-        for name in ("scenarios", "validation_scenarios"):
+        for name in ("scenarios", "validation_scenarios", "starts"):
             _integer(getattr(self, name), f"robust.{name}", 1)
         _integer(self.validation_seed, "robust.validation_seed", 0)
         _choice(self.risk, "robust.risk", RISKS)
@@ -154,7 +159,7 @@ class RobustConfig:
 
 def robust_from_dict(d: Any, rig: rig_mod.Rig | None = None) -> RobustConfig:
     """The ``robust:`` block (``{}`` or ``true``: every default).  With ``rig`` (a rig
-    file, issue 16) the uncertainty defaults are that rig's (``Rig.uncertainty_ranges``)."""
+    file) the uncertainty defaults are that rig's (``Rig.uncertainty_ranges``)."""
     if d is True or d is None:
         d = {}
     if not isinstance(d, Mapping):
@@ -303,9 +308,10 @@ judges the stated specs, not these."""
 
 TRAINING_BETA_MARGIN: dict[str, float] = {"efabc": 0.08, "eabc": 0.0, "pi": 0.0}
 """How far below the stated uncertainty's lowest bulk-modulus ratio each controller's main
-job draws its training rigs (EFABC: SPEC 9's 0.7 -> 0.62), as :data:`TRAINING_SPECS` aims
-below the stated overshoot.  Measured in session 12 (README, *The bulk-modulus margin*;
-``experiments/beta_margin_study.py``): EFABC trained on 0.7-1.3 fell into a 50 Hz limit
+job draws its training rigs (EFABC: model.md §15's 0.7 -> 0.62), as :data:`TRAINING_SPECS` aims
+below the stated overshoot.  Measured by ``experiments/beta_margin_study.py``
+(``experiments/results/beta_margin/summary.md``; docs/tuning-and-verification.md, *The
+bulk-modulus margin*): EFABC trained on 0.7-1.3 fell into a 50 Hz limit
 cycle (the sampling's Nyquist rate) on 2 of 1,000 fresh rigs, both at a ratio of 0.72
 with a soft load; trained on 0.62-1.3, none for seeds 0-2, with fewer overshoot
 failures.  EABC lost by it (seeds 0-2: M_e <= 80 N 1.9 points lower on average) and PI
@@ -322,12 +328,22 @@ def training_ranges(ranges: UncertaintyRanges, controller: str = "efabc") -> Unc
     return dataclasses.replace(ranges, beta_scale=(widened, high))
 
 
+MAIN_JOB_STARTS = 2
+"""Runs of the main job, the best by validation kept (``RobustConfig.starts``).  The seed
+moves the verified result more than most settings do (README, *Whole-run verdicts*), and
+two starts cost twice one job's time; the main job's time budget allows two."""
+
+
 def default_config(controller: str = "efabc", rig: rig_mod.Rig | None = None) -> TuneConfig:
-    """The built-in main job (issue 14): robust tuning of ``controller`` from the
+    """The built-in main job: robust tuning of ``controller`` from the
     ``robust_start`` preset against :data:`TRAINING_SPECS` over the default uncertain rig
-    (around ``rig``, a rig file, if given: issue 16), widened by :func:`training_ranges`."""
+    (around ``rig``, a rig file, if given), widened by :func:`training_ranges`."""
     stated = UncertaintyRanges() if rig is None else rig.uncertainty_ranges()
-    robust = RobustConfig(specs=TRAINING_SPECS, uncertainty=training_ranges(stated, controller))
+    robust = RobustConfig(
+        specs=TRAINING_SPECS,
+        uncertainty=training_ranges(stated, controller),
+        starts=MAIN_JOB_STARTS,
+    )
     return TuneConfig(
         controller=controller,
         start="robust_start",

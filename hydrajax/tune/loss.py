@@ -1,4 +1,4 @@
-"""Tuning loss over a batch of depths x references, in one ``vmap`` (SPEC 7).
+"""Tuning loss over a batch of depths x references, in one ``vmap``.
 
 Per trajectory (reference r, depth d) the raw term is the normalised ISE of the *true*
 force error (load cell, not the estimate the controller sees),
@@ -153,7 +153,7 @@ def make_batch(
     """Plants at ``depths_m`` and the named references sampled over ``horizon_s``.
 
     ``sim``: integration settings (default: ``SimConfig(ts_s=ts_s)``).  ``rig``: a rig
-    file's ``hydrajax.rig.Rig`` (issue 16): its plants and its sampling period; None:
+    file's ``hydrajax.rig.Rig``: its plants and its sampling period; None:
     the paper's rig.
     """
     depths = jnp.asarray([float(d) for d in depths_m])

@@ -1,10 +1,10 @@
-"""The tuning loop: curriculum, Adam, NaN-safe steps, validation, checkpoints (SPEC 7).
+"""The tuning loop: curriculum, Adam, NaN-safe steps, validation, checkpoints.
 
 Per iteration: one jitted value-and-grad of J = log L over the whole batch (depths x
 references, :func:`hydrajax.tune.loss.loss_and_grad`), then one step of
 ``optax.chain(clip_by_global_norm(c), adam)`` with an iteration-indexed schedule (warm
 restarts per stage) times a learning-rate multiplier.  Gradients through long rollouts of
-a badly tuned loop explode (PERF_NOTES), so the horizon grows stage by stage
+a badly tuned loop explode (docs/performance.md), so the horizon grows stage by stage
 (2 -> 5 -> 10 -> 20 s by default); each stage has its own sample count K, hence one
 compile per stage.
 

@@ -1,4 +1,4 @@
-"""Tunable parameters as one unconstrained vector (SPEC 7).
+"""Tunable parameters as one unconstrained vector (model.md §11, *What is tunable*).
 
 The optimiser works on a flat float vector ``z``; :func:`from_unconstrained` maps it to a
 :class:`ControllerParams` with every constraint built in (no clipping):
@@ -45,7 +45,7 @@ from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
 KAPPA_MARGIN = 1e-4  # distance kept from kappa's ends, where the logit is infinite
 
 # Per controller: (name, group, field, transform).  group is the ControllerParams
-# attribute ("" for the top level); names are the gain-file keys (SPEC 8).
+# attribute ("" for the top level); names are the gain-file keys.
 # The optional front-end terms (ControllerParams: DC anchor, measurement pre-filters; 0 =
 # off).  Last in every layout, and frozen by the nominal job's defaults
 # (``tune.config.DEFAULT_FREEZE``), so vectors and checkpoints without them are unchanged.
@@ -66,7 +66,7 @@ coordinate cannot start at 0."""
 _PI = (
     ("kp_ma_per_n", "pi", "kp_ma_per_n", "log"),
     ("ki_ma_per_n_s", "pi", "ki_ma_per_n_s", "log"),
-    # PI reads the front end's force too, so its bandwidth is a PI tunable (issue 14);
+    # PI reads the front end's force too, so its bandwidth is a PI tunable;
     # after kp, ki so that the nominal layout (w0 frozen) is the old one.
     ("w0_rad_per_s", "", "w0_rad_per_s", "log"),
 )
@@ -268,7 +268,7 @@ def _inverse(transform: str, v: jnp.ndarray, lower: jnp.ndarray | None = None) -
 
 
 # One program for the whole vector: eager, its few dozen operations would each be a program
-# to compile, or to load from the persistent cache in every later run (issue 15).
+# to compile, or to load from the persistent cache in every later run.
 @functools.partial(jax.jit, static_argnums=0)
 def _vector_of(transforms: tuple[str, ...], values: list, lowers: list) -> jnp.ndarray:
     parts = [

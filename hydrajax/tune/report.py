@@ -290,10 +290,44 @@ def robust_markdown(summary: dict[str, Any], result) -> str:
     lines += [
         "",
         f"All specs met on {100 * summary['pass_all']:.0f} % of the validation rigs; "
-        f"{summary['diverged']} diverged.  `hydrajax verify --gains` gives the statement "
-        "on fresh rigs.",
+        f"{summary['diverged']} diverged, {summary.get('never_settled', 0)} never settled.  "
+        "`hydrajax verify --gains` gives the statement on fresh rigs.",
         "",
     ]
+    limits = summary.get("scheduled_gains_at_limits")
+    if limits:
+        lines += [
+            "## The fuzzy scheduler's gains on the validation rigs",
+            "",
+            "Fraction of all validation samples (every run, rig and time) at which each "
+            "scheduled gain sits at a bound (within 2 knee widths, `controller.soft_bound`): "
+            "a gain that lives at a bound is a fixed gain, not a self-tuned one.",
+            "",
+            "| gain | bounds (1/s) | median (1/s) | at the lower bound | at the upper bound |",
+            "|---|---|---|---|---|",
+        ]
+        for name, d in limits.items():
+            lines.append(
+                f"| {name} | {d['min']:g} - {d['max']:g} | {d['median']:.4g} | "
+                f"{100 * d['at_min']:.1f} % | {100 * d['at_max']:.1f} % |"
+            )
+        lines.append("")
+    zero = summary.get("zero_gradient")
+    if zero is not None:
+        lines += [
+            "## Parameters the loss cannot move",
+            "",
+            f"Gradient of the training loss at the tuned gains on {zero['batches']} training "
+            f"batches ({zero['horizon_s']:g} s windows): "
+            + (
+                "**WARNING**: exactly zero on every batch for "
+                + ", ".join(f"`{n}`" for n in zero["parameters"])
+                + " (held where the loss cannot see them: their values are not tuned ones)."
+                if zero["parameters"]
+                else "no tuned parameter has an exactly zero gradient."
+            ),
+            "",
+        ]
     if result.worst_case:
         lines += [
             "## Worst-case search",
@@ -319,6 +353,22 @@ def robust_markdown(summary: dict[str, Any], result) -> str:
     return "\n".join(lines)
 
 
+def starts_markdown(starts: list[dict[str, Any]]) -> str:
+    """The multi-start table: each start's seed and validation loss, and which was kept."""
+    lines = [
+        f"## Multi-start: {len(starts)} runs, the best by validation loss kept",
+        "",
+        "| start | seed | validation loss | kept | CSV log |",
+        "|---|---|---|---|---|",
+    ]
+    for r in starts:
+        lines.append(
+            f"| {r['start'] + 1} | {r['seed']} | {r['validation_loss']:.4g} | "
+            f"{'yes' if r['kept'] else ''} | {r['log']} |"
+        )
+    return "\n".join(lines) + "\n\n"
+
+
 def write_markdown(
     path: pathlib.Path,
     result,
@@ -327,6 +377,7 @@ def write_markdown(
     wall_s: float,
     plots: dict[str, pathlib.Path],
     robust_summary: dict[str, Any] | None = None,
+    starts: list[dict[str, Any]] | None = None,
 ) -> None:
     c = result.config
     n_div = sum(h["n_diverged"] for h in result.history)
@@ -352,6 +403,8 @@ iteration + {rc.worst_case} worst-case rigs, each on square and sine.  Loss: `{r
 violations (`hydrajax.tune.robust`); the best point is chosen on {rc.validation_scenarios}
 fixed validation rigs (seed {rc.validation_seed})."""
         robust_text = robust_markdown(robust_summary, result) if robust_summary else ""
+        if starts:
+            robust_text += starts_markdown(starts)
         metrics_title = (
             "Ideal rig (no noise, no mismatch): Table 3/4 indices before / after "
             "(true force, 20 s, Ts = 0.01 s)"
@@ -435,13 +488,20 @@ def write_partial(result, out_path: str | os.PathLike[str]) -> pathlib.Path:
     return gains_io.save_gains(out_path, best_params(result), prov, {}, partial=True)
 
 
-def write_report(result, out_path: str | os.PathLike[str], t_job_s: float) -> dict[str, Any]:
+def write_report(
+    result,
+    out_path: str | os.PathLike[str],
+    t_job_s: float,
+    starts: list[dict[str, Any]] | None = None,
+) -> dict[str, Any]:
     """Metrics, gain file, markdown and plots of a finished run.
 
     Args:
         result: :class:`hydrajax.tune.optimizer.OptimiseResult`.
         out_path: the gain file to write.
         t_job_s: ``time.perf_counter()`` at the start of the job (for the wall time).
+        starts: a multi-start job's rows (``hydrajax.tune._multi_start``), listed in the
+            report; None or empty for a single run.
 
     Returns:
         {"yaml", "markdown", "plots", "metrics", "params"}.
@@ -488,5 +548,5 @@ def write_report(result, out_path: str | os.PathLike[str], t_job_s: float) -> di
         )
     gains_io.save_gains(out, after, prov, doc_metrics, header=header)
     md = out.with_suffix(".md")
-    write_markdown(md, result, doc_metrics, out, wall, plots, summary)
+    write_markdown(md, result, doc_metrics, out, wall, plots, summary, starts)
     return {"yaml": out, "markdown": md, "plots": plots, "metrics": doc_metrics, "params": after}

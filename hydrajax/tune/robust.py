@@ -1,4 +1,4 @@
-"""Robust tuning loss (issue 14): specifications as exact penalties, a risk measure over rigs.
+"""Robust tuning loss: specifications as exact penalties, a risk measure over rigs.
 
 One evaluation runs n sampled rigs (``hydrajax.scenarios``: depth, oil, mismatch, friction,
 sensor noise; the controller built from the nominal rig at the rig's depth) on the square
@@ -33,10 +33,12 @@ Over rigs the losses reduce by a risk measure, not the mean:
 * ``soft_worst``: T logsumexp(l_s / T) - T log n (between the mean and the max);
 * ``mean``: for contrast.
 
-A training horizon shorter than the square's period would hold the rising edge alone: the
-training square's period is the horizon itself (``training_square_hz``), so every
-evaluation sees a rising and a falling edge (at t = 0 and at half the horizon); at the
-20 s validation horizon that is the stated 0.05 Hz square.
+A training horizon shorter than the square's period would hold the rising edge alone: in a
+shorter window the training square has three phases, +A, -A, +A (``training_square_hz``),
+so every evaluation sees the rise from rest, a falling edge and a rising edge from -A; at
+the 20 s validation horizon it is the stated 0.05 Hz square.  Validation also runs the
+staircase (``staircase=True``: 2, 4 and 8 kN edges both ways), which training windows are
+too short for.
 
 The optimiser minimises J = log(risk).  Everything is one jitted value-and-grad; the rigs
 are an argument, so each iteration can draw a fresh batch without recompiling.
@@ -55,7 +57,7 @@ import jax.numpy as jnp
 from hydrajax._pytree import broadcast_batch
 from hydrajax.closed_loop import Trajectory, simulate_closed_loop_batch
 from hydrajax.control.controller import ControllerParams
-from hydrajax.metrics import SETTLING_BAND, phase_samples
+from hydrajax.metrics import SETTLING_BAND, edges_of, phase_samples
 from hydrajax.references import AMPLITUDE_N, FREQUENCY_HZ, Reference, make_reference
 from hydrajax.scenarios import RigBase, Scenario, scenario_plants, scenario_sensors
 from hydrajax.simulate import SimConfig
@@ -149,9 +151,16 @@ class RobustAux(NamedTuple):
 
 
 def training_square_hz(horizon_s: float) -> float:
-    """The training square's frequency: one full period in the horizon, never slower than
-    the stated square (module docstring)."""
-    return max(FREQUENCY_HZ, 1.0 / float(horizon_s))
+    """The training square's frequency (module docstring): the stated square at the stated
+    horizon or longer; in a shorter window three phases, +A, -A, +A, so the window holds a
+    falling edge and a rising edge from -A."""
+    horizon_s = float(horizon_s)
+    return FREQUENCY_HZ if horizon_s >= 1.0 / FREQUENCY_HZ - 1e-9 else 1.5 / horizon_s
+
+
+STAIRCASE_MIN_HORIZON_S = 8.0
+"""The staircase joins a batch (``make_robust_batch(staircase=True)``) only at horizons of
+at least this: below, its eight phases are shorter than 1 s."""
 
 
 def make_robust_batch(
@@ -160,10 +169,15 @@ def make_robust_batch(
     sim: SimConfig | None = None,
     falling_sine: bool = False,
     base: RigBase | None = None,
+    staircase: bool = False,
 ) -> RobustBatch:
-    """The square and the sine of ``horizon_s`` for every rig of ``scenarios`` (and the
-    falling sine, :data:`FALLING_SINE`, if asked: refs (3, K)); ``base``: the rig they
-    are drawn around (default: the paper's)."""
+    """The square and the sine of ``horizon_s`` for every rig of ``scenarios``, then the
+    falling sine (:data:`FALLING_SINE`) and the staircase if asked (refs (R, K) in that
+    order); ``base``: the rig they are drawn around (default: the paper's).
+
+    Raises:
+        ValueError: ``staircase`` with a horizon below :data:`STAIRCASE_MIN_HORIZON_S`.
+    """
     sim = SimConfig() if sim is None else sim
     freq = {"square": training_square_hz(horizon_s), "sine": FREQUENCY_HZ}
     refs = [
@@ -172,13 +186,20 @@ def make_robust_batch(
     ]
     if falling_sine:
         refs.append(make_reference("sine", horizon_s, float(sim.ts_s), amplitude_n=-AMPLITUDE_N))
+    if staircase:
+        if horizon_s < STAIRCASE_MIN_HORIZON_S:
+            raise ValueError(
+                f"a staircase needs a horizon of at least {STAIRCASE_MIN_HORIZON_S:g} s, "
+                f"got {horizon_s:g} s"
+            )
+        refs.append(make_reference("staircase", horizon_s, float(sim.ts_s)))
     stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *refs)
     return RobustBatch(scenarios=scenarios, refs=stacked, sim=sim, base=base)
 
 
 def simulate_robust(params: ControllerParams, batch: RobustBatch, devices: int = 1) -> Trajectory:
     """The R n closed loops of a batch (truth rigs, nominal controller models, sensors);
-    leaves (R, n, K): [0] square, [1] sine, [2] the falling sine if the batch has it.
+    leaves (R, n, K) in the batch's reference order (``make_robust_batch``).
     Common random numbers: every reference of a rig sees the same rig and the same
     sensor-noise key."""
     n = batch.scenarios.depth_m.shape[0]
@@ -213,8 +234,9 @@ def _ok(traj: Trajectory, settings: RobustSettings) -> jnp.ndarray:
 def spec_violations(
     traj: Trajectory, settings: RobustSettings
 ) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
-    """Violations, raw ISE and divergence of an (R, n, K) robust trajectory ([0] square,
-    [1:] sine runs: the sine spec takes the worst of them).
+    """Violations, raw ISE and divergence of an (R, n, K) robust trajectory: the overshoot
+    and settling specs take the worst edge of the stepped runs (square, staircase), the sine
+    spec the worst of the smooth ones (the sines).
 
     Returns:
         (violations (n, S) in ``settings.specs.active`` order, performance (R, n),
@@ -229,25 +251,31 @@ def spec_violations(
     ref = jnp.where(okk, traj.force_ref_n, 0.0)
     err = (force - ref) / a
     performance = jnp.where(ok2, jnp.mean(err**2, axis=-1), (settings.divergence_force_n / a) ** 2)
-    t = traj.t_s[0]  # (n, K), the same for both references
-    # Each square sample's phase: the step it answers (from the reference alone).
-    ph = jax.vmap(phase_samples)(t, traj.force_ref_n[0])
-    sq_rel = (force[0] - ref[0]) / ph.step_size_n  # error in units of its phase's step
-    si_err = err[1:]
+    # Which runs are stepped (square, staircase) and which smooth (the sines): a stepped
+    # reference changes at a few edges (at most a quarter of the samples even in a short
+    # window), a sine at every sample.  From the references alone.
+    k = traj.force_ref_n.shape[-1]
+    stepped = jax.vmap(lambda r: 4 * jnp.sum(edges_of(r)) <= k)(traj.force_ref_n[:, 0, :])
+    # Each sample's phase: the step it answers (stepped runs; garbage, masked, for sines).
+    ph = jax.vmap(jax.vmap(phase_samples))(traj.t_s, traj.force_ref_n)  # (R, n, K)
+    rel = (force - ref) / ph.step_size_n  # error in units of its phase's step
+    judged = ph.judged & stepped[:, None, None]
     out = []
     for name in specs.active:
         limit = getattr(specs, name)
         if name == "overshoot_pct":
-            beyond = jnp.where(ph.judged, ph.direction * sq_rel, -jnp.inf)
-            peak = jnp.max(beyond, axis=-1)
+            beyond = jnp.where(judged, ph.direction * rel, -jnp.inf)
+            peak = jnp.max(beyond, axis=(0, -1))  # the worst edge of every stepped run
             v = jnp.maximum(peak - limit / 100.0, 0.0) / max(limit / 100.0, 1e-3)
         elif name == "settling_time_s":
-            after = ph.judged & (ph.since_edge_s >= limit - 1e-9)
-            excess = jnp.maximum(jnp.abs(sq_rel) - SETTLING_BAND, 0.0) / SETTLING_BAND
+            after = judged & (ph.since_edge_s >= limit - 1e-9)
+            excess = jnp.maximum(jnp.abs(rel) - SETTLING_BAND, 0.0) / SETTLING_BAND
             count = jnp.maximum(jnp.sum(after, axis=-1), 1)
-            v = jnp.sum(jnp.where(after, excess, 0.0), axis=-1) / count
+            per_run = jnp.sum(jnp.where(after, excess, 0.0), axis=-1) / count  # (R, n)
+            v = jnp.max(jnp.where(stepped[:, None], per_run, 0.0), axis=0)
         elif name == "sine_max_error_n":
-            worst = jnp.max(jnp.max(jnp.abs(si_err), axis=-1), axis=0)  # over samples, runs
+            peak_err = jnp.max(jnp.abs(err), axis=-1)  # (R, n)
+            worst = jnp.max(jnp.where(stepped[:, None], 0.0, peak_err), axis=0)  # smooth runs
             v = jnp.maximum(worst * a - limit, 0.0) / limit
         else:  # command_rms_ma, both runs
             u = jnp.where(okk, traj.u_ma, 0.0)

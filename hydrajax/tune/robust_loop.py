@@ -1,4 +1,4 @@
-"""The robust tuning loop (issue 14): fresh rigs each iteration, held-out validation rigs,
+"""The robust tuning loop: fresh rigs each iteration, held-out validation rigs,
 and a worst-case search after every curriculum stage.
 
 Per iteration i (stage s, horizon H_s):
@@ -93,7 +93,7 @@ def robust_settings(config: TuneConfig, devices: int = 1) -> rb.RobustSettings:
 
 def rig_batch(config: TuneConfig) -> dict[str, Any]:
     """``make_robust_batch``'s rig arguments of a job: its rig file's base and sampling
-    period (issue 16), or nothing (the paper's rig, its own code path)."""
+    period, or nothing (the paper's rig, its own code path)."""
     if config.rig is None:
         return {}
     return {"sim": SimConfig(ts_s=float(config.rig.ts_s)), "base": config.rig.base()}
@@ -109,6 +109,18 @@ def training_batch(config: TuneConfig, rigs: Scenario, horizon_s: float) -> rb.R
     )
     return rb.make_robust_batch(
         rigs, horizon_s, sim=sim, falling_sine=config.robust.falling_sine, **kw
+    )
+
+
+def validation_batch(config: TuneConfig, rigs: Scenario) -> rb.RobustBatch:
+    """The validation batch: square and sine over the validation horizon, and the staircase
+    where the horizon is long enough for it (``robust.STAIRCASE_MIN_HORIZON_S``)."""
+    horizon = float(config.validation_horizon_s)
+    return rb.make_robust_batch(
+        rigs,
+        horizon,
+        staircase=horizon >= rb.STAIRCASE_MIN_HORIZON_S,
+        **rig_batch(config),
     )
 
 
@@ -170,7 +182,7 @@ def training_problem(
 
 # The host-side helpers of the loop are jitted: eager, each of their operations would be a
 # program of its own, compiled once and loaded from the persistent cache by every later run
-# (~3 ms each; issue 15's "a second run spends < 5 s compiling").
+# (~3 ms each; a second run is to spend < 5 s compiling).
 @jax.jit
 def _concat(a: Scenario, b: Scenario) -> Scenario:
     return jax.tree_util.tree_map(lambda x, y: jnp.concatenate([x, y]), a, b)
@@ -339,17 +351,21 @@ def _prefix(traj, k: int):
 def _scales(
     traj, settings: rb.RobustSettings, samples: int | None = None, falling_sine: bool = False
 ) -> jnp.ndarray:
-    """(2,) mean raw ISE of square and sine over the rigs that did not diverge, on the
-    first ``samples`` samples of every run (default: all).  ``falling_sine``: (3,), the
-    training references' scales, the falling sine taking the sine's (the same signal,
-    sign flipped)."""
+    """Mean raw ISE of each reference over the rigs that did not diverge.  ``samples``
+    None: of every run of the (validation) batch, (R,).  Else on the first ``samples``
+    samples, for a training batch: (2,) square and sine, or with ``falling_sine`` (3,), the
+    falling sine taking the sine's (the same signal, sign flipped)."""
     if samples is not None:
         traj = _prefix(traj, samples)
     _, performance, diverged = rb.spec_violations(traj, settings)
     keep = ~diverged
     total = jnp.sum(jnp.where(keep[None, :], performance, 0.0), axis=-1)
     scales = total / jnp.maximum(jnp.sum(keep), 1)
-    return jnp.concatenate([scales, scales[1:2]]) if falling_sine else scales
+    if samples is None:
+        return scales  # the validation batch's own references
+    # A training batch: square and sine (the validation staircase has no training run).
+    pair = scales[:2]
+    return jnp.concatenate([pair, pair[1:2]]) if falling_sine else pair
 
 
 _decode = jax.jit(from_unconstrained, static_argnums=1)
@@ -392,7 +408,7 @@ def optimise_robust(
     schedule = opt_mod.make_schedule(config)
 
     val_scen = validation_scenarios(config)
-    val_batch = rb.make_robust_batch(val_scen, config.validation_horizon_s, **rig_batch(config))
+    val_batch = validation_batch(config, val_scen)
     # One compiled program runs the validation rigs over the full horizon (start, every
     # validation, the report).  The start's mean ISE on them normalises the performance
     # term; the stage horizons take the prefix of the same runs (the loop is causal).
@@ -662,25 +678,34 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
 
     rc = config.robust
     scen = validation_scenarios(config)
-    batch = rb.make_robust_batch(scen, config.validation_horizon_s, **rig_batch(config))
+    batch = validation_batch(config, scen)
     traj = simulate_validation(params, batch, devices)  # the loop's rigs and program
-    sq = jax.vmap(lambda t: metrics.indices(t, "square"))(
-        jax.tree_util.tree_map(lambda x: x[0], traj)
-    )
-    si = jax.vmap(lambda t: metrics.indices(t, "sine"))(
-        jax.tree_util.tree_map(lambda x: x[1], traj)
-    )
+    ts_s = float(batch.sim.ts_s)
+    n_refs = int(batch.refs.force_n.shape[0])
+    # The stepped runs: the square [0] and the staircase [2] when the horizon allows one
+    # (``validation_batch``: square, sine, staircase; no falling sine).
+    stepped_runs = [0, 2] if n_refs == 3 else [0]
+    present = (*rb.ROBUST_REFERENCES, "staircase") if n_refs == 3 else rb.ROBUST_REFERENCES
+
+    def run(i: int, reference: str) -> dict:
+        one = jax.tree_util.tree_map(lambda x: x[i], traj)
+        return jax.vmap(lambda t: metrics.indices(t, reference, ts_s=ts_s))(one)
+
+    si = run(1, "sine")
+    steps = [run(i, "square") for i in stepped_runs]
+    sq = steps[0]
     u = np.asarray(traj.u_ma)
     rms = np.sqrt(np.mean(u**2, axis=-1)).max(axis=0)
     n = int(scen.depth_m.shape[0])
     values = []
     for r in range(n):
         v = {k: float(np.asarray(x)[r]) for k, x in {**si, **sq}.items() if k != "finite"}
+        for key in ("overshoot_pct", "settling_s"):  # the worst stepped run
+            v[key] = max(float(np.asarray(m[key])[r]) for m in steps)
         v["u_rms_ma"] = float(rms[r])
-        v["diverged"] = bool(np.asarray(sq["diverged"])[r] or np.asarray(si["diverged"])[r])
-        v["never_settled"] = bool(
-            np.asarray(sq["never_settled"])[r] or np.asarray(si["never_settled"])[r]
-        )
+        runs = [si, *steps]
+        v["diverged"] = any(bool(np.asarray(m["diverged"])[r]) for m in runs)
+        v["never_settled"] = any(bool(np.asarray(m["never_settled"])[r]) for m in runs)
         values.append(v)
     margins = [spec_margins(v, rc.specs) for v in values]
     out: dict[str, Any] = {
@@ -695,8 +720,7 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
         out["specs"][name] = {
             "limit": float(getattr(rc.specs, name)),
             "unit": SPEC_UNITS[name],
-            # The validation rigs run the square and the sine; verify adds the staircase.
-            "run": "+".join(r for r in SPEC_REFERENCE[name] if r in rb.ROBUST_REFERENCES),
+            "run": "+".join(r for r in SPEC_REFERENCE[name] if r in present),
             "pass_rate": float(np.mean(m >= 0.0)),
             "worst_value": values[worst][SPEC_INDEX[name]],
             "worst_margin": float(m[worst]),
@@ -706,6 +730,67 @@ def robust_summary(params: ControllerParams, config: TuneConfig, devices: int = 
     out["pass_all"] = float(np.mean([all(x >= 0 for x in mg.values()) for mg in margins]))
     out["diverged"] = int(sum(v["diverged"] for v in values))
     out["never_settled"] = int(sum(v["never_settled"] and not v["diverged"] for v in values))
+    if params.kind == "efabc":
+        out["scheduled_gains_at_limits"] = gains_at_limits(params, traj)
+    out["zero_gradient"] = zero_gradient_parameters(params, config, devices)
+    return out
+
+
+def zero_gradient_parameters(
+    params: ControllerParams, config: TuneConfig, devices: int = 1, seeds: int = 2
+) -> dict[str, Any]:
+    """The tuned parameters whose loss gradient at ``params`` is exactly zero on every one
+    of ``seeds`` training batches (the last stage's windows; ``training_problem``'s rigs).
+
+    A parameter held where the loss cannot see it (behind a clip, a frozen bound, a branch
+    never taken) has a structurally zero gradient: the tuner cannot move it, and its value
+    in the gain file is not a tuned one.  Returns {"horizon_s", "batches", "parameters"}.
+    """
+    horizon = float(config.stages[-1].horizon_s)
+    zero = None
+    labels: tuple[str, ...] = ()
+    for seed in range(seeds):
+        p = training_problem(config, horizon, devices, seed=seed)
+        vector, _ = to_unconstrained(params, config.controller, off_frontend(p.base, config.freeze))
+        _, g = rb.robust_loss_and_grad(
+            vector, p.base, p.batch, p.scales, spec=p.spec, settings=p.settings
+        )
+        z = np.asarray(g) == 0.0
+        zero = z if zero is None else zero & z
+        labels = p.spec.labels()
+    names = [labels[i] for i in np.flatnonzero(zero)] if zero is not None else []
+    # A mapping (name -> its gradient, 0.0): gain files hold numbers and mappings only.
+    return {"horizon_s": horizon, "batches": seeds, "parameters": dict.fromkeys(names, 0.0)}
+
+
+AT_LIMIT_WIDTHS = 2.0
+"""A scheduled gain is "at a limit" within this many knee widths of the bound
+(``controller.soft_bound``: the knee is w = 1 % of the interval wide and sits w ln 2 from
+the hard clip at the bound itself)."""
+
+
+def gains_at_limits(params: ControllerParams, traj) -> dict[str, dict[str, float]]:
+    """Fraction of all validation samples (every run, rig and time) at which EFABC's
+    scheduled gains k1f, k2f sit at their lower or upper bound, and the bounds: a gain that
+    lives at a bound is a fixed gain, not a self-tuned one."""
+    from hydrajax.control.controller import SOFT_BOUND_FRACTION
+
+    s = params.schedule
+    out = {}
+    for name, series, lo, hi in (
+        ("k1f_per_s", traj.k1f_per_s, s.k1_min_per_s, s.k1_max_per_s),
+        ("k2f_per_s", traj.k2f_per_s, s.k2_min_per_s, s.k2_max_per_s),
+    ):
+        k = np.asarray(series, float)
+        lo, hi = float(lo), float(hi)
+        near = AT_LIMIT_WIDTHS * SOFT_BOUND_FRACTION * (hi - lo)
+        out[name] = {
+            "min": lo,
+            "max": hi,
+            "at_min": float(np.mean(k <= lo + near)),
+            "at_max": float(np.mean(k >= hi - near)),
+            "median": float(np.median(k)),
+        }
     return out
 
 

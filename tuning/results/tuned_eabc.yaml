@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 1846.347427750226
-  k1_per_s: 119.28692482140274
-  k2_per_s: 237.68757127327186
-  lambda1: 0.00034775861475566666
-  lambda2: 0.1466592821590444
-  tau_s: 0.0009477462407273098
-  kappa: 0.009928268432662432
-  gamma: 1.9313558586953827e-23
+  w0_rad_per_s: 2365.5138778046235
+  k1_per_s: 82.59546257384451
+  k2_per_s: 303.0916382946051
+  lambda1: 0.0009250525450345288
+  lambda2: 0.15335342047434697
+  tau_s: 0.0010735416438640108
+  kappa: 0.009495601612504677
+  gamma: 1.174963188273897e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,19 +24,19 @@ gains:
   theta5_min: 279600.0
   theta5_max: 838800.0
 frontend:
-  dc_anchor_rad_per_s: 240.8090414430559
-  prefilter_tau_x_p_s: 0.00274726434378108
-  prefilter_tau_p_s: 0.019265432524589864
+  dc_anchor_rad_per_s: 197.55468410005523
+  prefilter_tau_x_p_s: 0.002140947576670013
+  prefilter_tau_p_s: 0.008549697676537255
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:19:10Z'
+  created_utc: '2026-12-22T12:23:04Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 0.7301455346592685
+  loss_value: 2.4593372836273235
   iterations: 160
   best_iteration: 160
   seed: 0
@@ -107,160 +107,162 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 266.71531361100006
+      training_plant_precision: default
+      starts: 1
+  wall_s: 18.51923946399984
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.43
-        e_s_pct: 7.188418749137781e-12
-        delta_pct: 3.2452538209781776e-05
+        e_s_pct: 5.063270691607614e-12
+        delta_pct: 3.2452536356686326e-05
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.42
-        e_s_pct: 7.187964001786896e-12
-        delta_pct: 3.472845585292816e-05
+        e_s_pct: 5.0457629185984846e-12
+        delta_pct: 3.47284538634085e-05
         finite: true
       sine:
-        M_e_n: 123.48374536288497
-        mu_n: -1.9333514923879906
-        sigma_n: 71.73428886944914
+        M_e_n: 123.4837453629317
+        mu_n: -1.9333514924966544
+        sigma_n: 71.73428886943768
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 115.18770933330813
-        mu_n: -1.9824958258898795
-        sigma_n: 65.81980855818225
+        M_e_n: 115.18770933335497
+        mu_n: -1.982495825998158
+        sigma_n: 65.81980855817042
         finite: true
     after:
       square:
-        t_s_s: 0.06
-        e_s_pct: 8.344613888766616e-14
-        delta_pct: 3.524291969370097e-13
+        t_s_s: 0.09
+        e_s_pct: 2.4158453015843406e-13
+        delta_pct: 0.21161831369753373
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.09
-        e_s_pct: 1.0379608283983545e-13
-        delta_pct: 3.410605131648481e-13
+        e_s_pct: 2.3430857254425063e-13
+        delta_pct: 0.21308959325764365
         finite: true
       sine:
-        M_e_n: 15.544124892960905
-        mu_n: -0.013894304011876404
-        sigma_n: 1.8412864027588285
+        M_e_n: 21.066911927167354
+        mu_n: 0.00798514261855695
+        sigma_n: 9.894427471247333
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 20.406137364600077
-        mu_n: -0.0027382128303514437
-        sigma_n: 5.344528017023837
+        M_e_n: 18.478325044226864
+        mu_n: 0.003944259161340796
+        sigma_n: 7.852302315730664
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.45
-        e_s_pct: 1.6214191236940679e-07
-        delta_pct: 0.0023821830117526587
+        e_s_pct: 1.621401065676764e-07
+        delta_pct: 0.0023821830097972454
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.43
-        e_s_pct: 1.672919613611157e-07
-        delta_pct: 0.002549878235925007
+        e_s_pct: 1.672901829579132e-07
+        delta_pct: 0.002549878233776326
         finite: true
       sine:
-        M_e_n: 124.24004093403346
-        mu_n: -1.8262935210046463
-        sigma_n: 73.15672216316702
+        M_e_n: 124.24004093411907
+        mu_n: -1.8262935210630427
+        sigma_n: 73.15672216316779
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 106.89965618333986
-        mu_n: -1.9274226807113728
-        sigma_n: 60.784325813743834
+        M_e_n: 106.89965618344218
+        mu_n: -1.9274226807698347
+        sigma_n: 60.78432581374537
         finite: true
     after:
       square:
-        t_s_s: 0.1
-        e_s_pct: 1.8837909010471776e-13
-        delta_pct: 5.684341886080802e-14
+        t_s_s: 0.11
+        e_s_pct: 1.8872015061788263e-13
+        delta_pct: 0.02275185112608824
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.1
-        e_s_pct: 1.6746071196394042e-13
-        delta_pct: 7.958078640513123e-14
+        t_s_s: 0.09
+        e_s_pct: 1.0550138540565967e-13
+        delta_pct: 0.03295424628064438
         finite: true
       sine:
-        M_e_n: 16.608344032711667
-        mu_n: -0.009198286994207393
-        sigma_n: 4.454443550437097
+        M_e_n: 26.47519783910839
+        mu_n: 0.020230552299024852
+        sigma_n: 15.780818737773995
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.09001093305636
-        mu_n: -0.006307391658789683
-        sigma_n: 4.904636403059106
+        M_e_n: 14.912352059516337
+        mu_n: 0.0020462194047960337
+        sigma_n: 7.209558874050615
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.54
-        e_s_pct: 8.573221620838466e-05
-        delta_pct: 0.0011849216547716423
+        e_s_pct: 8.573221583401392e-05
+        delta_pct: 0.0011849216548057485
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.48
-        e_s_pct: 8.918164224337488e-05
-        delta_pct: 0.0012694457692873583
+        e_s_pct: 8.918164189913115e-05
+        delta_pct: 0.0012694457693555707
         finite: true
       sine:
-        M_e_n: 152.4315883091017
-        mu_n: -1.2006194724850534
-        sigma_n: 95.13794789905731
+        M_e_n: 152.4315883091167
+        mu_n: -1.2006194725083335
+        sigma_n: 95.1379478990552
         finite: true
         healthy: false
         health_reasons: error RMS 125.9 N over [19.00, 20.00) s > 100 N (2.5 % of A)
       sine_estimated:
-        M_e_n: 97.47647464465854
-        mu_n: -1.5855024484715219
-        sigma_n: 55.691261951812066
+        M_e_n: 97.47647464466945
+        mu_n: -1.5855024484948788
+        sigma_n: 55.69126195180949
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 1.0345502232667058e-12
-        delta_pct: -1.0345502232667058e-12
+        t_s_s: 0.2
+        e_s_pct: 4.661160346586258e-13
+        delta_pct: 1.0686562745831907e-12
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.12
-        e_s_pct: 4.0927261579781767e-13
-        delta_pct: -1.1368683772161603e-13
+        e_s_pct: 3.410605131648481e-13
+        delta_pct: 7.796660543135659e-06
         finite: true
       sine:
-        M_e_n: 45.777086317513806
-        mu_n: 0.10344092781926793
-        sigma_n: 31.385695900498973
+        M_e_n: 62.008752942618685
+        mu_n: 0.16670190094231976
+        sigma_n: 42.49977846276812
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 9.601657482662759
-        mu_n: 0.001538854866467247
-        sigma_n: 4.450014539652985
+        M_e_n: 11.413651490023085
+        mu_n: 0.01850403826904565
+        sigma_n: 6.551985085180079
         finite: true
   robust_validation:
     rigs: 32
@@ -270,21 +272,21 @@ metrics:
       overshoot_pct:
         limit: 3.0
         unit: '%'
-        run: square
-        pass_rate: 1.0
-        worst_value: 1.5811234887714933
-        worst_margin: 1.4188765112285067
-        median_value: 1.089814170898586
+        run: square+staircase
+        pass_rate: 0.96875
+        worst_value: 3.4631944019742606
+        worst_margin: -0.46319440197426065
+        median_value: 1.7744182712806207
         worst_rig:
-          depth_m: 3047.0367937555293
-          temperature_c: 3.876824238118588
-          beta_scale: 1.124415438365969
-          stiffness_scale: 1.0536651778043997
-          kq_scale: 1.053631339209757
-          p_supply_pa: 15589185.437241374
+          depth_m: 369.8356602988813
+          temperature_c: 4.181275904849446
+          beta_scale: 0.7354214621573683
+          stiffness_scale: 1.726190773562545
+          kq_scale: 0.9878833293382389
+          p_supply_pa: 15137153.517107585
           line_length_m: 3.474
-          coulomb_n: 71.872338437309
-          damping_scale: 0.7954794901939529
+          coulomb_n: 231.77719813554447
+          damping_scale: 1.1548365974879915
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -294,11 +296,11 @@ metrics:
       settling_time_s:
         limit: 0.3
         unit: s
-        run: square
+        run: square+staircase
         pass_rate: 1.0
-        worst_value: 0.2
-        worst_margin: 0.09999999999999998
-        median_value: 0.1
+        worst_value: 0.22
+        worst_margin: 0.07999999999999999
+        median_value: 0.11
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -319,10 +321,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.8125
-        worst_value: 71.44994209645165
-        worst_margin: -11.44994209645165
-        median_value: 55.19753669197431
+        pass_rate: 0.4375
+        worst_value: 85.41143373794455
+        worst_margin: -25.41143373794455
+        median_value: 60.99196938938232
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -339,5 +341,10 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.8125
+    pass_all: 0.40625
     diverged: 0
+    never_settled: 0
+    zero_gradient:
+      horizon_s: 4.0
+      batches: 2
+      parameters: {}

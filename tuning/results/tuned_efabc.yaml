@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2495.1561398401277
-  k1_per_s: 92.52564823238087
-  k2_per_s: 455.8050024834421
-  lambda1: 0.0009379636200923232
-  lambda2: 0.12085056162233383
-  tau_s: 0.0008373237163061931
-  kappa: 0.009159825621532322
-  gamma: 3.4324961109365894e-23
+  w0_rad_per_s: 2092.828452688294
+  k1_per_s: 88.6553593974173
+  k2_per_s: 522.1669801962491
+  lambda1: 0.0015559670257229259
+  lambda2: 0.1132055396026785
+  tau_s: 0.0008214290873389896
+  kappa: 0.010329018629488602
+  gamma: 3.6728717881370564e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -25,43 +25,43 @@ gains:
   theta5_max: 838800.0
 fuzzy:
   firing: product
-  scale_e3_per_pa: 1.8645348055301006e-06
-  scale_de3_s_per_pa: 5.730486108440227e-07
-  centres_e3: [-4.732882610009328, -1.5802677472809274, 1.5901442220986919, 4.676527266919514, 7.557383249127186,
-    10.344586925843126, 13.185619470607227]
-  widths_e3: [3.6894935803886524, 0.18940715022312077, 3.3997537680411636, 0.6841437648503195, 0.28256945576723336,
-    0.8162418336543937, 0.3190258988477371]
-  centres_de3: [-4.467339327595969, -1.041503426149346, 2.34707061503822, 5.8618292274961945, 9.309463162957044,
-    11.68130258917976, 14.124152011126439]
-  widths_de3: [6.838418250843609, 4.783064255918182, 3.3176517226048854, 0.20423252203785905, 0.2940408453170846,
-    0.46300341970790115, 0.5675430795167588]
-  centres_u1: [-3.0, -1.3641967839089686, 0.40453366346164366, 1.9999516878752024, 2.495396810503885,
-    2.8420913157801113, 3.0]
-  centres_u2: [-1.0, -0.31936263904636886, -0.18586372045259392, 0.1683598116655769, 0.4629172956201202,
-    0.7232101720462489, 1.0]
-  delta_k1_per_s: 5.745907868094461
-  delta_k2_per_s: 30.681117137758655
+  scale_e3_per_pa: 1.9079062373206905e-06
+  scale_de3_s_per_pa: 3.334238169391149e-07
+  centres_e3: [-4.666988757921707, -1.5155856515785473, 1.684464423290506, 4.809538780689621, 7.719100608849726,
+    10.557160885666693, 13.490609194117145]
+  widths_e3: [7.2365408564999445, 0.14367970921425266, 4.482309268233324, 0.7406080324604463, 0.449431598807323,
+    0.4077810287555433, 0.3080974012504445]
+  centres_de3: [-4.3602659049341375, -0.8271953099345559, 2.6828872891244475, 6.060773732532594, 9.742094759498071,
+    11.823404148761261, 13.828880681312304]
+  widths_de3: [4.924071316454029, 2.71709387313658, 3.6496822106038307, 0.23601505611619386, 0.26673471743596366,
+    0.39977588821086735, 0.6489221404966552]
+  centres_u1: [-3.0, -1.1988936061898494, 0.7268523538148726, 2.078454924863106, 2.5506254748731205, 2.842405776575897,
+    3.0]
+  centres_u2: [-1.0, -0.5228518499880986, -0.13709675582655068, 0.45163680634824543, 0.7037497979983094,
+    0.8523276232122912, 1.0]
+  delta_k1_per_s: 5.5500508029775055
+  delta_k2_per_s: 121.9534444219176
   k1_min_per_s: 1.0
   k1_max_per_s: 60.0
   k2_min_per_s: 100.0
   k2_max_per_s: 1500.0
 frontend:
-  dc_anchor_rad_per_s: 286.4209494758447
-  prefilter_tau_x_p_s: 0.0021930807699777543
-  prefilter_tau_p_s: 0.01181288626554238
+  dc_anchor_rad_per_s: 250.92063384572194
+  prefilter_tau_x_p_s: 0.002379441714467348
+  prefilter_tau_p_s: 0.012828947049218855
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-22T11:24:36Z'
+  created_utc: '2026-12-22T12:23:06Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 2.244294620398087
+  loss_value: 2.0377427753263513
   iterations: 160
-  best_iteration: 160
-  seed: 0
+  best_iteration: 120
+  seed: 1
   optax_version: 0.2.9
   rig:
     name: paper rig (Table 2)
@@ -91,7 +91,7 @@ provenance:
     clip_norm: 1.0
     max_loss_increase: 1.5
     lr_recovery: 1.05
-    seed: 0
+    seed: 1
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
@@ -130,7 +130,8 @@ provenance:
       worst_case_step: 0.1
       falling_sine: true
       training_plant_precision: default
-  wall_s: 638.0836689390001
+      starts: 1
+  wall_s: 19.331156866999663
 metrics:
   depth_0_m:
     before:
@@ -161,27 +162,27 @@ metrics:
     after:
       square:
         t_s_s: 0.08
-        e_s_pct: 1.4358647604240106e-13
-        delta_pct: 6.833217366875033e-06
+        e_s_pct: 2.0543211576296018e-13
+        delta_pct: 1.3277013863444154e-06
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.09
-        e_s_pct: 1.438138497178443e-13
-        delta_pct: 0.0026451803766462945
+        t_s_s: 0.08
+        e_s_pct: 2.366959961364046e-13
+        delta_pct: 0.001546352222362657
         finite: true
       sine:
-        M_e_n: 18.537652319319612
-        mu_n: 0.11925637473195527
-        sigma_n: 9.136168278843721
+        M_e_n: 17.810926416595898
+        mu_n: 0.12420779736942344
+        sigma_n: 8.188723415212987
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.164471917581466
-        mu_n: 0.12057636075738498
-        sigma_n: 9.755533017577433
+        M_e_n: 19.513852913640818
+        mu_n: 0.127054011002425
+        sigma_n: 9.66006374397643
         finite: true
   depth_4500_m:
     before:
@@ -211,28 +212,28 @@ metrics:
         finite: true
     after:
       square:
-        t_s_s: 0.11
-        e_s_pct: 5.935589797445573e-13
-        delta_pct: -3.410605131648481e-13
+        t_s_s: 0.1
+        e_s_pct: 3.650484359241091e-13
+        delta_pct: -1.2505552149377764e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.1
-        e_s_pct: 5.709352990379557e-13
-        delta_pct: -2.0463630789890886e-13
+        t_s_s: 0.09
+        e_s_pct: 3.020659278263338e-13
+        delta_pct: -1.3642420526593926e-13
         finite: true
       sine:
-        M_e_n: 23.96070269493879
-        mu_n: 0.12433459680629383
-        sigma_n: 14.864990963134005
+        M_e_n: 22.606972042534835
+        mu_n: 0.12863989431281797
+        sigma_n: 13.922497587417556
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 15.685843631951897
-        mu_n: 0.11235777558736701
-        sigma_n: 8.954992417934472
+        M_e_n: 15.580251130899924
+        mu_n: 0.11850219189790957
+        sigma_n: 8.865376639780012
         finite: true
   depth_11000_m:
     before:
@@ -263,27 +264,27 @@ metrics:
     after:
       square:
         t_s_s: 0.2
-        e_s_pct: 1.6484591469634324e-12
-        delta_pct: -1.6484591469634324e-12
+        e_s_pct: 1.091393642127514e-12
+        delta_pct: -9.436007530894131e-13
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.13
-        e_s_pct: 7.275957614183426e-13
-        delta_pct: -7.048583938740194e-13
+        e_s_pct: 5.115907697472721e-13
+        delta_pct: -2.955857780762017e-13
         finite: true
       sine:
-        M_e_n: 60.09013559093961
-        mu_n: 0.2657634970747373
-        sigma_n: 41.42713295600795
+        M_e_n: 58.63919853888467
+        mu_n: 0.2680636167446031
+        sigma_n: 40.49230284197811
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 13.300424468991253
-        mu_n: 0.1281905000409604
-        sigma_n: 8.141224542711024
+        M_e_n: 13.07664252165057
+        mu_n: 0.133787009029407
+        sigma_n: 8.057280623327095
         finite: true
   robust_validation:
     rigs: 32
@@ -293,21 +294,21 @@ metrics:
       overshoot_pct:
         limit: 3.0
         unit: '%'
-        run: square
+        run: square+staircase
         pass_rate: 1.0
-        worst_value: 1.2257425473021726
-        worst_margin: 1.7742574526978274
-        median_value: 0.8948585278050813
+        worst_value: 2.3721684127226013
+        worst_margin: 0.6278315872773987
+        median_value: 1.6289993189935217
         worst_rig:
-          depth_m: 6370.52650120247
-          temperature_c: 19.650579757092444
-          beta_scale: 1.2293769694138974
-          stiffness_scale: 1.4209823778723822
-          kq_scale: 1.0100741805160836
-          p_supply_pa: 15347576.504428988
-          line_length_m: 3.747
-          coulomb_n: 52.66059093680895
-          damping_scale: 1.2218652068212277
+          depth_m: 369.8356602988813
+          temperature_c: 4.181275904849446
+          beta_scale: 0.6601443237783508
+          stiffness_scale: 1.726190773562545
+          kq_scale: 0.9878833293382389
+          p_supply_pa: 15137153.517107585
+          line_length_m: 3.474
+          coulomb_n: 231.77719813554447
+          damping_scale: 1.1548365974879915
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -317,7 +318,7 @@ metrics:
       settling_time_s:
         limit: 0.3
         unit: s
-        run: square
+        run: square+staircase
         pass_rate: 1.0
         worst_value: 0.23
         worst_margin: 0.06999999999999998
@@ -342,10 +343,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.625
-        worst_value: 87.30371330165724
-        worst_margin: -27.30371330165724
-        median_value: 56.11615932091979
+        pass_rate: 0.6875
+        worst_value: 85.8923400302831
+        worst_margin: -25.892340030283094
+        median_value: 54.692906525431994
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -362,6 +363,31 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.625
+    pass_all: 0.6875
     diverged: 0
     never_settled: 0
+    scheduled_gains_at_limits:
+      k1f_per_s:
+        min: 1.0
+        max: 60.0
+        at_min: 0.0
+        at_max: 1.0
+        median: 60.0
+      k2f_per_s:
+        min: 100.0
+        max: 1500.0
+        at_min: 0.0
+        at_max: 0.0
+        median: 447.95255404535465
+    zero_gradient:
+      horizon_s: 4.0
+      batches: 2
+      parameters:
+        k1_per_s: 0.0
+        centres_u1[0]: 0.0
+        centres_u1[1]: 0.0
+        centres_u1[2]: 0.0
+        centres_u1[3]: 0.0
+        centres_u1[4]: 0.0
+        centres_u1[5]: 0.0
+        delta_k1_per_s: 0.0

@@ -9,25 +9,25 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 44.11827608470479
-  kp_ma_per_n: 0.0005020132739171374
-  ki_ma_per_n_s: 0.0006951269776541668
+  w0_rad_per_s: 59.01914746605614
+  kp_ma_per_n: 0.0005385127874031515
+  ki_ma_per_n_s: 0.0005537156000579829
 frontend:
-  dc_anchor_rad_per_s: 71.56940500745488
-  prefilter_tau_x_p_s: 0.0007535780755161209
-  prefilter_tau_p_s: 0.0006240695947727748
+  dc_anchor_rad_per_s: 67.6256187163705
+  prefilter_tau_x_p_s: 0.0007332676501501259
+  prefilter_tau_p_s: 0.0006097926055480291
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-20T09:24:44Z'
+  created_utc: '2026-12-22T12:23:02Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 5.920474357910755
+  loss_value: 6.921021252662989
   iterations: 160
-  best_iteration: 100
+  best_iteration: 50
   seed: 0
   optax_version: 0.2.9
   rig:
@@ -96,160 +96,162 @@ provenance:
       worst_case_steps: 4
       worst_case_step: 0.1
       falling_sine: true
-  wall_s: 288.0259286400001
+      training_plant_precision: default
+      starts: 1
+  wall_s: 17.575547440000264
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 3.376499080331996e-14
-        delta_pct: 6.079797498285347
+        e_s_pct: 1.3983481039758771e-14
+        delta_pct: 6.079797498285576
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.17
-        e_s_pct: 6.332356861094013e-14
-        delta_pct: 9.64919113114845
+        e_s_pct: 3.342393029015511e-14
+        delta_pct: 9.64919113114886
         finite: true
       sine:
-        M_e_n: 21.29659397745801
-        mu_n: -0.10871188120269736
-        sigma_n: 6.283279951465464
+        M_e_n: 21.296593977446165
+        mu_n: -0.10871188120298436
+        sigma_n: 6.283279951465636
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.8085056742399
-        mu_n: -0.12836292197992727
-        sigma_n: 1.3391502794848595
+        M_e_n: 18.80850567422116
+        mu_n: -0.12836292197993465
+        sigma_n: 1.3391502794843042
         finite: true
     after:
       square:
         t_s_s: 0.07
-        e_s_pct: 2.823427013709079e-06
-        delta_pct: 2.39554987053657
+        e_s_pct: 9.981809937073649e-05
+        delta_pct: 1.7358732585885492
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.05
-        e_s_pct: 4.16536337627349e-06
-        delta_pct: 2.6667216555290225
+        e_s_pct: 0.00010225319199264505
+        delta_pct: 3.9729825184462015
         finite: true
       sine:
-        M_e_n: 31.550984480565432
-        mu_n: -0.8612493482817222
-        sigma_n: 9.574387126571372
+        M_e_n: 30.44007063037762
+        mu_n: -1.0388239430763624
+        sigma_n: 10.555597579867072
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 23.606441170774715
-        mu_n: -0.8726952708076726
-        sigma_n: 5.354761054223502
+        M_e_n: 22.428695871684326
+        mu_n: -1.0509070483101475
+        sigma_n: 6.226441347275855
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.06
-        e_s_pct: 1.930050189002941e-08
-        delta_pct: 3.948063117942547
+        e_s_pct: 1.930050825649232e-08
+        delta_pct: 3.9480631179426156
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.16
-        e_s_pct: 7.550863756478066e-11
-        delta_pct: 7.478989245120737
+        e_s_pct: 7.551784619863611e-11
+        delta_pct: 7.478989245119874
         finite: true
       sine:
-        M_e_n: 26.69709120122569
-        mu_n: -0.0790542111369885
-        sigma_n: 12.72097164115471
+        M_e_n: 26.697091201242202
+        mu_n: -0.07905421113729068
+        sigma_n: 12.720971641154712
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.724863987951338
-        mu_n: -0.12381892434037997
-        sigma_n: 1.2537011004286216
+        M_e_n: 16.724863988004806
+        mu_n: -0.12381892434039304
+        sigma_n: 1.25370110042945
         finite: true
     after:
       square:
         t_s_s: 0.09
-        e_s_pct: 3.861148241639967e-06
-        delta_pct: 2.1781859889539303
+        e_s_pct: 0.00010151495948980483
+        delta_pct: 1.5938808440236472
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.07
-        e_s_pct: 4.139868802326419e-06
-        delta_pct: 2.2270450423482546
+        e_s_pct: 0.00010103883127510472
+        delta_pct: 1.623490481980582
         finite: true
       sine:
-        M_e_n: 39.11350685040421
-        mu_n: -0.8131440007842137
-        sigma_n: 15.428104816602815
+        M_e_n: 38.220240427473186
+        mu_n: -0.9835247048329896
+        sigma_n: 16.335752981962667
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.848368672709853
-        mu_n: -0.8414485789642483
-        sigma_n: 5.152274861433459
+        M_e_n: 20.82299311191835
+        mu_n: -1.0131027615627024
+        sigma_n: 5.996397099842325
         finite: true
   depth_11000_m:
     before:
       square:
         t_s_s: 0.16
-        e_s_pct: 1.5620597745964914e-05
-        delta_pct: 1.1538777604711754
+        e_s_pct: 1.562059774767022e-05
+        delta_pct: 1.1538777604711983
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.03
-        e_s_pct: 4.8801880438986696e-09
-        delta_pct: 13.47359848926278
+        e_s_pct: 4.88019156819064e-09
+        delta_pct: 13.47359848926285
         finite: true
       sine:
-        M_e_n: 59.5796105638685
-        mu_n: 0.10281800682566485
-        sigma_n: 39.99316651793959
+        M_e_n: 59.57961056386685
+        mu_n: 0.10281800682559071
+        sigma_n: 39.99316651793981
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.566349943462534
-        mu_n: -0.11928533902737153
-        sigma_n: 1.1015408970122054
+        M_e_n: 12.566349943403214
+        mu_n: -0.11928533902737104
+        sigma_n: 1.1015408970117009
         finite: true
     after:
       square:
         t_s_s: 0.18
-        e_s_pct: 4.508362098704311e-06
-        delta_pct: 1.7240778590273862
+        e_s_pct: 0.00010913600011770086
+        delta_pct: 1.3238168514056952
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.13
-        e_s_pct: 4.298560620327407e-06
-        delta_pct: 37.955907030808405
+        t_s_s: 0.15
+        e_s_pct: 0.00010419204629579327
+        delta_pct: 41.70644274243337
         finite: true
       sine:
-        M_e_n: 74.43410122436805
-        mu_n: -0.6377181415868438
-        sigma_n: 42.24428165715021
+        M_e_n: 74.21415982827045
+        mu_n: -0.8535340529332348
+        sigma_n: 43.11178451792408
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 21.64789594563439
-        mu_n: -0.8093483119179808
-        sigma_n: 5.724029443147931
+        M_e_n: 27.77694076847115
+        mu_n: -0.9729560110389373
+        sigma_n: 10.39409506251338
         finite: true
   robust_validation:
     rigs: 32
@@ -259,21 +261,21 @@ metrics:
       overshoot_pct:
         limit: 3.0
         unit: '%'
-        run: square
-        pass_rate: 0.75
-        worst_value: 3.4249688160004323
-        worst_margin: -0.42496881600043235
-        median_value: 2.569790616500177
+        run: square+staircase
+        pass_rate: 0.375
+        worst_value: 4.2282664213267935
+        worst_margin: -1.2282664213267935
+        median_value: 3.240757969686638
         worst_rig:
-          depth_m: 2389.689541036555
-          temperature_c: 9.123343472322416
-          beta_scale: 1.0064602649792118
-          stiffness_scale: 0.7073612937056225
-          kq_scale: 0.9314507735323172
-          p_supply_pa: 14778287.219960125
-          line_length_m: 3.474
-          coulomb_n: 22.6714510694475
-          damping_scale: 0.5742864652860122
+          depth_m: 1485.1549946350174
+          temperature_c: 17.84951401340015
+          beta_scale: 0.8990897774208774
+          stiffness_scale: 0.7612770239072638
+          kq_scale: 0.9463090477170576
+          p_supply_pa: 15958648.00812752
+          line_length_m: 3.747
+          coulomb_n: 82.68430864600566
+          damping_scale: 0.8241026680640523
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -283,11 +285,11 @@ metrics:
       settling_time_s:
         limit: 0.3
         unit: s
-        run: square
+        run: square+staircase
         pass_rate: 1.0
-        worst_value: 0.19
-        worst_margin: 0.10999999999999999
-        median_value: 0.1
+        worst_value: 0.20000000000000107
+        worst_margin: 0.09999999999999892
+        median_value: 0.10000000000000142
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -308,10 +310,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.15625
-        worst_value: 98.61324467052246
-        worst_margin: -38.61324467052246
-        median_value: 68.26260761567022
+        pass_rate: 0.0625
+        worst_value: 101.4688357549851
+        worst_margin: -41.46883575498509
+        median_value: 69.84434518912988
         worst_rig:
           depth_m: 9841.977103168556
           temperature_c: 14.369688457382734
@@ -328,5 +330,10 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.125
+    pass_all: 0.0
     diverged: 0
+    never_settled: 0
+    zero_gradient:
+      horizon_s: 4.0
+      batches: 2
+      parameters: {}
