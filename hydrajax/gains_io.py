@@ -162,9 +162,7 @@ def _check_keys(
 
 
 def _choice(value: Any, key: str, choices: Sequence[str]) -> str:
-    if not isinstance(value, str) or value not in choices:
-        raise GainsFileError(f"expected one of {', '.join(choices)}, got {value!r}", key)
-    return value
+    return schema.choice(value, key, choices, error=GainsFileError)
 
 
 def _boolean(value: Any, key: str) -> bool:

@@ -75,6 +75,30 @@ def number(value: Any, key: str, allow_inf: bool = False, *, error: type = Schem
     return x
 
 
+def finite_or_none(value: Any) -> Any:
+    """A number as a plain float for JSON, which has no inf or NaN: a non-finite one becomes
+    None (read as "never" for a settling time, "not determined" or "diverged" elsewhere).
+    None, bools, integers and strings pass unchanged (numpy ones as Python values)."""
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    if isinstance(value, int | np.integer):
+        return int(value)
+    try:
+        x = float(value)  # a Python, numpy or 0-d JAX float
+    except (TypeError, ValueError):
+        return value
+    return x if math.isfinite(x) else None
+
+
+def choice(value: Any, key: str, choices: Sequence[str], *, error: type = SchemaError) -> str:
+    """``value`` if it is one of the strings ``choices``, else ``error`` naming ``key``."""
+    if not isinstance(value, str) or value not in choices:
+        raise error(f"expected one of {', '.join(choices)}, got {value!r}", key)
+    return value
+
+
 def mapping(value: Any, key: str, *, error: type = SchemaError) -> Mapping[str, Any]:
     """``value`` as a mapping with string keys."""
     if not isinstance(value, Mapping):

@@ -83,7 +83,7 @@ def add_calibrate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> No
 
 def _record(result: dict[str, Any]) -> dict[str, Any]:
     """The fitted rig file's ``calibration:`` record (plain data)."""
-    from hydrajax.studies.calibrate import finite_or_none
+    from hydrajax.schema import finite_or_none
 
     names = list(result["names"])
     corr = result["correlation"]

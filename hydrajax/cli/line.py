@@ -34,6 +34,7 @@ from hydrajax.cli.common import (
 )
 from hydrajax.physics import fluid, line
 from hydrajax.physics.plant import DEFAULT_TRUTH_METHOD, DEFAULT_TRUTH_MODES
+from hydrajax.schema import finite_or_none
 
 # Dense grid used to locate the first resonance: the same 6001 points as tests/test_line.py,
 # so the reported peak does not depend on which frequencies the user asked for.
@@ -159,11 +160,6 @@ def _pairs(values: np.ndarray) -> list[list[float]]:
     return [[float(v.real), float(v.imag)] for v in values]
 
 
-def _finite_or_none(value: float) -> float | None:
-    """NaN (no peak found) becomes JSON null, so the output stays strict JSON."""
-    return value if math.isfinite(value) else None
-
-
 def line_report(
     const: line.LineConstants, modal: line.ModalLine, freq_hz: Sequence[float]
 ) -> dict[str, Any]:
@@ -192,8 +188,9 @@ def line_report(
         name: line.first_peak(grid, np.abs(h[freqs.size :, 0, 0]))
         for name, h in (("exact", exact_all), ("modal", modal_all))
     }
-    report["first_peak_hz"] = {name: _finite_or_none(p[0]) for name, p in peaks.items()}
-    report["first_peak_gain"] = {name: _finite_or_none(p[1]) for name, p in peaks.items()}
+    # NaN (no peak found) becomes JSON null, so the output stays strict JSON.
+    report["first_peak_hz"] = {name: finite_or_none(p[0]) for name, p in peaks.items()}
+    report["first_peak_gain"] = {name: finite_or_none(p[1]) for name, p in peaks.items()}
     # + 0.0 turns the -0.0 of the exact zero entry into 0.0 for people reading it.
     report["dc_modal"] = (np.asarray(line.modal_dc_gain(modal), dtype=float) + 0.0).tolist()
     return report

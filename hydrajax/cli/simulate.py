@@ -19,6 +19,7 @@ from hydrajax.cli.rig import add_rig_argument
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.gains_io import PRESETS
 from hydrajax.references import REFERENCES
+from hydrajax.schema import finite_or_none
 
 MAX_DURATION_S = 600.0  # 60,000 samples; beyond that a single run is not what users want
 JUMP = health_mod.JUMP_FRACTION  # a reference step larger than this x A is an edge
@@ -101,15 +102,9 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
     p.set_defaults(handler=run_simulate)
 
 
-def _finite_or_none(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _indices(values: dict[str, Any]) -> dict[str, Any]:
     """inf (never settled, or diverged: the report's ``diverged`` says which) -> null."""
-    return {k: _finite_or_none(v) for k, v in values.items()}
+    return {k: finite_or_none(v) for k, v in values.items()}
 
 
 def _text(report: dict[str, Any]) -> str:
@@ -400,7 +395,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         "diverged_at_s": t_div if math.isfinite(t_div) else None,
         "healthy": result.health.healthy,
         "health_reasons": list(result.health.reasons),
-        "health": {k: _finite_or_none(v) for k, v in result.health.numbers.items()},
+        "health": {k: finite_or_none(v) for k, v in result.health.numbers.items()},
         "faults": list(args.fault),
         "measurement_held_samples": int(np.sum(np.asarray(tr.measurement_held))),
         "definitions": {

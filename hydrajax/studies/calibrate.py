@@ -501,8 +501,3 @@ def calibrate(
         "mask": np.asarray(exps.mask),
         "has": has,
     }
-
-
-def finite_or_none(x: float) -> float | None:
-    """JSON has no inf / NaN: None stands for "not determined"."""
-    return float(x) if math.isfinite(float(x)) else None

@@ -45,7 +45,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from hydrajax import files, metrics, plotting
+from hydrajax import files, metrics, plotting, schema
 from hydrajax import rig as rig_mod
 from hydrajax.closed_loop import Trajectory, divergence_time_s
 from hydrajax.control.controller import ControllerParams
@@ -193,12 +193,6 @@ def run_rows(
         if progress is not None:
             progress(min((c + 1) * size, r), r, time.perf_counter() - t0)
     return {k: np.concatenate([np.asarray(p[k]) for p in parts])[:r] for k in parts[0]}
-
-
-def _finite_or_none(x: float) -> float | None:
-    """JSON has no inf/NaN: None stands for "never" (t_s) or "no value" (diverged)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
 
 
 def _per_run(indices: dict[str, np.ndarray], rows: dict[str, np.ndarray]):
@@ -420,7 +414,7 @@ def _jsonable(x: Any) -> Any:
     if isinstance(x, list | tuple):
         return [_jsonable(v) for v in x]
     if isinstance(x, float | np.floating):
-        return _finite_or_none(x)
+        return schema.finite_or_none(x)
     if isinstance(x, np.integer):
         return int(x)
     if isinstance(x, np.bool_):

@@ -21,7 +21,7 @@ from typing import Any
 
 import yaml
 
-from hydrajax import files
+from hydrajax import files, schema
 from hydrajax import rig as rig_mod
 from hydrajax.control.controller import CONTROLLER_KINDS
 from hydrajax.references import DURATION_S, REFERENCES
@@ -406,9 +406,7 @@ def _integer(x: Any, key: str, lo: int) -> int:
 
 
 def _choice(x: Any, key: str, choices: tuple[str, ...]) -> str:
-    if not isinstance(x, str) or x not in choices:
-        _fail(f"expected one of {', '.join(choices)}, got {x!r}", key)
-    return x
+    return schema.choice(x, key, choices, error=ConfigError)
 
 
 def validate(c: TuneConfig) -> None:

@@ -45,6 +45,7 @@ import optax
 
 from hydrajax import files, gains_io, interrupt
 from hydrajax.control.controller import ControllerParams
+from hydrajax.schema import finite_or_none
 from hydrajax.tune import loss as loss_mod
 from hydrajax.tune.config import TuneConfig
 from hydrajax.tune.params import (
@@ -524,10 +525,6 @@ def write_log(path: pathlib.Path, state: LoopState, config: TuneConfig) -> None:
     for row in state.history:
         w.writerow({k: ("" if row.get(k) is None else row[k]) for k in fields})
     files.write_text(path, buf.getvalue())
-
-
-def finite_or_none(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
 
 
 # --- the loop -------------------------------------------------------------------------

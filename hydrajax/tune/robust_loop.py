@@ -60,6 +60,7 @@ from hydrajax.scenarios import (
     sample_scenarios,
     scenario_at,
 )
+from hydrajax.schema import finite_or_none
 from hydrajax.simulate import SimConfig
 from hydrajax.specs import SPEC_NAMES
 from hydrajax.tune import optimizer as opt_mod
@@ -627,12 +628,12 @@ def optimise_robust(
                 "iteration": k,
                 "stage": s + 1,
                 "horizon_s": stage.horizon_s,
-                "loss": opt_mod.finite_or_none(verdict.loss),
+                "loss": finite_or_none(verdict.loss),
                 "pass_all": pass_all,
                 **{f"pass_{n}": float(p) for n, p in zip(rc.specs.active, per_spec, strict=True)},
                 "n_diverged": n_div,
                 "accepted": int(verdict.accepted),
-                "grad_norm": opt_mod.finite_or_none(verdict.grad_norm),
+                "grad_norm": finite_or_none(verdict.grad_norm),
                 "lr": lr,
                 "val_loss": val_loss,
                 "val_pass_all": val_pass,
