@@ -51,7 +51,11 @@ def _robust_config() -> dict:
         validate_every=1,
         checkpoint_every=1,
     )
-    d["robust"].update(scenarios=2, validation_scenarios=2, worst_case=1, worst_case_steps=1)
+    # One start: the checkpoint and log paths these tests read are a single run's (the main
+    # job's two starts keep one each; tests/test_robust_loop.py covers that path).
+    d["robust"].update(
+        scenarios=2, validation_scenarios=2, worst_case=1, worst_case_steps=1, starts=1
+    )
     return d
 
 

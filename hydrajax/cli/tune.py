@@ -121,9 +121,15 @@ def build_config(args: argparse.Namespace):
     if args.quick:
         quick: dict = {}
         if c.robust is not None:
-            # A handful of rigs and a short validation: a smoke test of every piece.
+            # A handful of rigs, a short validation and one start: a smoke test of every
+            # piece (the multi-start path is the same loop run again).
             quick["robust"] = dataclasses.replace(
-                c.robust, scenarios=2, validation_scenarios=4, worst_case=1, worst_case_steps=1
+                c.robust,
+                scenarios=2,
+                validation_scenarios=4,
+                worst_case=1,
+                worst_case_steps=1,
+                starts=1,
             )
             quick["validation_horizon_s"] = 1.0
         c = cfg.replace(
