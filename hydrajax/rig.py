@@ -21,9 +21,12 @@ paper's value (``template()``), so a rig file says only how a rig differs.
 
 Loading is as strict as the gain files' (``gains_io``): ``yaml.safe_load`` only, no aliases,
 tags or duplicate keys, unknown keys rejected with a near-miss suggestion, every number
-finite and inside its physical range, each error one line naming the key
-(``cylinder.a1_m2: ...``).  The structural checks and messages are ``schema``'s, shared with
-the gain files, the uncertainty block and the tuning config.
+finite and inside a plausible physical range (a value off by 1e3 or 1e6, a unit mixed up,
+gets the scaled value as a hint), the rod side's area no larger than the bore side's, each
+error one line naming the key (``cylinder.a1_m2: ...``).  A number written as text that
+reads as a finite float (``21.0e6``, ``21e6``, ``2.1E+7``: YAML 1.1 takes an exponent without
+a dot and sign for a string) is read as that number.  The structural checks and messages
+are ``schema``'s, shared with the gain files, the uncertainty block and the tuning config.
 """
 
 from __future__ import annotations
@@ -165,59 +168,116 @@ class Rig:
         )
 
 
-# Admissible values per key: (low, high, low is open).  Physical, not typical: a bore of
-# 1 km is accepted, a negative one is not.
-_POSITIVE = (0.0, math.inf, True)
-_NONNEG = (0.0, math.inf, False)
-_SECTIONS: dict[str, tuple[type, dict[str, tuple[float, float, bool]]]] = {
-    "line": (LineGeometry, {"length_m": _POSITIVE, "diameter_m": _POSITIVE}),
+# Admissible values per key: (low, high, unit), both ends closed.  Plausible, not typical:
+# wide enough for any rig a hydraulic servo joint is built as (a bore of 1 mm^2 to 1 m^2, a
+# supply of 0.5-70 MPa), narrow enough that a value in the wrong unit (21 for 21 MPa, 4 for a
+# 4 mm line) is refused instead of simulated.
+_Bounds = tuple[float, float, str]
+_SECTIONS: dict[str, tuple[type, dict[str, _Bounds]]] = {
+    "line": (LineGeometry, {"length_m": (1e-2, 1e4, "m"), "diameter_m": (1e-4, 0.5, "m")}),
     "cylinder": (
         CylinderParams,
         {
-            "a1_m2": _POSITIVE,
-            "a2_m2": _POSITIVE,
-            "v10_m3": _POSITIVE,
-            "v20_m3": _POSITIVE,
-            "c_internal_m3_per_s_pa": _NONNEG,
-            "c_external_m3_per_s_pa": _NONNEG,
-            "mass_kg": _POSITIVE,
-            "damping_n_s_per_m": _NONNEG,
-            "stiffness_n_per_m": _POSITIVE,
-            "f_coulomb_n": _NONNEG,
-            "v_coulomb_m_per_s": _POSITIVE,
-            "b_load_n_s_per_m": _NONNEG,
-            "f_external_n": (-math.inf, math.inf, False),
+            "a1_m2": (1e-6, 1.0, "m^2"),
+            "a2_m2": (1e-6, 1.0, "m^2"),
+            "v10_m3": (1e-9, 1.0, "m^3"),
+            "v20_m3": (1e-9, 1.0, "m^3"),
+            "c_internal_m3_per_s_pa": (0.0, 1e-8, "m^3/(s Pa)"),
+            "c_external_m3_per_s_pa": (0.0, 1e-8, "m^3/(s Pa)"),
+            "mass_kg": (1e-3, 1e5, "kg"),
+            "damping_n_s_per_m": (0.0, 1e7, "N s/m"),
+            "stiffness_n_per_m": (1e2, 1e11, "N/m"),
+            "f_coulomb_n": (0.0, 1e6, "N"),
+            "v_coulomb_m_per_s": (1e-7, 1.0, "m/s"),
+            "b_load_n_s_per_m": (0.0, 1e7, "N s/m"),
+            "f_external_n": (-1e7, 1e7, "N"),
         },
     ),
     "valve": (
         ValveParams,
         {
-            "tau_v_s": _POSITIVE,
-            "k_i_m_per_ma": _POSITIVE,
-            "k_q": _POSITIVE,
-            "p_supply_pa": _POSITIVE,
-            "p_return_pa": _NONNEG,
-            "dp_transition_pa": _POSITIVE,
-            "u_max_ma": _POSITIVE,
+            "tau_v_s": (1e-5, 1.0, "s"),
+            "k_i_m_per_ma": (1e-8, 1e-3, "m/mA"),
+            "k_q": (1e-7, 1e-1, "m^2/(s sqrt(Pa))"),
+            "p_supply_pa": (5e5, 7e7, "Pa"),
+            "p_return_pa": (0.0, 7e7, "Pa"),
+            "dp_transition_pa": (1.0, 1e7, "Pa"),
+            "u_max_ma": (1e-2, 1e3, "mA"),
         },
     ),
     "sensors": (
         SensorParams,
-        {f.name: _NONNEG for f in dataclasses.fields(SensorParams)},
+        {
+            "noise_x_p_m": (0.0, 1e-2, "m"),
+            "noise_p_pa": (0.0, 1e7, "Pa"),
+            "quant_x_p_m": (0.0, 1e-2, "m"),
+            "quant_p_pa": (0.0, 1e7, "Pa"),
+            "filter_tau_x_p_s": (0.0, 1.0, "s"),
+            "filter_tau_p_s": (0.0, 1.0, "s"),
+        },
     ),
 }
-_FLUID = {"beta_e_scale": _POSITIVE, "temperature_c": (-5.0, 60.0, False)}
+# beta_e_scale: entrained air lowers the oil's modulus, nothing stiffens it much past pure oil.
+_FLUID: dict[str, _Bounds] = {
+    "beta_e_scale": (1e-2, 2.0, ""),
+    "temperature_c": (-5.0, 60.0, "C"),
+}
+_TS: _Bounds = (1e-5, 1.0, "s")
 _TOP = ("schema", "name", "fluid", "line", "cylinder", "valve", "sensors", "sampling")
 
 
-def _value(v: Any, key: str, bounds: tuple[float, float, bool]) -> float:
-    lo, hi, open_low = bounds
-    x = schema.number(v, key, error=RigFileError)
-    if (open_low and x <= lo) or x < lo or x > hi:
-        low = f"> {lo:g}" if open_low else f">= {lo:g}"
-        rule = low if math.isinf(hi) else f"{low} and <= {hi:g}"
-        raise RigFileError(f"{x!r} is out of range: must be {rule}", key)
-    return x
+def _short(x: float) -> str:
+    """A number as an engineer writes it: 5e5, 7e7, 0.01, -1e7, 1.5958e7."""
+    if x == 0.0 or 1e-2 <= abs(x) < 1e3:
+        return f"{x:.12g}"
+    mantissa, exponent = f"{x:.11e}".split("e")
+    mantissa = mantissa.rstrip("0").rstrip(".")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _as_number(v: Any, key: str) -> float:
+    """A finite float from a YAML number, or from text that reads as one: PyYAML's YAML 1.1
+    resolver takes ``21.0e6``, ``21e6`` and ``2.1E+7`` for strings, though every engineer
+    means the number (bools, non-numeric text, NaN and infinities stay refused)."""
+    if isinstance(v, str):
+        try:
+            x = float(v.strip())
+        except ValueError:
+            return schema.number(v, key, error=RigFileError)
+        if not math.isfinite(x):
+            raise RigFileError(f"expected a finite number, got text {v!r}", key)
+        return x
+    return schema.number(v, key, error=RigFileError)
+
+
+def _typical(key: str, lo: float, hi: float) -> float:
+    """A typical magnitude of ``key``: the paper rig's value, else the range's middle."""
+    section, _, name = key.partition(".")
+    paper = rig_to_dict(Rig()).get(section, {}).get(name)
+    if isinstance(paper, float) and paper != 0.0:
+        return abs(paper)
+    return math.sqrt(lo * hi) if lo > 0.0 else hi * 1e-3
+
+
+def _value(v: Any, key: str, bounds: _Bounds) -> float:
+    lo, hi, unit = bounds
+    x = _as_number(v, key)
+    if lo <= x <= hi:
+        return x
+    sep = " to " if lo < 0 else "-"
+    u = f" {unit}" if unit else ""
+    hint = ""
+    # A value in the wrong unit (MPa for Pa, mm for m) is off by 1e3 or 1e6: name the fix,
+    # the scaled value nearest the paper rig's where several fit.  Not for C (an offset
+    # scale) nor for the dimensionless scale, where no prefix applies.
+    fits = [e for e in (3, -3, 6, -6) if x != 0.0 and lo <= x * 10.0**e <= hi]
+    if fits and unit not in ("", "C"):
+        ref = math.log10(_typical(key, lo, hi))
+        exp = min(fits, key=lambda e: abs(math.log10(abs(x) * 10.0**e) - ref))
+        plain = _short(x)
+        meant = f"{plain}e{exp}" if "e" not in plain else _short(x * 10.0**exp)
+        hint = f" ({plain}{u}: did you mean {meant}?)"
+    raise RigFileError(f"{_short(x)} is out of range {_short(lo)}{sep}{_short(hi)}{u}{hint}", key)
 
 
 def rig_from_dict(d: Any) -> Rig:
@@ -259,7 +319,7 @@ def rig_from_dict(d: Any) -> Rig:
     sampling = schema.mapping(d.get("sampling", {}) or {}, "sampling", error=RigFileError)
     schema.check_keys(sampling, "sampling", (), ("ts_s",), error=RigFileError)
     if "ts_s" in sampling:
-        changes["ts_s"] = _value(sampling["ts_s"], "sampling.ts_s", _POSITIVE)
+        changes["ts_s"] = _value(sampling["ts_s"], "sampling.ts_s", _TS)
     rig = dataclasses.replace(base, **changes)
     _check_consistency(rig)
     if d.get("uncertainty") is not None:
@@ -278,6 +338,14 @@ def rig_from_dict(d: Any) -> Rig:
 
 def _check_consistency(rig: Rig) -> None:
     """Relations between keys that a per-key range cannot express."""
+    cyl = rig.cylinder
+    # The rod takes area from one side only: a2 == a1 is a double-rod cylinder, a2 > a1 none.
+    if cyl.a2_m2 > cyl.a1_m2:
+        raise RigFileError(
+            f"{cyl.a2_m2!r} is above cylinder.a1_m2 ({cyl.a1_m2!r}): the rod side's area "
+            "cannot exceed the bore side's (equal areas: a double-rod cylinder)",
+            "cylinder.a2_m2",
+        )
     if rig.valve.p_return_pa >= rig.valve.p_supply_pa:
         raise RigFileError(
             f"{rig.valve.p_return_pa!r} must be below valve.p_supply_pa "
@@ -368,31 +436,107 @@ def line_models(
     }
 
 
+# The sections that make the plant and the loop gains are tuned for; the name, comments,
+# ``uncertainty:`` block and ``calibration:`` record describe the rig without changing it.
+_PHYSICS = ("fluid", "line", "cylinder", "valve", "sensors", "sampling")
+
+
+def _physics_hash_of(d: dict[str, Any]) -> str:
+    blob = json.dumps({k: d.get(k) for k in _PHYSICS}, sort_keys=True, separators=(",", ":"))
+    return "sha256:" + hashlib.sha256(blob.encode()).hexdigest()
+
+
+def physics_hash(rig: Rig) -> str:
+    """sha256 of the rig's physics only (fluid, line, cylinder, valve, sensors, sampling),
+    not of its name or its ``uncertainty:`` and ``calibration:`` blocks: two rigs alike here
+    run the same plant and loop, so gains tuned on one suit the other."""
+    return _physics_hash_of(rig_to_dict(rig))
+
+
 def provenance(rig: Rig | None, estimator_method: str = DEFAULT_ESTIMATOR_METHOD) -> dict[str, str]:
     """What a gain file records of the rig it was tuned on (``provenance.rig``): its name,
-    :func:`content_hash` and :func:`line_models`; None is the paper's rig."""
+    :func:`content_hash`, :func:`physics_hash` and :func:`line_models`; None is the paper's
+    rig."""
     rig = Rig() if rig is None else rig
-    return {"name": rig.name, "hash": content_hash(rig), **line_models(rig, estimator_method)}
+    return {
+        "name": rig.name,
+        "hash": content_hash(rig),
+        "physics_hash": physics_hash(rig),
+        **line_models(rig, estimator_method),
+    }
+
+
+def _recorded_values(gain_provenance: Any, recorded: dict[str, Any]) -> dict[str, Any] | None:
+    """The rig values behind a gain file's record, where it holds them: the tuning config's
+    ``rig:`` (``tune`` writes the whole rig there), or the paper's rig when the recorded hash
+    is the paper's; else None."""
+    config = gain_provenance.get("config") if isinstance(gain_provenance, dict) else None
+    if isinstance(config, dict) and isinstance(config.get("rig"), dict):
+        try:
+            return rig_to_dict(rig_from_dict(config["rig"]))
+        except RigFileError:
+            # A rig that today's ranges refuse still names its own values.
+            return config["rig"]
+    if recorded.get("hash") == content_hash(Rig()):
+        return rig_to_dict(Rig())
+    return None
+
+
+def _differences(was: dict[str, Any], here: dict[str, Any], most: int = 4) -> str:
+    """The physical keys that differ, ``line.length_m 3.474 there, 10 here``, at most
+    ``most`` of them named."""
+    diffs = []
+    for section in _PHYSICS:
+        a, b = was.get(section) or {}, here.get(section) or {}
+        for key in dict.fromkeys([*b, *a]):
+            if a.get(key) != b.get(key):
+                there, now = _shown(a.get(key)), _shown(b.get(key))
+                diffs.append(f"{section}.{key} {there} there, {now} here")
+    more = f" and {len(diffs) - most} more" if len(diffs) > most else ""
+    return "; ".join(diffs[:most]) + more
+
+
+def _shown(v: Any) -> str:
+    if isinstance(v, float):
+        return _short(v)
+    return "unset" if v is None else str(v)
 
 
 def gains_rig_warning(gain_provenance: Any, rig: Rig | None, gains_label: str) -> str | None:
     """One line when gains tuned on another rig are loaded onto ``rig`` (a warning,
     never a refusal), else None.  Gain files from before rig files record no rig: they were
-    tuned on the paper's."""
+    tuned on the paper's.
+
+    Only the physics counts (:func:`physics_hash`): a rig renamed, commented or given another
+    ``uncertainty:`` block is the same rig.  The warning names the keys that differ when
+    the gain file holds the values it was tuned on (its tuning config's ``rig:``)."""
     recorded = gain_provenance.get("rig") if isinstance(gain_provenance, dict) else None
     if not isinstance(recorded, dict) or "hash" not in recorded:
         recorded = provenance(None)
+    rig = Rig() if rig is None else rig
     here = provenance(rig)
     if recorded["hash"] == here["hash"]:
         return None
-    # Gain files from before `fitted` lines record no line models: their truth lines were `jw`.
-    was = recorded.get("truth_lines", f"jw, n = {DEFAULT_TRUTH_MODES}")
-    same = was == here["truth_lines"]
-    lines = "" if same else f" (truth lines {was}, here {here['truth_lines']})"
+    values = _recorded_values(gain_provenance, recorded)
+    was_physics = _physics_hash_of(values) if values is not None else recorded.get("physics_hash")
+    if was_physics == here["physics_hash"]:
+        return None
+    if values is not None:
+        what = f" (differs in {_differences(values, rig_to_dict(rig))})"
+    else:
+        # Gain files from before `fitted` lines record no line models: their truth lines
+        # were `jw`.
+        was = recorded.get("truth_lines", f"jw, n = {DEFAULT_TRUTH_MODES}")
+        same = was == here["truth_lines"]
+        what = (
+            " (the gain file records no rig values to name what differs)"
+            if same
+            else f" (truth lines {was}, here {here['truth_lines']})"
+        )
     return (
         f"warning: {gains_label} was tuned on rig {recorded.get('name', '?')!r} "
         f"({str(recorded['hash'])[:19]}), not on this one ({here['name']!r}, "
-        f"{here['hash'][:19]}){lines}; its gains may not suit this rig"
+        f"{here['hash'][:19]}){what}; its gains may not suit this rig"
     )
 
 

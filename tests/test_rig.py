@@ -359,3 +359,90 @@ def test_tune_verify_and_reproduce_run_on_a_modified_rig(capsys, tmp_path):
 
     fwd = bench.forward_throughput([2], 0.2, 1, SimConfig(ts_s=float(long.ts_s)), rig=long)
     assert fwd["2"]["traj_steps_per_s"] > 0.0
+
+
+# Values no rig has: each is refused in one line naming the key, the unit slips with a hint.
+IMPOSSIBLE_RIGS = [
+    ("cylinder: {a2_m2: 3.0e-3}\n", "cylinder.a2_m2", "cannot exceed the bore side"),
+    ("valve: {p_supply_pa: 21}\n", "valve.p_supply_pa", "21 is out of range 5e5-7e7 Pa"),
+    ("valve: {p_supply_pa: 1.0e+9}\n", "valve.p_supply_pa", "did you mean 1e6?"),
+    ("line: {length_m: 3474.0e+3}\n", "line.length_m", "did you mean 3.474?"),
+    ("line: {diameter_m: 4}\n", "line.diameter_m", "(4 m: did you mean 4e-3?)"),
+    ("cylinder: {mass_kg: 1.0e+9}\n", "cylinder.mass_kg", "out of range 1e-3-1e5 kg"),
+    ("cylinder: {a1_m2: 2375.0}\n", "cylinder.a1_m2", "(2.375e3 m^2: did you mean 2.375e-3"),
+    ("cylinder: {stiffness_n_per_m: 50}\n", "cylinder.stiffness_n_per_m", "did you mean 50e6?"),
+    ("cylinder: {damping_n_s_per_m: 1.0e+9}\n", "cylinder.damping_n_s_per_m", "out of range"),
+    ("cylinder: {v10_m3: 75.5}\n", "cylinder.v10_m3", "did you mean 75.5e-6?"),
+    ("fluid: {beta_e_scale: 7.0}\n", "fluid.beta_e_scale", "out of range 0.01-2"),
+    ("fluid: {temperature_c: -40.0}\n", "fluid.temperature_c", "out of range -5 to 60 C"),
+    ("sampling: {ts_s: 10}\n", "sampling.ts_s", "did you mean 10e-3?"),
+    ("sensors: {noise_p_pa: 1.0e+9}\n", "sensors.noise_p_pa", "out of range 0-1e7 Pa"),
+    ("valve: {tau_v_s: 5.0}\n", "valve.tau_v_s", "did you mean 5e-3?"),
+    ("valve: {k_q: '1.0e+3'}\n", "valve.k_q", "out of range"),
+    ("valve: {k_q: 'nan'}\n", "valve.k_q", "expected a finite number"),
+]
+
+
+@pytest.mark.parametrize(("body", "named", "says"), IMPOSSIBLE_RIGS)
+def test_impossible_values_exit_2_in_one_line(capsys, tmp_path, body, named, says):
+    path = tmp_path / "bad.yaml"
+    path.write_text("schema: hydrajax.rig/v1\n" + body)
+    code, out, err = run(capsys, "rig", "show", str(path))
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("hydrajax: error:"), err
+    assert f"{named}: " in err and says in err and str(path) in err, err
+
+
+def test_a_double_rod_cylinder_and_every_rig_file_of_the_repository_load():
+    a1 = rig.Rig().cylinder.a1_m2
+    r = rig.loads(f"schema: hydrajax.rig/v1\ncylinder: {{a2_m2: {a1!r}}}\n")
+    assert r.cylinder.a2_m2 == r.cylinder.a1_m2
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parent.parent
+    found = sorted((root / "experiments").rglob("*.yaml"))
+    rigs = [p for p in found if "hydrajax.rig/v1" in p.read_text(encoding="utf-8")]
+    assert rigs
+    for p in rigs:
+        rig.load_rig(p)
+    assert rig.loads(rig.template()) == rig.Rig()
+
+
+@pytest.mark.parametrize("text", ["21.0e6", "21e6", "2.1E+7", "'21.0e6'", '" 2.1e7 "'])
+def test_numbers_written_as_text_read_as_numbers(capsys, tmp_path, text):
+    path = tmp_path / "r.yaml"
+    path.write_text(f"schema: hydrajax.rig/v1\nvalve: {{p_supply_pa: {text}}}\n")
+    assert rig.load_rig(path).valve.p_supply_pa == 21e6
+    code, out, err = run(capsys, "rig", "show", str(path), "--json")
+    assert code == 0 and err == ""
+    assert json.loads(out)["rig"]["valve"]["p_supply_pa"] == 21e6
+
+
+def test_the_rig_warning_looks_at_the_physics_and_names_what_differs(capsys, tmp_path):
+    from hydrajax.cli.rig import warn_if_gains_from_another_rig
+
+    long = _long_rig()
+    recorded = {"rig": rig.provenance(long), "config": {"rig": rig.rig_to_dict(long)}}
+    # Renamed, another uncertainty block, a calibration record: the same physics, silent.
+    same = dataclasses.replace(
+        long, name="renamed", uncertainty={"depth_m": [0.0, 100.0]}, calibration={"a": 1}
+    )
+    assert rig.physics_hash(same) == rig.physics_hash(long)
+    assert rig.content_hash(same) != rig.content_hash(long)
+    assert rig.gains_rig_warning(recorded, same, "g.yaml") is None
+    assert rig.gains_rig_warning({"rig": rig.provenance(long)}, same, "g.yaml") is None
+    # Another physics: the keys that differ are named, with both values.
+    other = dataclasses.replace(same, beta_e_scale=0.8)
+    msg = rig.gains_rig_warning(recorded, other, "g.yaml")
+    assert "fluid.beta_e_scale 1 there, 0.8 here" in msg and "\n" not in msg
+    msg = rig.gains_rig_warning({}, long, "g.yaml")
+    assert "line.length_m 3.474 there, 10 here" in msg
+    assert "valve.p_supply_pa 1.5e7 there, 2.1e7 here" in msg
+    # Through the CLI: a gain file tuned on the paper's rig, loaded onto a renamed paper rig
+    # with its own uncertainty block, is silent; onto a longer line it warns in one line.
+    gains = "tuning/results/tuned_pi.yaml"
+    warn_if_gains_from_another_rig(gains, rig.Rig(name="mine", uncertainty={"depth_m": 0.0}))
+    assert capsys.readouterr().err == ""
+    warn_if_gains_from_another_rig(gains, long)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "tuned on rig" in err and "line.length_m" in err, err
