@@ -1,4 +1,4 @@
-"""Compile time of a second ``hydrajax tune`` in one machine session.
+"""Compile time of a second ``hydrajax tune`` on one machine, one run after another.
 
 The CLI keeps compiled programs in a persistent XLA cache (``hydrajax.cli.common.
 persistent_compilation_cache``), so a second run of the same job should load its programs

@@ -1,5 +1,5 @@
 """The documentation site (docs/, mkdocs.yml): it builds strictly, its commands are the
-parsers' commands, its examples run, and it speaks of the project, not of its history."""
+parsers' commands and its examples run (test_history_words.py checks its words)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,6 @@ FENCE = re.compile(r"^```(\w*)[^\n]*\n(.*?)^```", re.MULTILINE | re.DOTALL)
 INLINE = re.compile(r"`(hydrajax [^`]+)`")
 HEREDOC = re.compile(r"<<-?\s*'?(\w+)'?")
 SHELL = ("bash", "sh", "shell", "console")
-HISTORY = re.compile(r"\bsession \d|\bissue \d|\bticket|\bsprint", re.IGNORECASE)
 """How the work was organised has no place in the docs: the pages speak of the project."""
 
 
@@ -90,16 +89,6 @@ def documented_commands() -> list[tuple[str, bool, list[str]]]:
 
 class _UsageError(Exception):
     pass
-
-
-def test_docs_speak_of_the_project_not_its_history():
-    hits = []
-    for path in sorted(DOCS.rglob("*")):
-        if path.is_file() and path.suffix in (".md", ".py", ".js", ".yml", ".yaml"):
-            for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-                if HISTORY.search(line):
-                    hits.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
-    assert not hits, "\n".join(hits)
 
 
 def test_every_documented_command_parses(monkeypatch):

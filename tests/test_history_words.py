@@ -1,11 +1,12 @@
 """The text cites what the repository holds: docs/model.md sections, not an external spec,
 an issue tracker or the history of the work.
 
-Two checks over README.md, docs/ (*.md), hydrajax/, tests/, experiments/ (*.py, *.md,
-*.yaml; not experiments/results/) and tuning/ (*.py, *.yaml):
+Two checks over README.md, docs/ (pages, hooks, scripts), mkdocs.yml, pyproject.toml,
+.ci/run, hydrajax/, tests/, experiments/ (*.py, *.md, *.yaml; not experiments/results/) and
+tuning/ (*.py, *.yaml):
 
-* no history or external-document words (``session 7``, ``issue 14``, ``SPEC 9``,
-  ``PERF_NOTES``): each hit is listed as file:line;
+* no history or external-document words (a numbered work period or tracker number, ``SPEC``
+  with a section number, ``PERF_NOTES``): each hit is listed as file:line;
 * every ``model.md §k`` citation (also ``§k-m``, ``§k, §m``) names a section that exists as a
   ``## k.`` heading of docs/model.md.
 """
@@ -17,13 +18,12 @@ ROOT = Path(__file__).resolve().parents[1]
 THIS = Path(__file__).resolve()
 
 FORBIDDEN = [
-    re.compile(p)
+    re.compile(p, re.IGNORECASE)
     for p in (
         r"\bsession \d",
-        r"\bSession \d",
-        r"\bissue \d",
-        r"\bIssue \d",
         r"\bissues? \d+",
+        r"\bticket",
+        r"\bsprint",
         r"SPEC \d",
         r"PERF_NOTES",
     )
@@ -38,7 +38,10 @@ CITATION = re.compile(rf"model\.md{_SEP}({_ONE}(?:(?:,|and|or|{_SEP})+{_ONE})*)"
 
 def _scanned_files() -> list[Path]:
     files = [ROOT / "README.md"]
-    files += sorted((ROOT / "docs").rglob("*.md"))
+    files += sorted(
+        p for p in (ROOT / "docs").rglob("*") if p.suffix in (".md", ".py", ".js", ".yml")
+    )
+    files += [ROOT / "mkdocs.yml", ROOT / "pyproject.toml", ROOT / ".ci" / "run"]
     files += sorted(p for p in (ROOT / "hydrajax").rglob("*") if p.suffix in (".py", ".yaml"))
     files += sorted((ROOT / "tests").rglob("*.py"))
     results = ROOT / "experiments" / "results"
