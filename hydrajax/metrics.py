@@ -367,7 +367,8 @@ def indices(
         traj: a ``Trajectory`` of one run (leaves (K,)); vmap for a batch.
         reference: "square", "staircase" or "sine".
         force: which force to judge: "force_n" (true, load cell) or "force_pipeline_n"
-            (the controller's estimate).
+            (the controller's estimate).  The health part of ``never_settled`` always
+            judges the true force: an oscillation of the load is one whatever is estimated.
         amplitude_n, frequency_hz: the reference's A and f (Table 3's first phase and the
             health verdict's thresholds).
         ts_s: sampling period, s (the health verdict's window length).
