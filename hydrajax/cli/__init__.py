@@ -1,8 +1,8 @@
 """Command-line edge of hydrajax (``hydrajax --help`` and ``hydrajax <command> --help``).
 
 Commands, one module each: ``fluid``, ``line``, ``simulate``, ``reproduce``, ``sweep``,
-``tune``, ``verify``, ``bench``, ``rig``, ``calibrate``; what they share (error contract,
-converters, devices, signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this
+``tune``, ``verify``, ``bench``, ``rig``, ``calibrate``, ``export``; what they share (error
+contract, converters, devices, signals) is in :mod:`hydrajax.cli.common`.  Nothing outside this
 package imports it; ``python -m hydrajax`` and the ``tuning/*.py`` scripts come in through
 :func:`main`.
 
@@ -50,6 +50,7 @@ COMMANDS = (
     "bench",
     "rig",
     "calibrate",
+    "export",
 )
 COMMAND_HELP: dict[str, str] = {
     "fluid": "oil properties at a depth",
@@ -62,6 +63,7 @@ COMMAND_HELP: dict[str, str] = {
     "bench": "speed / memory benchmark of the closed loop and the tuning gradient",
     "rig": "rig description files: template, show (schema hydrajax.rig/v1)",
     "calibrate": "fit rig-file parameters to logged runs (writes a fitted rig file)",
+    "export": "C code (or a linearised state-space model) of a tuned controller",
 }
 """One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
 
