@@ -55,8 +55,8 @@ DEPTHS_M = (0.0, 4500.0, 11000.0)
 REFERENCES = ("square", "sine", "staircase")
 GRID = np.array([0.0, 4500.0, 5500.0, 11000.0])
 HEADER = (
-    "| controller | depth (m) | reference | u | force | k1 | k2 | theta4 | theta5 "
-    "| held samples | index (in loop) |"
+    "| controller | depth (m) | reference | u | at sample | u after the first | force | k1 | k2 "
+    "| theta4 | theta5 | held samples | index (in loop) |"
 )
 
 
@@ -181,11 +181,13 @@ def main() -> None:
         "Errors are maxima over every sample, relative to the range: u_max for the command,",
         "A1 P_s for the force, k_max - k_min for the gains, theta_max - theta_min for the",
         "adaptive estimates.  Index: max over the indices of |I_C - I_JAX| / max(|I|).",
+        "The first sample carries the rest-state solve (Gaussian elimination in C, LAPACK's",
+        "LU in JAX); 'u after the first' is the command difference over the other samples.",
         "",
         "## Open-loop replay and in the loop, paper rig",
         "",
         HEADER,
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
 
     def table(rows):
@@ -194,7 +196,8 @@ def main() -> None:
             idx = f"{r['index_rel_max']:.1e}" if "index_rel_max" in r else ""
             out.append(
                 f"| {r['controller']} | {r['depth_m']:g} | {r['reference']} | {r['u_rel']:.1e} | "
-                f"{r['force_rel']:.1e} | {r['k1_rel']:.1e} | {r['k2_rel']:.1e} | "
+                f"{r['u_worst_sample']} | {r['u_rel_after_first']:.1e} | {r['force_rel']:.1e} | "
+                f"{r['k1_rel']:.1e} | {r['k2_rel']:.1e} | "
                 f"{r['theta4_rel']:.1e} | {r['theta5_rel']:.1e} | {r['held_samples']} | {idx} |"
             )
         return out
@@ -202,10 +205,11 @@ def main() -> None:
     lines += table(replay)
     lines += [
         "",
-        "## Modified rig (" + modified_rig().name + ")",
+        "## Modified rig: 5 m x 5 mm lines, 21 MPa, half the load stiffness, beta_e x 0.8, "
+        "Ts = 5 ms",
         "",
         HEADER,
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     lines += table(rig_rows)
     lines += [

@@ -19,14 +19,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def _git(*args: str) -> str:
     proc = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=False)
-    return proc.stdout.strip() if proc.returncode == 0 else "unknown"
+    return proc.stdout if proc.returncode == 0 else "unknown"
 
 
 def stamp(script: str) -> dict[str, str]:
     """Commit, changed files, date, machine and command of a run of ``script``."""
-    changed = [ln[3:] for ln in _git("status", "--porcelain", "--untracked-files=no").splitlines()]
+    status = _git("status", "--porcelain", "--untracked-files=no").splitlines()
+    changed = [ln[3:] for ln in status if len(ln) > 3]
     return {
-        "commit": _git("rev-parse", "--short=12", "HEAD"),
+        "commit": _git("rev-parse", "--short=12", "HEAD").strip(),
         "changed_since_commit": ", ".join(changed) if changed else "none",
         "date_utc": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M:%S"),
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, {platform.platform()}, "

@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -107,8 +107,10 @@ int main(int argc, char **argv)
 """
 
 
-def _pin(cpu: int):
-    return lambda: os.sched_setaffinity(0, {cpu})
+def _pinned(cpu: int, argv: list[str]) -> list[str]:
+    """``argv`` run on one core (``taskset``; without it, wherever the kernel puts it)."""
+    taskset = shutil.which("taskset")
+    return [taskset, "-c", str(cpu), *argv] if taskset else argv
 
 
 def measure(kind: str, passes: int, cpu: int, tmp: pathlib.Path) -> dict:
@@ -150,14 +152,16 @@ def measure(kind: str, passes: int, cpu: int, tmp: pathlib.Path) -> dict:
     subprocess.run(build, check=True)
     times = src / "times.bin"
     subprocess.run(
-        [str(exe), str(data), str(DEPTH_M), str(passes), str(times)],
+        _pinned(cpu, [str(exe), str(data), str(DEPTH_M), str(passes), str(times)]),
         check=True,
         capture_output=True,
-        preexec_fn=_pin(cpu),
     )
     dt_us = np.fromfile(times, dtype=np.float64) * 1e-3
     n = stream.shape[0] * passes
     steps, inits, depths = dt_us[:n], dt_us[n : n + 1000], dt_us[n + 1000 :]
+    # Per sample of the stream, the fastest of its passes: what that sample's path through
+    # the code costs without the interruptions a shared machine adds.
+    own = steps.reshape(passes, stream.shape[0]).min(axis=0)
     ctrl = runtime.CController.build(src)
     return {
         "controller": kind,
@@ -168,6 +172,7 @@ def measure(kind: str, passes: int, cpu: int, tmp: pathlib.Path) -> dict:
             "p99_9": float(np.percentile(steps, 99.9)),
             "max": float(np.max(steps)),
             "over_budget": int(np.sum(steps > BUDGET_US)),
+            "worst_sample_own": float(np.max(own)),
         },
         "init_us_median": float(np.median(inits)),
         "set_depth_us_median": float(np.median(depths)),
@@ -199,7 +204,9 @@ def main() -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    bins = np.logspace(np.log10(0.3), np.log10(max(r["step_us"]["max"] for r in rows) * 1.2), 120)
+    low = min(float(np.min(r["_steps"])) for r in rows) * 0.9
+    high = max(r["step_us"]["max"] for r in rows) * 1.2
+    bins = np.logspace(np.log10(low), np.log10(high), 120)
     for r in rows:
         ax.hist(
             r["_steps"],
@@ -225,25 +232,31 @@ def main() -> None:
     )
     lines = ["# Exported controller: step time on one core", "", *stamp_lines(info)]
     lines += [
-        f"- compiler: {info['compiler']}, `-std=c99 -O2`; pinned to CPU {args.cpu}",
+        f"- compiler: {info['compiler']}, `-std=c99 -O2`; pinned to CPU {args.cpu} "
+        f"({'taskset' if shutil.which('taskset') else 'not pinned: no taskset'})",
         f"- stream: JAX closed loop at {DEPTH_M:g} m, staircase, sensor noise and faults, 20 s "
         f"({args.passes} passes timed after one warm-up pass)",
         "",
         "| controller | steps timed | median (us) | p99 (us) | p99.9 (us) | max (us) | "
-        f"steps over {BUDGET_US:g} us | hj_init (us) | hj_set_depth (us) | state (bytes) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        f"steps over {BUDGET_US:g} us | worst sample, own (us) | hj_init (us) | "
+        "hj_set_depth (us) | state (bytes) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         s = r["step_us"]
         lines.append(
             f"| {r['controller']} | {r['steps_timed']} | {s['median']:.2f} | {s['p99']:.2f} | "
-            f"{s['p99_9']:.2f} | {s['max']:.2f} | {s['over_budget']} | {r['init_us_median']:.1f} | "
+            f"{s['p99_9']:.2f} | {s['max']:.2f} | {s['over_budget']} | "
+            f"{s['worst_sample_own']:.2f} | {r['init_us_median']:.1f} | "
             f"{r['set_depth_us_median']:.2f} | {r['state_bytes']} |"
         )
     lines += [
         "",
         "The machine is shared: the maximum includes interrupts and other processes on that",
-        "core; the median is the controller's own cost.  Figure: `step_time.png`.",
+        "core (the steps over budget are such interruptions, a few ms each).  'Worst sample,",
+        "own' is the slowest sample of the stream taking, for each sample, the fastest of its",
+        "passes: the worst path through the code without interruptions.  Figure:",
+        "`step_time.png`.",
     ]
     (OUT / "step_time.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {OUT / 'step_time.md'}")

@@ -58,8 +58,10 @@ _EXPORTS = {}
 
 
 def _export(tmp_path_factory, kind, rig=None, params=None):
-    """(CController, ExportTables) of a controller, exported once per test session."""
+    """(CController, ExportTables, folder) of a controller, exported once per test session;
+    ``kind`` may carry a ``_label`` naming a variant ``params`` of that kind."""
     key = (kind, None if rig is None else rig.name, params is None)
+    kind = kind.split("_")[0]
     if key not in _EXPORTS:
         p = _params(kind) if params is None else params
         tables = tables_mod.export_tables(p, rig, TEST_DEPTHS_M)
@@ -204,6 +206,23 @@ def test_parity_with_every_front_end_option_on(tmp_path_factory):
     for reference in ("sine", "square"):
         run = par.jax_run(p, None, 11000.0, reference, faults=par.parity_faults())
         _assert_replay(par.replay_errors(ctrl, run, p, tables))
+
+
+@needs_cc
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["eabc", "efabc"])
+def test_parity_with_the_other_static_options(tmp_path_factory, kind):
+    """Adaptation frozen, chamber volumes without the line oil, the fitted estimator lines:
+    the static branches the shipped gain files do not take."""
+    p = dataclasses.replace(
+        _params(kind), adapt=False, include_line_volume=False, estimator_lines="fitted"
+    )
+    ctrl, tables, _ = _export(tmp_path_factory, f"{kind}_static", params=p)
+    assert tables.adapt is False and tables.estimator_lines == "fitted"
+    run = parity.jax_run(p, None, 4500.0, "square", faults=parity.parity_faults())
+    errors = parity.replay_errors(ctrl, run, p, tables)
+    _assert_replay(errors)
+    assert errors.theta4_rel == 0.0  # frozen: both keep the initial value exactly
 
 
 # ----------------------------------------------------------------------------------------

@@ -10,6 +10,8 @@ One module per job:
   provenance;
 * :mod:`hydrajax.export.runtime`: builds the exported code with the system C compiler and
   drives it from Python (ctypes), the reference runtime of the parity tests;
+* :mod:`hydrajax.export.loop`: the JAX plant closed around the C controller;
+* :mod:`hydrajax.export.parity`: how closely the C controller reproduces the JAX one;
 * :mod:`hydrajax.export.statespace`: the controller linearised at an operating point.
 """
 

@@ -81,6 +81,9 @@ class ReplayErrors(NamedTuple):
 
     Attributes:
         u_rel: max |u_C - u_JAX| / u_max.
+        u_worst_sample: the sample where it occurs.
+        u_rel_after_first: the same over the samples after the first (the first carries
+            the rest-state solve: Gaussian elimination in C, LAPACK's LU in JAX).
         force_rel: max |F_C - F_JAX| / (A1 P_s) of the estimated force fed back.
         k1_rel, k2_rel: max |k_C - k_JAX| / (k_max - k_min) of the gains in use.
         theta4_rel, theta5_rel: max |theta_C - theta_JAX| / (theta_max - theta_min).
@@ -92,6 +95,8 @@ class ReplayErrors(NamedTuple):
     """
 
     u_rel: float
+    u_worst_sample: int
+    u_rel_after_first: float
     force_rel: float
     k1_rel: float
     k2_rel: float
@@ -127,8 +132,11 @@ def replay_errors(ctrl, run: Run, params, tables) -> ReplayErrors:
     k2_range = s["k2_max_per_s"] - s["k2_min_per_s"]
     held_c = (out.flags & FLAG_HELD) != 0
     sat_c = (out.flags & FLAG_SATURATED) != 0
+    du = np.abs(out.u_ma - np.asarray(t.u_ma, np.float64))
     return ReplayErrors(
-        u_rel=_max_abs(out.u_ma, t.u_ma) / s["u_max_ma"],
+        u_rel=float(np.max(du)) / s["u_max_ma"],
+        u_worst_sample=int(np.argmax(du)),
+        u_rel_after_first=float(np.max(du[1:])) / s["u_max_ma"],
         force_rel=_max_abs(out.diag["force_pipeline_n"], t.force_pipeline_n)
         / (s["a1_m2"] * s["p_supply_pa"]),
         k1_rel=_max_abs(out.diag["k1f_per_s"], t.k1f_per_s) / k1_range,
