@@ -1,9 +1,10 @@
 """Closed-loop simulation: plant + sensors + controller in one ``lax.scan`` (model.md §7-11).
 
 At each sample t_k: the sensors read the plant, the controller computes u_k, and the plant
-is integrated over [t_k, t_k+1) with u_k held (RK4 substeps).  Everything that depends only
-on depth and parameters (line matrices, estimator and ESO discretisations, rest states) is
-computed once, before the loop (``_prepare``).
+is integrated over [t_k, t_k+1) with u_k held (RK4 substeps); with a computation delay
+(``SimConfig.command_delay_s``) the commands queue and the earlier one holds first.
+Everything that depends only on depth and parameters (line matrices, estimator and ESO
+discretisations, rest states) is computed once, before the loop (``_prepare``).
 
 Two entry points share one implementation (``_time_loop`` on a block of C trajectories):
 ``simulate_closed_loop`` for one run (C = 1; ``vmap`` over it works) and
@@ -49,10 +50,13 @@ from hydrajax.references import Reference
 from hydrajax.sharding import check_devices, map_in_blocks, map_over_devices
 from hydrajax.simulate import (  # noqa: F401  (FLAT_STATE_MAX_BLOCK: re-exported)
     FLAT_STATE_MAX_BLOCK,
+    MAX_COMMAND_DELAY_SAMPLES,
     SimConfig,
     batch_last,
+    delay_split,
     plant_period_step,
     stores_substeps,
+    switched_period_step,
     uses_flat_layout,
 )
 
@@ -292,8 +296,18 @@ def _time_loop(
             # residuals are kept as usual).
             period = jax.checkpoint(period)
 
+    delayed = config.command_delay_s > 0.0
+    if delayed:
+        if faults is not None:
+            raise ValueError("command_delay_s > 0 is for runs without fault scenarios")
+        # The command queue (SimConfig.command_delay_s): queue[i] = u_{k-i}.
+        n_delay, switch_s = delay_split(config.command_delay_s, config.ts_s)
+        period_delayed = lambda x, q: switched_period_step(  # noqa: E731
+            x, q[n_delay + 1], q[n_delay], switch_s, plant, config
+        )
+
     def step(carry, inputs):
-        x, c, frozen, diverged, z = carry
+        x, c, frozen, diverged, z = carry[:5]
         r, r_dot, k, t_k = inputs
         y = plant_mod.outputs(x, plant)  # (C,) leaves
         if low:
@@ -302,7 +316,12 @@ def _time_loop(
         if faults is not None:
             meas, frozen = sensed_all(meas, frozen, t_k, faults)
         c, u, diag = step_controllers(c, meas, r, r_dot, ctrl_params, models)
-        x_next = period(x, u.astype(jnp.float32) if low else u, t_k)
+        u_plant = u.astype(jnp.float32) if low else u
+        if delayed:
+            queue = jnp.concatenate([u_plant[None], carry[5][:-1]], axis=0)
+            x_next = period_delayed(x, queue)
+        else:
+            x_next = period(x, u_plant, t_k)
         finite = jnp.isfinite(y.force_n) & jnp.isfinite(y.p1s_pa) & jnp.isfinite(y.p2s_pa)
         # |F| <= limit is False for NaN too; the flag latches.
         diverged = diverged | ~(finite & (jnp.abs(y.force_n) <= DIVERGENCE_FORCE_N))
@@ -336,7 +355,8 @@ def _time_loop(
             p1s_meas_pa=meas.p1s_pa,
             p2s_meas_pa=meas.p2s_pa,
         )
-        return (x_next, c, frozen, diverged, z), out
+        new_carry = (x_next, c, frozen, diverged, z)
+        return (new_carry + (queue,) if delayed else new_carry), out
 
     carry0 = (
         x0,
@@ -345,6 +365,10 @@ def _time_loop(
         jnp.zeros(reference.force_n.shape[:-1], bool),
         start.filter0,
     )
+    if delayed:
+        # Before the first command arrives the valve holds the rest command, 0 mA.
+        queue_len = MAX_COMMAND_DELAY_SAMPLES + 2
+        carry0 = carry0 + (jnp.zeros((queue_len,) + x0.x_v_m.shape, x0.x_v_m.dtype),)
     xs = (
         jnp.swapaxes(reference.force_n, 0, 1),
         jnp.swapaxes(reference.rate_n_per_s, 0, 1),

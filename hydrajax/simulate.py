@@ -8,6 +8,7 @@ command u[k] acts, which is what a controller sampling at t_k would see.
 from __future__ import annotations
 
 import functools
+import math
 from typing import NamedTuple
 
 import jax
@@ -16,7 +17,7 @@ import jax.numpy as jnp
 from hydrajax._pytree import pytree_dataclass, static_field
 from hydrajax.adjoint import hold_period_adjoint
 from hydrajax.faults import FaultScenario, faulty_period_step
-from hydrajax.integrate import hold_period
+from hydrajax.integrate import hold_period, rk4_step
 from hydrajax.physics import plant as plant_mod
 from hydrajax.physics.plant import PlantOutputs, PlantParams, PlantState
 from hydrajax.sharding import check_devices, map_in_blocks, map_over_devices
@@ -47,6 +48,10 @@ STATE_LAYOUTS: tuple[str, ...] = ("auto", "leaves", "flat")
 
 ADJOINTS: tuple[str, ...] = ("auto", "stored", "recompute", "autodiff")
 PLANT_PRECISIONS: tuple[str, ...] = ("default", "float32")
+
+MAX_COMMAND_DELAY_SAMPLES = 4
+"""``SimConfig.command_delay_s`` may be at most this many sampling periods (40 ms at 0.01 s):
+a computation delay beyond a few samples is a different rig, not a slow computer."""
 
 ADJOINT_STORE_BUDGET_BYTES = 512 * 2**20
 """``adjoint="auto"`` keeps the RK4 stages' linearisation points (``plant.RhsPoint``: 4 x 9
@@ -92,6 +97,16 @@ class SimConfig:
             0.10-0.15 N, the budget 0.4 N) and the forward about 2x faster
             (``experiments/plant_float32.py``).  Fault scenarios refuse it; the open-loop
             API ignores it.
+        command_delay_s: computation delay d, s (static; 0 to ``MAX_COMMAND_DELAY_SAMPLES``
+            periods).  The command computed from the samples at t_k acts on the valve from
+            t_k + d; until then the previous one holds (commands queue).  With d = m Ts +
+            delta, 0 <= delta < Ts, the plant over [t_k, t_k+1) sees u_{k-m-1} for its
+            first delta and u_{k-m} for the rest; before the first command arrives the
+            valve holds the rest command 0.  The switch lands exactly at delta: the
+            substep that contains it is split into two RK4 steps there
+            (``switched_period_step``).  0 (default) is the loop without delay, the same
+            program and the same numbers to the bit.  The trajectory's ``u_ma`` stays the
+            command as computed at t_k.  Closed loop only; fault scenarios refuse a delay.
     """
 
     ts_s: float = 0.01
@@ -100,8 +115,10 @@ class SimConfig:
     state_layout: str = static_field(default="auto")
     adjoint: str = static_field(default="auto")
     plant_precision: str = static_field(default="default")
+    command_delay_s: float = static_field(default=0.0)
 
     def __post_init__(self):
+        check_command_delay(self.command_delay_s, self.ts_s)
         if self.plant_precision not in PLANT_PRECISIONS:
             raise ValueError(
                 f"unknown plant_precision {self.plant_precision!r}; choose one of "
@@ -113,6 +130,81 @@ class SimConfig:
             raise ValueError(
                 f"unknown state_layout {self.state_layout!r}; choose one of {STATE_LAYOUTS}"
             )
+
+
+def check_command_delay(delay_s, ts_s) -> None:
+    """Raise ValueError unless 0 <= ``delay_s`` <= ``MAX_COMMAND_DELAY_SAMPLES`` x ``ts_s``.
+
+    The upper bound is checked where ``ts_s`` is a concrete number (a ``SimConfig`` rebuilt
+    inside ``jit`` holds a traced period; it was checked when it was made).
+    """
+    if isinstance(delay_s, bool) or not isinstance(delay_s, int | float):
+        raise ValueError(f"command_delay_s must be a number of seconds, got {delay_s!r}")
+    if not math.isfinite(delay_s) or delay_s < 0.0:
+        raise ValueError(f"command_delay_s must be a finite number >= 0 s, got {delay_s!r}")
+    if isinstance(ts_s, jax.core.Tracer):
+        return
+    limit_s = MAX_COMMAND_DELAY_SAMPLES * float(ts_s)
+    if delay_s > limit_s * (1.0 + 1e-12):
+        raise ValueError(
+            f"command_delay_s = {delay_s:g} s exceeds {MAX_COMMAND_DELAY_SAMPLES} sampling "
+            f"periods ({limit_s:g} s at Ts = {float(ts_s):g} s)"
+        )
+
+
+def delay_split(delay_s: float, ts_s) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """(m, delta): the delay as whole periods m (int) and the rest 0 <= delta < Ts, s.
+
+    A delay within 1e-9 of a whole number of periods counts as that number (0.03 / 0.01 is
+    2.9999999999999996 in floating point); ``switched_period_step`` snaps delta the same
+    way to the substep grid.
+    """
+    ratio = delay_s / ts_s
+    m = jnp.floor(ratio + 1e-9)
+    m = jnp.clip(m, 0, MAX_COMMAND_DELAY_SAMPLES).astype(jnp.int32)
+    return m, jnp.maximum(delay_s - m * ts_s, 0.0)
+
+
+def switched_period_step(
+    state: PlantState,
+    u_old_ma: jnp.ndarray,
+    u_new_ma: jnp.ndarray,
+    switch_s: jnp.ndarray,
+    plant: plant_mod.Plant,
+    config: SimConfig,
+) -> PlantState:
+    """One period with ``u_old_ma`` held over [0, switch_s) and ``u_new_ma`` over the rest.
+
+    The period's ``n_substeps`` RK4 substeps of h = Ts / n each take the command that holds
+    over them; the one substep that contains the switch (switch_s / h not an integer) is
+    two RK4 steps, of lengths delta - j h with the old command and (j + 1) h - delta with
+    the new one.  A switch within 1e-6 h of a substep boundary is snapped to it, so that a
+    delay of whole substeps runs the plain substeps, no split.  Differentiated by JAX
+    (forward and reverse mode), not by the hand-written adjoint.
+    """
+    n = config.n_substeps
+    h = config.ts_s / n
+    pos = switch_s / h
+    pos_round = jnp.round(pos)
+    pos = jnp.where(jnp.abs(pos - pos_round) < 1e-6, pos_round, pos)
+    j = jnp.floor(pos)
+    frac = pos - j
+
+    def plain(i, x):
+        u = jnp.where(i < j, u_old_ma, u_new_ma)
+        return rk4_step(plant_mod.rhs, x, u, plant, h)
+
+    def split(i, x):
+        x = rk4_step(plant_mod.rhs, x, u_old_ma, plant, frac * h)
+        return rk4_step(plant_mod.rhs, x, u_new_ma, plant, (1.0 - frac) * h)
+
+    def body(i, x):
+        return jax.lax.cond((i == j) & (frac > 0.0), split, plain, i, x)
+
+    def period(x):
+        return jax.lax.fori_loop(0, n, body, x)
+
+    return (jax.checkpoint(period) if config.checkpoint_period else period)(state)
 
 
 class OpenLoopResult(NamedTuple):

@@ -41,7 +41,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),
-    ("hydrajax.studies", "hydrajax.api"),
+    ("hydrajax.studies", "hydrajax.api", "hydrajax.analysis"),
     ("hydrajax.cli", "hydrajax.__main__"),
 )
 

@@ -51,6 +51,7 @@ COMMANDS = (
     "rig",
     "calibrate",
     "export",
+    "margins",
 )
 COMMAND_HELP: dict[str, str] = {
     "fluid": "oil properties at a depth",
@@ -64,6 +65,7 @@ COMMAND_HELP: dict[str, str] = {
     "rig": "rig description files: template, show (schema hydrajax.rig/v1)",
     "calibrate": "fit rig-file parameters to logged runs (writes a fitted rig file)",
     "export": "C code (or a linearised state-space model) of a tuned controller",
+    "margins": "gain / phase / delay / disk margins of the linearised loop",
 }
 """One line per command for ``hydrajax --help`` (each module's parser uses the same)."""
 

@@ -79,6 +79,15 @@ def add_simulate_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> Non
     )
     _cli.add_sensor_arguments(p)
     p.add_argument(
+        "--command-delay-ms",
+        type=_cli.nonnegative_number("ms"),
+        default=0.0,
+        metavar="D",
+        help="computation delay, ms: the command computed at t_k acts from t_k + D, the "
+        "previous one holding until then (default 0; at most 4 sampling periods; not with "
+        "--fault)",
+    )
+    p.add_argument(
         "--fault",
         action="append",
         default=[],
@@ -128,6 +137,8 @@ def _text(report: dict[str, Any]) -> str:
     if any(report["sensors"].values()):
         noise = ", ".join(f"{k} {v:g}" for k, v in report["sensors"].items() if v)
         lines.append(f"sensors: {noise} (seed {report['seed']})")
+    if report.get("command_delay_s"):
+        lines.append(f"computation delay: {1e3 * report['command_delay_s']:g} ms")
     if report["diverged"]:
         lines.append(f"DIVERGED at t = {report['diverged_at_s']:g} s: the indices are undefined")
     if report["faults"]:
@@ -325,6 +336,15 @@ def run_simulate(args: argparse.Namespace) -> int:
             f"({api.MIN_SAMPLES * ts_s:g} s)"
         )
     scenario = _scenario(args.fault)
+    delay_s = args.command_delay_ms * 1e-3
+    if delay_s > 0.0 and scenario is not None:
+        raise _cli.UsageError(
+            "argument --command-delay-ms: not with --fault (faults run undelayed)"
+        )
+    try:
+        config = SimConfig(ts_s=ts_s, command_delay_s=delay_s)
+    except ValueError as exc:
+        raise _cli.UsageError(f"argument --command-delay-ms: {exc}") from exc
     if scenario is not None:
         last = (n_samples - 1) * ts_s
         for name, onset in faults_mod.fault_onsets_s(scenario):
@@ -368,7 +388,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         frequency_hz=args.frequency_hz,
         duration_s=args.duration_s,
         faults=scenario,
-        config=SimConfig() if rig is None else SimConfig(ts_s=rig.ts_s),
+        config=config,
         allow_extrapolation=args.allow_extrapolation,
     )
     tr = result.trajectory
@@ -387,6 +407,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         else {k: float(v) for k, v in dataclasses.asdict(rig.sensors).items()},
         "rig": None if rig is None else {"file": args.rig, "hash": rig_mod.content_hash(rig)},
         "seed": args.seed,
+        "command_delay_s": delay_s,
         "metrics": _indices(result.metrics),
         "metrics_estimated": _indices(result.metrics_estimated),
         "finite": bool(np.all(np.asarray(tr.finite))),
