@@ -104,7 +104,13 @@ def libm_vs_xla(tmp: pathlib.Path) -> list[dict]:
             rng.uniform(-100.0, 0.0, n),
             "fuzzy memberships, soft bounds: [-100, 0]",
         ),
-        ("log1p", 1, jnp.log1p, rng.uniform(0.0, 1.0, n), "soft bounds: log1p(exp(-|x|)), [0, 1]"),
+        (
+            "log1p",
+            1,
+            jnp.log1p,
+            rng.uniform(0.0, 1.0, n),
+            "soft bounds, log1p(exp(-abs x)): [0, 1]",
+        ),
         ("tanh", 2, jnp.tanh, rng.uniform(-20.0, 20.0, n), "not used by the controller: [-20, 20]"),
     ]
     out = []

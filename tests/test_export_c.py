@@ -385,7 +385,7 @@ def _cli(capsys, *argv):
 
 @needs_cc
 def test_cli_export_writes_code_that_builds(tmp_path, capsys):
-    out = tmp_path / "ctrl"
+    out = tmp_path / "exported" / "ctrl"  # created with its parent
     code, _, err = _cli(
         capsys, "export", "--gains", GAINS["pi"], "--out", str(out), "--depths-m", "0:11000:5500"
     )
@@ -440,3 +440,6 @@ def test_cli_rejects_a_bad_gains_file_or_rig_with_one_line_and_exit_2(tmp_path, 
         assert code == 2, (args, err)
         assert err.count("\n") == 1 and err.startswith("hydrajax: error:") and named in err
     assert not (tmp_path / "o").exists()
+    # An --out that is a file, not a folder.
+    code, _, err = _cli(capsys, "export", "--gains", GAINS["pi"], "--out", bad_gains)
+    assert code == 2 and err.count("\n") == 1 and "--out" in err

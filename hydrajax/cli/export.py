@@ -118,14 +118,18 @@ def add_export_parser(sub: Any, parents: list[argparse.ArgumentParser]) -> None:
 
 
 def _out_dir(path: str) -> pathlib.Path:
+    """The output folder (created with its parents when written), checked before anything
+    is computed: not a file, and its nearest existing folder writable."""
     out = pathlib.Path(path)
     if out.exists() and not out.is_dir():
         raise _cli.UsageError(f"argument --out: {path!r} exists and is not a folder")
-    folder = out if out.exists() else out.parent.resolve()
-    if not folder.is_dir():
-        raise _cli.UsageError(f"argument --out: parent folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise _cli.UsageError(f"argument --out: folder {str(folder)!r} is not writable")
+    existing = out.resolve()
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise _cli.UsageError(f"argument --out: {str(existing)!r} is not a folder (path {path!r})")
+    if not os.access(existing, os.W_OK):
+        raise _cli.UsageError(f"argument --out: folder {str(existing)!r} is not writable")
     return out
 
 
