@@ -63,6 +63,8 @@ def closed_loop_with_c(
     Arguments as ``closed_loop.simulate_closed_loop``; ``depth_m`` is the depth the C
     controller is told (``hj_init``).  Returns a ``Trajectory`` (NumPy leaves (K,)).
     """
+    if float(getattr(config, "command_delay_s", 0.0)) > 0.0:
+        raise ValueError("closed_loop_with_c applies each command at its sample (no command delay)")
     key = jax.random.PRNGKey(0) if key is None else key
     n = int(reference.force_n.shape[-1])
     plant = plant_mod.build_plant(plant_params)
