@@ -55,7 +55,14 @@ _TOP_REQUIRED = ("schema", "controller", "gains", "provenance", "metrics")
 _TOP_OPTIONAL = ("options", "partial", "fuzzy", "frontend")
 # Optional front-end terms (ControllerParams; 0 = off, the paper's front end).  Written only
 # when one is on, so files of gains without them are unchanged.
-_FRONTEND_KEYS = ("dc_anchor_rad_per_s", "prefilter_tau_x_p_s", "prefilter_tau_p_s")
+_FRONTEND_KEYS = (
+    "dc_anchor_rad_per_s",
+    "prefilter_tau_x_p_s",
+    "prefilter_tau_p_s",
+    "line_drop_weight",
+    "line_drop_rad_per_s",
+    "edge_shaping_tau_s",
+)
 _OPTION_KEYS = ("inflow_model", "estimator_lines", "include_line_volume", "adapt")
 _PROVENANCE_REQUIRED = ("hydrajax_version", "jax_version", "created_utc")
 
@@ -191,6 +198,9 @@ _RANGES = {
     "dc_anchor_rad_per_s": _NONNEGATIVE,
     "prefilter_tau_x_p_s": _NONNEGATIVE,
     "prefilter_tau_p_s": _NONNEGATIVE,
+    "line_drop_weight": _UNIT,  # share of the lines' modelled resistive drop
+    "line_drop_rad_per_s": _NONNEGATIVE,
+    "edge_shaping_tau_s": _NONNEGATIVE,  # the reference's edge shaping, 0 = off
 }
 
 

@@ -109,15 +109,40 @@ def pressure_coefficients(
     v_extra = model.v_line_m3 if include_line_volume else 0.0
     v1 = model.v10_m3 + model.a1_m2 * meas.x_p_m + v_extra
     v2 = model.v20_m3 - model.a2_m2 * meas.x_p_m + v_extra
+    r1, r2 = metering_roots(meas, x4_m, model)
+    f1 = model.a1_m2 / v1 + n_area * model.a2_m2 / v2
+    f2 = r1 / v1 + n_area * r2 / v2
+    f2_floor = 0.01 * jnp.sqrt(model.p_supply_pa - model.p_return_pa) / model.v10_m3
+    return f1, jnp.maximum(f2, f2_floor)
+
+
+def metering_roots(
+    meas: Measurement, x4_m: jnp.ndarray, model: ControllerModel
+) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """R1, R2 of eq. (14): the signed square roots of the pressure drops across the two
+    metering edges the spool estimate ``x4_m`` opens (supply to port 1 and port 2 to return
+    for x4 >= 0, the other pair below), at the measured port pressures.  The valve flows are
+    Q1 = k_q x4 R1 into line 1 and Q2 = k_q x4 R2 out of line 2."""
     root = lambda dp: signed_root(dp, model.dp_transition_pa)  # noqa: E731
     p_s, p_0 = model.p_supply_pa, model.p_return_pa
     to_supply = x4_m >= 0.0
     r1 = jnp.where(to_supply, root(p_s - meas.p1s_pa), root(meas.p1s_pa - p_0))
     r2 = jnp.where(to_supply, root(meas.p2s_pa - p_0), root(p_s - meas.p2s_pa))
-    f1 = model.a1_m2 / v1 + n_area * model.a2_m2 / v2
-    f2 = r1 / v1 + n_area * r2 / v2
-    f2_floor = 0.01 * jnp.sqrt(p_s - p_0) / model.v10_m3
-    return f1, jnp.maximum(f2, f2_floor)
+    return r1, r2
+
+
+def line_drop_force_n(meas: Measurement, x4_m: jnp.ndarray, model: ControllerModel) -> jnp.ndarray:
+    """The force the two lines' laminar resistance takes off the valve-port force:
+    R (A1 Q1 + A2 Q2) with Q1, Q2 the valve flows of the spool estimate (``metering_roots``)
+    and R the DC resistance of one line in the assumed oil.
+
+    Below the lines' first mode the flow is nearly the same along each line, so the port
+    pressure leads the chamber pressure by R Q (the supply side) and lags it by R Q (the
+    return side): A1 P_1c - A2 P_2c = A1 P_1s - A2 P_2s - R (A1 Q1 + A2 Q2).  The flow comes
+    from the command history (the spool model), not from the noisy measured velocity."""
+    r1, r2 = metering_roots(meas, x4_m, model)
+    flow_term = model.k_q * x4_m * (model.a1_m2 * r1 + model.a2_m2 * r2)
+    return model.line_resistance_pa_s_per_m3 * flow_term
 
 
 def backstepping_command(
@@ -175,6 +200,14 @@ def backstepping_update(
     a_f = jnp.exp(-ts / gains.tau_s)
     x4f = jnp.where(first_sample, out.x4d_m, state.x4f_m)
     x4f = a_f * x4f + (1.0 - a_f) * out.x4d_m
-    a_v = jnp.exp(-ts / model.tau_v_s)
-    x4 = a_v * state.x4_hat_m + (1.0 - a_v) * model.k_i_m_per_ma * u_applied_ma
+    x4 = spool_model_step(state.x4_hat_m, u_applied_ma, model)
     return BacksteppingState(theta4_hat=th4, theta5_hat=th5, x4f_m=x4f, x4_hat_m=x4)
+
+
+def spool_model_step(
+    x4_m: jnp.ndarray, u_applied_ma: jnp.ndarray, model: ControllerModel
+) -> jnp.ndarray:
+    """The spool estimate one sample on: eq. (15)'s first-order valve, discretised exactly
+    under a held command."""
+    a_v = jnp.exp(-model.ts_s / model.tau_v_s)
+    return a_v * x4_m + (1.0 - a_v) * model.k_i_m_per_ma * u_applied_ma

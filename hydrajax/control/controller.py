@@ -70,6 +70,24 @@ class ControllerParams:
             model F_hat converges to it only as fast as the ESO's disturbance estimate
             settles through the line resistance (seconds when the load stiffness differs
             from the model's; README Findings).  Above the corner F_hat is used as is.
+        line_drop_weight, line_drop_rad_per_s: the line-drop correction (either 0: off).
+            The force fed back becomes F_hat + c - d, d a first-order low-pass (corner
+            ``line_drop_rad_per_s``) of w R (A1 Q1 + A2 Q2), the share w in [0, 1] of the
+            lines' modelled resistive drop (``backstepping.line_drop_force_n``; flows from
+            the spool estimate).  Below the anchor's corner F_hat + c is the valve-port
+            force, which reads the lines' drop R Q as force: at depth the cold, compressed
+            oil makes the resistance 7x the surface value, 46 N of error on the nominal rig
+            at 11,000 m on the 0.05 Hz sine, 80 N with half the load stiffness (more flow
+            for the same force rate).  The low-pass is what keeps the loop stable: the
+            drop follows the spool at once while the chamber force integrates the flow, so
+            an unfiltered correction is positive feedback that grows with k1 R V / beta
+            (an unfiltered w = 0.75 left 32 of 299 rigs never settled); with a corner
+            w_d the loop stays stable up to 1 + k1 / w_d times that gain.
+        edge_shaping_tau_s: time constant tau of the reference's edge shaping, s (0: off,
+            the reference itself).  A jump of the reference (what the sample-to-sample
+            change has beyond its analytic rate) reaches the law as a first-order
+            approach of time constant tau, with the approach's exact rate as feed-forward;
+            a smooth reference passes without lag (``shape_reference``).
         prefilter_tau_x_p_s, prefilter_tau_p_s: first-order low-pass on the measured
             displacement and on both measured pressures before the front end, s (0: off).
         inflow_model: estimator chamber-inflow form (static), see ``estimator``.
@@ -86,6 +104,9 @@ class ControllerParams:
     fuzzy: FuzzyParams = default_fuzzy_params()
     schedule: GainSchedule = GainSchedule()
     dc_anchor_rad_per_s: jnp.ndarray = 0.0
+    line_drop_weight: jnp.ndarray = 0.0
+    line_drop_rad_per_s: jnp.ndarray = 0.0
+    edge_shaping_tau_s: jnp.ndarray = 0.0
     prefilter_tau_x_p_s: jnp.ndarray = 0.0
     prefilter_tau_p_s: jnp.ndarray = 0.0
     inflow_model: str = static_field(default="velocity_compression")
@@ -122,6 +143,55 @@ class ControllerState(NamedTuple):
     last_good: Measurement
     prefiltered: Measurement
     anchor_n: jnp.ndarray
+    line_drop_n: jnp.ndarray
+    edge: EdgeShapingState
+
+
+class EdgeShapingState(NamedTuple):
+    """Memory of the reference's edge shaping: the last reference and rate, and the part
+    of the jumps not yet passed on."""
+
+    ref_prev_n: jnp.ndarray
+    rate_prev_n_per_s: jnp.ndarray
+    residue_n: jnp.ndarray
+
+
+def shape_reference(
+    state: EdgeShapingState,
+    force_ref_n: jnp.ndarray,
+    force_ref_rate_n_per_s: jnp.ndarray,
+    tau_s: jnp.ndarray,
+    ts_s: jnp.ndarray,
+    first_sample: jnp.ndarray,
+) -> tuple[EdgeShapingState, jnp.ndarray, jnp.ndarray]:
+    """The reference the law follows: (new state, shaped F_d, its rate).
+
+    The jump of sample k is what the reference moved beyond its analytic rate,
+    j_k = r_k - r_{k-1} - Ts (r'_k + r'_{k-1}) / 2 (trapezoidal: O(Ts^3 r''') on a smooth
+    reference, 1e-5 N per sample on the stated sine); at the first sample, with no
+    interval behind it, j_0 = r_0 - F_0, F_0 the force the rig holds.  The residue
+    e_k = a (e_{k-1} + j_k), a = exp(-Ts / tau), is the part of the jumps still held
+    back: the law follows r_k - e_k, with rate r'_k + e_k / tau (the residue decays at
+    rate 1/tau).  A square's edge becomes a first-order approach of time constant tau
+    with its exact rate as feed-forward; a smooth reference passes unchanged.  tau = 0:
+    e stays exactly 0.
+
+    Why: a step asks the loop for an infinite force rate.  On a stiff rig the loop's gain
+    is up to twice the model's, and the step then overshoots; a shaped edge asks for a rate
+    the loop can follow and excites the loop's resonance less.
+    """
+    on = tau_s > 0
+    safe = jnp.where(on, tau_s, 1.0)
+    decay = jnp.where(on, jnp.exp(-ts_s / safe), 0.0)
+    predicted = jnp.where(
+        first_sample, 0.0, 0.5 * ts_s * (force_ref_rate_n_per_s + state.rate_prev_n_per_s)
+    )
+    jump = force_ref_n - state.ref_prev_n - predicted
+    residue = decay * (state.residue_n + jump)
+    shaped = force_ref_n - residue
+    shaped_rate = force_ref_rate_n_per_s + jnp.where(on, residue / safe, 0.0)
+    new = EdgeShapingState(force_ref_n, force_ref_rate_n_per_s, residue)
+    return new, shaped, shaped_rate
 
 
 class ControllerDiagnostics(NamedTuple):
@@ -192,6 +262,10 @@ def controller_init(
         last_good=meas,
         prefiltered=meas,
         anchor_n=zero,
+        line_drop_n=zero,
+        # The rig starts at rest, holding the force its valve ports read: a reference
+        # that starts elsewhere starts with a jump from there.
+        edge=EdgeShapingState(est_mod.valve_port_force_n(meas, model), zero, zero),
     )
 
 
@@ -225,9 +299,16 @@ def soft_bound(x: jnp.ndarray, lo: jnp.ndarray, hi: jnp.ndarray) -> jnp.ndarray:
     sample gets no gradient at all, and the tuner can never bring it back.  The knees keep a
     derivative sigmoid(-d / w) at a distance d beyond a bound (tiny, but Adam's per-parameter
     normalisation turns a tiny consistent gradient into full steps) and leave the interior
-    within exp(-d / w) of x."""
+    within exp(-d / w) of x.
+
+    Evaluated as a soft max with lo, then a soft min with hi, not as the sum of the two
+    knees: the sum's derivative sigmoid((x - lo) / w) - sigmoid((x - hi) / w) is 1 - 1 = 0
+    exactly in float64 once x lies 37 knee widths beyond hi, while the composition's,
+    sigmoid((x - lo) / w) sigmoid((hi - y) / w), keeps its tiny value.  The two forms
+    differ by at most w exp(-(hi - lo) / w) = w e^-100."""
     w = SOFT_BOUND_FRACTION * (hi - lo)
-    return lo + w * jax.nn.softplus((x - lo) / w) - w * jax.nn.softplus((x - hi) / w)
+    above_lo = lo + w * jax.nn.softplus((x - lo) / w)
+    return hi - w * jax.nn.softplus((hi - above_lo) / w)
 
 
 def controller_step(
@@ -250,6 +331,14 @@ def controller_step(
     Returns:
         (new state, command u in mA saturated at +-u_max, diagnostics).
     """
+    edge, force_ref_n, force_ref_rate_n_per_s = shape_reference(
+        state.edge,
+        force_ref_n,
+        force_ref_rate_n_per_s,
+        jnp.asarray(params.edge_shaping_tau_s),
+        model.ts_s,
+        state.first_sample,
+    )
     meas, measurement_held = _hold_bad_readings(meas, state.last_good)
     raw = meas
     meas = _prefilter(state.prefiltered, raw, params, model.ts_s)
@@ -262,7 +351,14 @@ def controller_step(
     anchor = state.anchor_n + a_anchor * (
         est_mod.valve_port_force_n(meas, model) - est.force_n - state.anchor_n
     )
-    est = est._replace(force_n=est.force_n + anchor)
+    # Line-drop correction (ControllerParams.line_drop_weight): d_k = d_{k-1} + a (w D - d),
+    # D the lines' modelled resistive drop.  Off (w = 0 or corner 0) d stays exactly 0.
+    a_drop = -jnp.expm1(-jnp.asarray(params.line_drop_rad_per_s) * model.ts_s)
+    drop_target = params.line_drop_weight * bs.line_drop_force_n(
+        meas, state.backstepping.x4_hat_m, model
+    )
+    drop = state.line_drop_n + a_drop * (drop_target - state.line_drop_n)
+    est = est._replace(force_n=est.force_n + anchor - drop)
     p_l_hat = est.force_n / model.a1_m2
     v_hat = est.v_hat_m_per_s
 
@@ -279,6 +375,8 @@ def controller_step(
         )
         u = jnp.clip(u_raw, -model.u_max_ma, model.u_max_ma)
         saturated = jnp.abs(u_raw) > model.u_max_ma
+        # PI has no spool model of its own; the line-drop correction reads this one.
+        bs_state = bs_state._replace(x4_hat_m=bs.spool_model_step(bs_state.x4_hat_m, u, model))
     else:
         out = bs.backstepping_command(
             bs_state,
@@ -319,6 +417,8 @@ def controller_step(
         last_good=raw,
         prefiltered=meas,
         anchor_n=anchor,
+        line_drop_n=drop,
+        edge=edge,
     )
     diag = ControllerDiagnostics(
         force_pipeline_n=est.force_n,

@@ -38,6 +38,8 @@ class ControllerModel:
             valve data.
         beta_e_pa: assumed effective bulk modulus (for the inflow-compression estimate).
         z0_pa_s_per_m3: line impedance constant of the assumed oil (unit balancing).
+        line_resistance_pa_s_per_m3: laminar DC resistance 128 mu l / (pi d^4) of one line
+            in the assumed oil (the line-drop correction of ``ControllerParams``).
         line_a, line_bg: (n, 2, 2) continuous eq. (1) modal matrices A_i and B_i G.
     """
 
@@ -59,6 +61,7 @@ class ControllerModel:
     u_max_ma: jnp.ndarray
     beta_e_pa: jnp.ndarray
     z0_pa_s_per_m3: jnp.ndarray
+    line_resistance_pa_s_per_m3: jnp.ndarray
     line_a: jnp.ndarray
     line_bg: jnp.ndarray
     n_modes: int = static_field(default=DEFAULT_ESTIMATOR_MODES)
@@ -106,6 +109,7 @@ def controller_model(
         u_max_ma=valve.u_max_ma,
         beta_e_pa=fluid.beta_e_pa,
         z0_pa_s_per_m3=const.z0_pa_s_per_m3,
+        line_resistance_pa_s_per_m3=const.resistance_pa_s_per_m3,
         line_a=est.a,
         line_bg=est.bg,
         n_modes=n_modes,

@@ -198,7 +198,8 @@ static double softplus(double x) { return fmax(x, 0.0) + log1p(exp(-fabs(x))); }
 static double soft_bound(double x, double lo, double hi)
 {
     double w = HJ_SOFT_BOUND_FRACTION * (hi - lo);
-    return lo + w * softplus((x - lo) / w) - w * softplus((x - hi) / w);
+    double above_lo = lo + w * softplus((x - lo) / w);
+    return hi - w * softplus((hi - above_lo) / w);
 }
 
 /* physics.valve.signed_root: dp / (dp^2 + dp_t^2)^(1/4) */
