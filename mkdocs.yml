@@ -29,6 +29,7 @@ nav:
   - "Physics: the evidence": physics.md
   - Closed loop: closed-loop.md
   - Tuning and verification: tuning-and-verification.md
+  - Stability margins: margins.md
   - "Deployment: C code": deployment.md
   - Performance: performance.md
   - Findings: findings.md

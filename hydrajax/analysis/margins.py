@@ -14,7 +14,7 @@ For each loop transfer L of ``loop.LinearLoop.loops`` (negative feedback, 1 / (1
 * **disk margin** (balanced, skew 0): the largest alpha such that every simultaneous gain
   and phase change of the disk (gains in [(2 - alpha) / (2 + alpha), (2 + alpha) /
   (2 - alpha)], phases within +-2 atan(alpha / 2)) keeps the loop stable; alpha =
-  1 / max |S - T| / 2;
+  1 / max |(S - T) / 2|;
 * the peaks of |S| = |1 / (1 + L)| and |T| = |L / (1 + L)| over 0 < w < pi / Ts.
 
 And for the loop as a whole: the closed-loop bandwidth of the reference-to-force response

@@ -100,6 +100,16 @@ def _save_npz(path: str, lin: Any) -> None:
     files.write_npz(path, arrays)
 
 
+def _frozen(kind: str, dropped) -> list[str]:
+    """What the linear loop holds at its operating value (PI has nothing to freeze)."""
+    if kind == "pi":
+        return []
+    frozen = [s.split(" (")[0] for s in dropped if "adaptation frozen" in s]
+    if kind == "efabc":
+        frozen.append("fuzzy gains k1f, k2f (their rest values)")
+    return frozen
+
+
 def _fmt(x: float, scale: float = 1.0, digits: str = ".3g") -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "-"
@@ -132,14 +142,18 @@ def _text(report: dict[str, Any]) -> str:
         ("peak |T|", "peak_complementary", 1.0),
     ]
     for label, key, scale in rows:
-        lines.append(f"{label:<28}{_fmt(b[0][key], scale):>16}{_fmt(b[1][key], scale):>20}")
+        shown = [_fmt(x[key], scale) for x in b]
+        if key == "gain_margin_lower":
+            shown = ["none" if x[key] == 0.0 else v for x, v in zip(b, shown, strict=True)]
+        lines.append(f"{label:<28}{shown[0]:>16}{shown[1]:>20}")
     sampled = report.get("sampled_delay_margin_s")
     if sampled is not None or report.get("sampled_delay_skipped") is False:
         shown = "> 40" if sampled is None else f"{1e3 * sampled:.3g}"
         lines.append(
             f"{'delay margin, sampled (ms)':<28}{shown:>16}{'':>20}  (delay inside the period map)"
         )
-    lines.append(f"frozen: {', '.join(report['frozen'])}")
+    if report["frozen"]:
+        lines.append(f"frozen at the operating point: {', '.join(report['frozen'])}")
     return "\n".join(lines)
 
 
@@ -218,11 +232,9 @@ def run_margins(args: argparse.Namespace) -> int:
         "sampled_delay_margin_s": None if sampled is None else finite_or_none(sampled),
         "sampled_delay_skipped": bool(args.no_sampled_delay),
         "controller_states": len(lin.controller_states),
-        "frozen": [s for s in lin.dropped_states if "frozen" in s]
-        + ["fuzzy gains k1f, k2f at their rest values" if ctrl.kind == "efabc" else ""],
+        "frozen": _frozen(ctrl.kind, lin.dropped_states),
         "dropped_states": list(lin.dropped_states),
     }
-    report["frozen"] = [s for s in report["frozen"] if s]
     print(_cli.to_json(report) if args.json else _text(report))
     if plot_path is not None:
         from hydrajax.analysis import plots
