@@ -1,14 +1,19 @@
-"""Write ``command_delay_zero.npz``: closed-loop runs of the loop before it had a delay.
+"""Write ``command_delay_zero.npz``: closed-loop runs of the loop as it was without a delay.
 
-    git archive fe94e60 | tar -x -C /tmp/before   # the last commit without the delay
-    PYTHONPATH=/tmp/before python tests/data/make_command_delay_zero.py
+    git archive HEAD | tar -x -C /tmp/pre                 # today's controller and plant,
+    git show fe94e60:hydrajax/simulate.py > /tmp/pre/hydrajax/simulate.py      # the loop
+    git show fe94e60:hydrajax/closed_loop.py > /tmp/pre/hydrajax/closed_loop.py  # before
+    cd /tmp/pre && PYTHONPATH=/tmp/pre python tests/data/make_command_delay_zero.py
+    cp /tmp/pre/tests/data/command_delay_zero.npz tests/data/
 
-``tests/test_command_delay.py`` runs the same cases with ``SimConfig(command_delay_s=0)``
-and asserts every sample equal to the bit.  With the compiler options of the CLI and the
-test suite (``xla_flags.use_fast_cpu_loops``, set before JAX starts): they change the
-generated code, and with it the last bits.  The cases: the shipped EFABC at 0 m on the
-sine with model.md §15's sensors (noise and quantisers: every random draw must line up),
-the shipped PI at 11,000 m on the square, 60 samples each.
+(fe94e60: the last commit whose loop had no delay.)  ``tests/test_command_delay.py`` runs
+the same cases with ``SimConfig(command_delay_s=0)`` and asserts every sample equal to the
+bit.  With the compiler options of the CLI and the test suite
+(``xla_flags.use_fast_cpu_loops``, set before JAX starts): they change the generated code,
+and with it the last bits.  A change of the controller or the plant that moves the last
+bits (1e-11 N is enough) needs the file written anew, the same way.  The cases: the
+shipped EFABC at 0 m on the sine with model.md §15's sensors (noise and quantisers: every
+random draw must line up), the shipped PI at 11,000 m on the square, 60 samples each.
 """
 
 from __future__ import annotations
