@@ -41,7 +41,7 @@ FLOORS: tuple[tuple[str, ...], ...] = (
     ),
     ("hydrajax.gains_io",),
     ("hydrajax.tune",),
-    ("hydrajax.studies", "hydrajax.api", "hydrajax.analysis"),
+    ("hydrajax.studies", "hydrajax.api", "hydrajax.analysis", "hydrajax.export"),
     ("hydrajax.cli", "hydrajax.__main__"),
 )
 
@@ -160,6 +160,9 @@ def test_no_import_cycle():
 def test_private_names_are_not_used_across_modules():
     # bench and the CLI use public functions only: no ``mod._name`` access to
     # another hydrajax module's private function.
+    # NamedTuple's own API (_fields, _replace, ...) is public: its underscore only keeps it
+    # clear of field names (the Python documentation of collections.namedtuple).
+    namedtuple_api = {"_fields", "_replace", "_asdict", "_make", "_field_defaults"}
     offenders = []
     for path in ROOT.rglob("*.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -174,6 +177,7 @@ def test_private_names_are_not_used_across_modules():
                 isinstance(node, ast.Attribute)
                 and node.attr.startswith("_")
                 and not node.attr.startswith("__")
+                and node.attr not in namedtuple_api
                 and isinstance(node.value, ast.Name)
                 and node.value.id in aliases
             ):
