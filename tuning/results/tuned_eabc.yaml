@@ -9,14 +9,14 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 2365.5138778046235
-  k1_per_s: 82.59546257384451
-  k2_per_s: 303.0916382946051
-  lambda1: 0.0009250525450345288
-  lambda2: 0.15335342047434697
-  tau_s: 0.0010735416438640108
-  kappa: 0.009495601612504677
-  gamma: 1.174963188273897e-23
+  w0_rad_per_s: 1662.6763850826364
+  k1_per_s: 115.0001159343242
+  k2_per_s: 458.21865248010255
+  lambda1: 0.00023743699292180906
+  lambda2: 0.29666817806187556
+  tau_s: 0.0014699330076420355
+  kappa: 0.01315320977988041
+  gamma: 1.1723382412925956e-23
   theta4_init: 700000000.0
   theta4_min: 600000000.0
   theta4_max: 1800000000.0
@@ -24,19 +24,22 @@ gains:
   theta5_min: 279600.0
   theta5_max: 838800.0
 frontend:
-  dc_anchor_rad_per_s: 197.55468410005523
-  prefilter_tau_x_p_s: 0.002140947576670013
-  prefilter_tau_p_s: 0.008549697676537255
+  dc_anchor_rad_per_s: 232.14653577308817
+  prefilter_tau_x_p_s: 0.0057698683235369065
+  prefilter_tau_p_s: 0.008158148856332436
+  line_drop_weight: 0.6250166962258892
+  line_drop_rad_per_s: 0.6109659969155836
+  edge_shaping_tau_s: 0.023000013110839622
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-22T12:23:04Z'
+  created_utc: '2026-12-22T15:13:55Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 2.4593372836273235
+  loss_value: 1.0662511785254956
   iterations: 160
   best_iteration: 160
   seed: 0
@@ -44,6 +47,7 @@ provenance:
   rig:
     name: paper rig (Table 2)
     hash: sha256:325bd4e98baef030319be5865d3b6edf002004c407634badd72c2adb1a6d53a1
+    physics_hash: sha256:2dca5889576e2fa7bdfcbb4b8720b1c066398d15a31dc41b369ebfff7a76b130
     truth_lines: fitted, n = 6
     estimator_lines: jw, n = 4
   config:
@@ -109,160 +113,160 @@ provenance:
       falling_sine: true
       training_plant_precision: default
       starts: 1
-  wall_s: 18.51923946399984
+  wall_s: 407.2883094259996
 metrics:
   depth_0_m:
     before:
       square:
-        t_s_s: 0.43
-        e_s_pct: 5.063270691607614e-12
-        delta_pct: 3.2452536356686326e-05
+        t_s_s: 0.29
+        e_s_pct: 5.858571268038305e-05
+        delta_pct: 0.2704584765339291
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.42
-        e_s_pct: 5.0457629185984846e-12
-        delta_pct: 3.47284538634085e-05
+        t_s_s: 0.29
+        e_s_pct: 9.474807399101337e-06
+        delta_pct: 0.0341388854813772
         finite: true
       sine:
-        M_e_n: 123.4837453629317
-        mu_n: -1.9333514924966544
-        sigma_n: 71.73428886943768
+        M_e_n: 121.52595920696581
+        mu_n: -2.35107985776012
+        sigma_n: 67.6003219746353
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 115.18770933335497
-        mu_n: -1.982495825998158
-        sigma_n: 65.81980855817042
+        M_e_n: 116.05868766330502
+        mu_n: -2.0338927545691945
+        sigma_n: 65.96558170251636
         finite: true
     after:
       square:
-        t_s_s: 0.09
-        e_s_pct: 2.4158453015843406e-13
-        delta_pct: 0.21161831369753373
+        t_s_s: 0.06
+        e_s_pct: 0.0008808340680330958
+        delta_pct: 0.2526323996706196
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.09
-        e_s_pct: 2.3430857254425063e-13
-        delta_pct: 0.21308959325764365
+        t_s_s: 0.05
+        e_s_pct: 7.957537275615323e-06
+        delta_pct: 0.005039605464537545
         finite: true
       sine:
-        M_e_n: 21.066911927167354
-        mu_n: 0.00798514261855695
-        sigma_n: 9.894427471247333
+        M_e_n: 17.451975947323792
+        mu_n: -0.43882045987733104
+        sigma_n: 5.678595076178438
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.478325044226864
-        mu_n: 0.003944259161340796
-        sigma_n: 7.852302315730664
+        M_e_n: 15.386339754423442
+        mu_n: -0.06334634426606063
+        sigma_n: 5.871147699642202
         finite: true
   depth_4500_m:
     before:
       square:
-        t_s_s: 0.45
-        e_s_pct: 1.621401065676764e-07
-        delta_pct: 0.0023821830097972454
+        t_s_s: 0.3
+        e_s_pct: 0.00011527568455176152
+        delta_pct: 0.5999228572808875
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.43
-        e_s_pct: 1.672901829579132e-07
-        delta_pct: 0.002549878233776326
+        t_s_s: 0.3
+        e_s_pct: 1.8193783776951022e-05
+        delta_pct: 0.07598129925914919
         finite: true
       sine:
-        M_e_n: 124.24004093411907
-        mu_n: -1.8262935210630427
-        sigma_n: 73.15672216316779
+        M_e_n: 120.10797719209575
+        mu_n: -2.7028609671221027
+        sigma_n: 64.56956854196956
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 106.89965618344218
-        mu_n: -1.9274226807698347
-        sigma_n: 60.78432581374537
+        M_e_n: 108.63595249956165
+        mu_n: -2.03746723319308
+        sigma_n: 61.07317606303123
         finite: true
     after:
       square:
-        t_s_s: 0.11
-        e_s_pct: 1.8872015061788263e-13
-        delta_pct: 0.02275185112608824
+        t_s_s: 0.09
+        e_s_pct: 0.0018262348644235546
+        delta_pct: 0.5283651147597311
+        finite: true
+        healthy: true
+        health_reasons: ''
+      square_estimated:
+        t_s_s: 0.07
+        e_s_pct: 1.595494813602727e-05
+        delta_pct: 0.004363436859580361
+        finite: true
+      sine:
+        M_e_n: 22.45686748349945
+        mu_n: -0.8502416406400625
+        sigma_n: 9.09897144253037
+        finite: true
+        healthy: true
+        health_reasons: ''
+      sine_estimated:
+        M_e_n: 10.79162121377998
+        mu_n: -0.0702969062701981
+        sigma_n: 5.4116874997709
+        finite: true
+  depth_11000_m:
+    before:
+      square:
+        t_s_s: 0.38
+        e_s_pct: 0.0003763344309122658
+        delta_pct: 1.8351111913481306
+        finite: true
+        healthy: true
+        health_reasons: ''
+      square_estimated:
+        t_s_s: 0.39
+        e_s_pct: 0.0001346853781809614
+        delta_pct: 0.20301072260119782
+        finite: true
+      sine:
+        M_e_n: 138.53976363553784
+        mu_n: -4.063774993350092
+        sigma_n: 68.37924190067343
+        finite: true
+        healthy: true
+        health_reasons: ''
+      sine_estimated:
+        M_e_n: 102.41014969907394
+        mu_n: -1.944931324510315
+        sigma_n: 56.55216942976663
+        finite: true
+    after:
+      square:
+        t_s_s: 0.17
+        e_s_pct: 0.005643520324737437
+        delta_pct: 1.5199199352950814
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.09
-        e_s_pct: 1.0550138540565967e-13
-        delta_pct: 0.03295424628064438
+        e_s_pct: 4.808019473318836e-05
+        delta_pct: 0.011987236075549391
         finite: true
       sine:
-        M_e_n: 26.47519783910839
-        mu_n: 0.020230552299024852
-        sigma_n: 15.780818737773995
+        M_e_n: 56.78692732511985
+        mu_n: -2.5319046725320815
+        sigma_n: 25.050697497682865
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 14.912352059516337
-        mu_n: 0.0020462194047960337
-        sigma_n: 7.209558874050615
-        finite: true
-  depth_11000_m:
-    before:
-      square:
-        t_s_s: 0.54
-        e_s_pct: 8.573221583401392e-05
-        delta_pct: 0.0011849216548057485
-        finite: true
-        healthy: true
-        health_reasons: ''
-      square_estimated:
-        t_s_s: 0.48
-        e_s_pct: 8.918164189913115e-05
-        delta_pct: 0.0012694457693555707
-        finite: true
-      sine:
-        M_e_n: 152.4315883091167
-        mu_n: -1.2006194725083335
-        sigma_n: 95.1379478990552
-        finite: true
-        healthy: false
-        health_reasons: error RMS 125.9 N over [19.00, 20.00) s > 100 N (2.5 % of A)
-      sine_estimated:
-        M_e_n: 97.47647464466945
-        mu_n: -1.5855024484948788
-        sigma_n: 55.69126195180949
-        finite: true
-    after:
-      square:
-        t_s_s: 0.2
-        e_s_pct: 4.661160346586258e-13
-        delta_pct: 1.0686562745831907e-12
-        finite: true
-        healthy: true
-        health_reasons: ''
-      square_estimated:
-        t_s_s: 0.12
-        e_s_pct: 3.410605131648481e-13
-        delta_pct: 7.796660543135659e-06
-        finite: true
-      sine:
-        M_e_n: 62.008752942618685
-        mu_n: 0.16670190094231976
-        sigma_n: 42.49977846276812
-        finite: true
-        healthy: true
-        health_reasons: ''
-      sine_estimated:
-        M_e_n: 11.413651490023085
-        mu_n: 0.01850403826904565
-        sigma_n: 6.551985085180079
+        M_e_n: 9.355138534389027
+        mu_n: -0.07307314758578333
+        sigma_n: 4.98102583641125
         finite: true
   robust_validation:
     rigs: 32
@@ -273,20 +277,20 @@ metrics:
         limit: 3.0
         unit: '%'
         run: square+staircase
-        pass_rate: 0.96875
-        worst_value: 3.4631944019742606
-        worst_margin: -0.46319440197426065
-        median_value: 1.7744182712806207
+        pass_rate: 0.9375
+        worst_value: 3.1897031752794645
+        worst_margin: -0.18970317527946445
+        median_value: 2.6145197972984873
         worst_rig:
-          depth_m: 369.8356602988813
-          temperature_c: 4.181275904849446
-          beta_scale: 0.7354214621573683
-          stiffness_scale: 1.726190773562545
-          kq_scale: 0.9878833293382389
-          p_supply_pa: 15137153.517107585
-          line_length_m: 3.474
-          coulomb_n: 231.77719813554447
-          damping_scale: 1.1548365974879915
+          depth_m: 4166.165206609466
+          temperature_c: 9.323443974107919
+          beta_scale: 1.125815364346114
+          stiffness_scale: 1.4979012703901624
+          kq_scale: 0.9832373209389439
+          p_supply_pa: 15748899.473059341
+          line_length_m: 3.747
+          coulomb_n: 289.1262258623544
+          damping_scale: 1.018692661315944
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
@@ -298,9 +302,9 @@ metrics:
         unit: s
         run: square+staircase
         pass_rate: 1.0
-        worst_value: 0.22
-        worst_margin: 0.07999999999999999
-        median_value: 0.11
+        worst_value: 0.18000000000000016
+        worst_margin: 0.11999999999999983
+        median_value: 0.09
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -321,10 +325,10 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.4375
-        worst_value: 85.41143373794455
-        worst_margin: -25.41143373794455
-        median_value: 60.99196938938232
+        pass_rate: 0.71875
+        worst_value: 71.0198315811312
+        worst_margin: -11.0198315811312
+        median_value: 57.78367306095731
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -341,7 +345,7 @@ metrics:
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.40625
+    pass_all: 0.65625
     diverged: 0
     never_settled: 0
     zero_gradient:
