@@ -67,8 +67,22 @@ def test_statespace_matches_finite_differences_of_the_jax_controller(linearised)
     x0, w0 = jnp.asarray(op.x), jnp.asarray(op.w)
     fd_a, fd_c = np.zeros_like(ss.a), np.zeros_like(ss.c)
     fd_b, fd_d = np.zeros_like(ss.b), np.zeros_like(ss.d)
+    # The spool estimate at rest is a rounding residue (-6e-20 m here), and the metering
+    # edges switch at 0 (eq. 14; the line-drop correction reads them): jax.jacfwd takes
+    # the side the residue is on, and a central difference would average the two sides
+    # (0.43748 against 0.43744 for d x4 / d x4).  Along x4 the difference is one-sided,
+    # second order, towards that side.
+    spool = ss.states.index("x4_hat_m")
     for j in range(x0.size):
         h = 1e-6 * sx[j]
+        if j == spool:
+            h = h if float(x0[j]) >= 0.0 else -h
+            x1, y1 = f(x0.at[j].add(h), w0)
+            x2, y2 = f(x0.at[j].add(2 * h), w0)
+            xz, yz = f(x0, w0)
+            fd_a[:, j] = (-3 * np.asarray(xz) + 4 * np.asarray(x1) - np.asarray(x2)) / (2 * h)
+            fd_c[:, j] = (-3 * np.asarray(yz) + 4 * np.asarray(y1) - np.asarray(y2)) / (2 * h)
+            continue
         xp, yp = f(x0.at[j].add(h), w0)
         xm, ym = f(x0.at[j].add(-h), w0)
         fd_a[:, j] = (np.asarray(xp) - np.asarray(xm)) / (2 * h)

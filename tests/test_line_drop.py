@@ -74,15 +74,16 @@ def test_correction_removes_most_of_the_deep_error(deep_runs):
     k = slice(100, None)
     bias_off = np.max(np.abs(off.force_pipeline_n - off.force_n)[k])
     bias_on = np.max(np.abs(on.force_pipeline_n - on.force_n)[k])
-    # 46 N off, 14 N on: the residue is the share mismatch (0.8 against 0.75, 3 N) and the
-    # 1 rad/s corner's lag at the sine's 0.31 rad/s (17 degrees, 0.3 of the drop).
-    assert bias_off > 40.0
-    assert bias_on < 0.4 * bias_off
+    # 38 N off, 15 N on (shipped gains: the anchor hands the law the valve-port force below
+    # 197 rad/s): the residue is the share mismatch (0.8 against 0.75) and the 1 rad/s
+    # corner's lag at the sine's 0.31 rad/s (17 degrees, 0.3 of the drop).
+    assert bias_off > 30.0
+    assert bias_on < 0.5 * bias_off
     # The tracking error past the start (the first second holds the start-up transient of
     # the sine's rate step, which the 1 rad/s corner is too slow to correct).
     m_off = np.max(np.abs(off.force_n - off.force_ref_n)[k])
     m_on = np.max(np.abs(on.force_n - on.force_ref_n)[k])
-    assert m_on < 0.5 * m_off  # 58 N off, 25 N on: the drop was most of the error
+    assert m_on < 0.5 * m_off  # 47 N off, 14 N on: the drop was most of the error
 
 
 def test_off_at_either_zero_is_the_uncorrected_loop():

@@ -76,12 +76,13 @@ class ControllerParams:
             lines' modelled resistive drop (``backstepping.line_drop_force_n``; flows from
             the spool estimate).  Below the anchor's corner F_hat + c is the valve-port
             force, which reads the lines' drop R Q as force: at depth the cold, compressed
-            oil makes the resistance 7x the surface value, 46 N of error on the nominal rig
-            at 11,000 m on the 0.05 Hz sine, 80 N with half the load stiffness (more flow
-            for the same force rate).  The low-pass is what keeps the loop stable: the
-            drop follows the spool at once while the chamber force integrates the flow, so
+            oil makes the resistance 7x the surface value, 38 N of error on the nominal rig
+            at 11,000 m on the 0.05 Hz sine (``tests/test_line_drop.py``), more with a
+            softer load (more flow for the same force rate).  The low-pass is what keeps
+            the loop stable: the drop follows the spool at once while the chamber force
+            integrates the flow, so
             an unfiltered correction is positive feedback that grows with k1 R V / beta
-            (an unfiltered w = 0.75 left 32 of 299 rigs never settled); with a corner
+            (unfiltered, it destabilises the loop on part of the stated rig); with a corner
             w_d the loop stays stable up to 1 + k1 / w_d times that gain.
         edge_shaping_tau_s: time constant tau of the reference's edge shaping, s (0: off,
             the reference itself).  A jump of the reference (what the sample-to-sample

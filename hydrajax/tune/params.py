@@ -66,13 +66,13 @@ FRONTEND_START: dict[str, float] = {
     "dc_anchor_rad_per_s": 10.0,  # a decade below the ESO's w0 = 30-100 rad/s
     "prefilter_tau_x_p_s": 0.002,  # 80 Hz corner: below Nyquist (50 Hz) x 1.6, little lag
     "prefilter_tau_p_s": 0.002,
-    # The measured share of the modelled drop at 11,000 m on the 0.05 Hz sine is 0.75-0.84
-    # (nominal and half load stiffness), and a 1 rad/s corner keeps the square's edges as
-    # they were with the correction off (ControllerParams.line_drop_weight).
+    # The simulated lines show about 0.75 of the modelled drop at 11,000 m on the 0.05 Hz
+    # sine (tests/test_line_drop.py), and a 1 rad/s corner lies well below the loop's k1
+    # while passing the sine's 0.31 rad/s (ControllerParams.line_drop_weight).
     "line_drop_weight": 0.8,
     "line_drop_rad_per_s": 1.0,
-    # 3 tau = 0.12 s to 95 % of an edge, inside the 0.3 s settling spec; on the EFABC
-    # main job's gains it took the worst whole-run overshoot on 299 rigs from 7.7 to 3.4 %.
+    # 3 tau = 0.12 s to 95 % of an edge: inside the 0.3 s settling spec with room for the
+    # loop's own lag.
     "edge_shaping_tau_s": 0.04,
 }
 """Where a front-end term that is off (0) in the start gains starts when it is tuned: a log
