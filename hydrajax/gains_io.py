@@ -42,7 +42,12 @@ import hydrajax
 from hydrajax import files, schema
 from hydrajax._pytree import replace
 from hydrajax.control.backstepping import BacksteppingGains
-from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams, GainSchedule
+from hydrajax.control.controller import (
+    CONTROLLER_KINDS,
+    OPTIONAL_TERMS,
+    ControllerParams,
+    GainSchedule,
+)
 from hydrajax.control.estimator import INFLOW_MODELS
 from hydrajax.control.fuzzy import FIRING, U1_LIMIT, U2_LIMIT, FuzzyParams, default_fuzzy_params
 from hydrajax.control.model import ESTIMATOR_LINE_METHODS
@@ -55,14 +60,7 @@ _TOP_REQUIRED = ("schema", "controller", "gains", "provenance", "metrics")
 _TOP_OPTIONAL = ("options", "partial", "fuzzy", "frontend")
 # Optional front-end terms (ControllerParams; 0 = off, the paper's front end).  Written only
 # when one is on, so files of gains without them are unchanged.
-_FRONTEND_KEYS = (
-    "dc_anchor_rad_per_s",
-    "prefilter_tau_x_p_s",
-    "prefilter_tau_p_s",
-    "line_drop_weight",
-    "line_drop_rad_per_s",
-    "edge_shaping_tau_s",
-)
+_FRONTEND_KEYS = OPTIONAL_TERMS
 _OPTION_KEYS = ("inflow_model", "estimator_lines", "include_line_volume", "adapt")
 _PROVENANCE_REQUIRED = ("hydrajax_version", "jax_version", "created_utc")
 

@@ -33,6 +33,16 @@ from hydrajax.control.pi import PIGains, pi_command
 from hydrajax.control.sensors import Measurement
 
 CONTROLLER_KINDS: tuple[str, ...] = ("pi", "eabc", "efabc")
+OPTIONAL_TERMS: tuple[str, ...] = (
+    "dc_anchor_rad_per_s",
+    "prefilter_tau_x_p_s",
+    "prefilter_tau_p_s",
+    "line_drop_weight",
+    "line_drop_rad_per_s",
+    "edge_shaping_tau_s",
+)
+"""The optional terms of ``ControllerParams`` beyond the paper's controller (each 0: off):
+a gain file's ``frontend:`` keys and the robust job's front-end tunables, in this order."""
 
 
 @pytree_dataclass

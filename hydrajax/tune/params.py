@@ -40,7 +40,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from hydrajax._pytree import replace
-from hydrajax.control.controller import CONTROLLER_KINDS, ControllerParams
+from hydrajax.control.controller import CONTROLLER_KINDS, OPTIONAL_TERMS, ControllerParams
 
 KAPPA_MARGIN = 1e-4  # distance kept from kappa's ends, where the logit is infinite
 
@@ -49,14 +49,7 @@ KAPPA_MARGIN = 1e-4  # distance kept from kappa's ends, where the logit is infin
 # The optional front-end terms (ControllerParams: DC anchor, measurement pre-filters; 0 =
 # off).  Last in every layout, and frozen by the nominal job's defaults
 # (``tune.config.DEFAULT_FREEZE``), so vectors and checkpoints without them are unchanged.
-FRONTEND_TUNABLES: tuple[str, ...] = (
-    "dc_anchor_rad_per_s",
-    "prefilter_tau_x_p_s",
-    "prefilter_tau_p_s",
-    "line_drop_weight",
-    "line_drop_rad_per_s",
-    "edge_shaping_tau_s",
-)
+FRONTEND_TUNABLES: tuple[str, ...] = OPTIONAL_TERMS
 # The line-drop weight is a share in [0, 1] (logit); every other front-end term a positive
 # rate or time constant (log).
 _FRONTEND = tuple(
