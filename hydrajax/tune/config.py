@@ -50,6 +50,13 @@ DEFAULT_FREEZE: dict[str, tuple[str, ...]] = {
 # the trade-off): w0, the DC anchor and the measurement pre-filters are open.
 ROBUST_FREEZE: dict[str, tuple[str, ...]] = {
     "efabc": ("k1_max_per_s", "k2_max_per_s"),
+    # PI keeps the line-drop correction off.  Its integrator sits inside the correction's
+    # own loop (command -> spool model -> modelled drop -> force estimate -> error ->
+    # integral -> command), a positive loop with infinite DC gain: the PI controller alone
+    # is then unstable whatever w is.  Trained with the correction open, a replay of a run
+    # through the exported C code drifted apart from rounding to 1.2 u_max in 20 s
+    # (experiments/export_parity.py).  The backstepping laws have no integrator there.
+    "pi": ("line_drop_weight", "line_drop_rad_per_s"),
 }
 
 

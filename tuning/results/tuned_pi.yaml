@@ -9,29 +9,29 @@ options:
   include_line_volume: true
   adapt: true
 gains:
-  w0_rad_per_s: 86.80045149662469
-  kp_ma_per_n: 0.0005939641495796878
-  ki_ma_per_n_s: 0.011283623353819688
+  w0_rad_per_s: 97.08437494921722
+  kp_ma_per_n: 0.0006681572102069498
+  ki_ma_per_n_s: 0.007224698942370355
 frontend:
-  dc_anchor_rad_per_s: 83.04106314408602
-  prefilter_tau_x_p_s: 0.03473608795380759
-  prefilter_tau_p_s: 0.010517618317023738
-  line_drop_weight: 0.7331748224179792
-  line_drop_rad_per_s: 0.5080505287892896
-  edge_shaping_tau_s: 0.04961224262097656
+  dc_anchor_rad_per_s: 147.66534505350268
+  prefilter_tau_x_p_s: 0.061834237408552054
+  prefilter_tau_p_s: 0.019242416837413238
+  line_drop_weight: 0.0
+  line_drop_rad_per_s: 0.0
+  edge_shaping_tau_s: 0.0601224526133727
 provenance:
   hydrajax_version: 0.1.0
   jax_version: 0.10.2
-  created_utc: '2026-12-22T15:20:13Z'
+  created_utc: '2026-12-22T15:59:36Z'
   source: hydrajax tune
   start: robust_start
   depths_m: [0.0, 4500.0, 11000.0]
   references: [square, sine]
   loss: worst over depths of normalised ISE (1 = start), 20 s validation
-  loss_value: 2.7383039180160167
+  loss_value: 2.4322415974878875
   iterations: 160
-  best_iteration: 160
-  seed: 1
+  best_iteration: 150
+  seed: 0
   optax_version: 0.2.9
   rig:
     name: paper rig (Table 2)
@@ -52,7 +52,7 @@ provenance:
     effort_weight: 0.0
     overshoot_weight: 0.0
     divergence_force_n: 1000000.0
-    freeze: []
+    freeze: [line_drop_weight, line_drop_rad_per_s]
     stages: [{horizon_s: 2.0, iterations: 100}, {horizon_s: 4.0, iterations: 60}]
     learning_rate: 0.1
     schedule: cosine
@@ -62,7 +62,7 @@ provenance:
     clip_norm: 1.0
     max_loss_increase: 1.5
     lr_recovery: 1.05
-    seed: 1
+    seed: 0
     checkpoint_every: 10
     validate_every: 10
     validation_horizon_s: 20.0
@@ -102,160 +102,160 @@ provenance:
       falling_sine: true
       training_plant_precision: default
       starts: 1
-  wall_s: 371.3153601619997
+  wall_s: 380.45811429600144
 metrics:
   depth_0_m:
     before:
       square:
         t_s_s: 0.11
-        e_s_pct: 4.5821698612030564e-05
-        delta_pct: 4.020523752563782
+        e_s_pct: 7.662492862436921e-14
+        delta_pct: 3.457372289912246
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.1
-        e_s_pct: 1.1218569534321431e-07
-        delta_pct: 4.171827862361738
+        e_s_pct: 7.651124178664759e-14
+        delta_pct: 4.132108994282407
         finite: true
       sine:
-        M_e_n: 21.10430635184761
-        mu_n: -0.4518232854632002
-        sigma_n: 3.1523371964334475
+        M_e_n: 21.296617616181138
+        mu_n: -0.10871178658505605
+        sigma_n: 6.283305003469788
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 18.851891891708963
-        mu_n: -0.1284514901281035
-        sigma_n: 1.34490899895638
+        M_e_n: 18.808509724249717
+        mu_n: -0.12836283961475128
+        sigma_n: 1.339153484562722
         finite: true
     after:
       square:
-        t_s_s: 0.11
-        e_s_pct: 0.002375119217437941
-        delta_pct: 0.24642844350497628
+        t_s_s: 0.13
+        e_s_pct: 6.881964373792471e-05
+        delta_pct: 0.4526072595547703
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.09
-        e_s_pct: 5.790175886204452e-07
-        delta_pct: 0.23889170188490427
+        t_s_s: 0.14
+        e_s_pct: 8.738509791328397e-09
+        delta_pct: 0.5936125453477189
         finite: true
       sine:
-        M_e_n: 18.790268831256558
-        mu_n: -0.5324129599420486
-        sigma_n: 3.427955983125475
+        M_e_n: 17.831535838623857
+        mu_n: -0.09201481210458869
+        sigma_n: 6.940136365087154
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 22.997355646321587
-        mu_n: -0.05706115662318993
-        sigma_n: 1.0006150272829506
+        M_e_n: 24.316734810927546
+        mu_n: -0.08895961966518007
+        sigma_n: 1.2073663679291002
         finite: true
   depth_4500_m:
     before:
       square:
         t_s_s: 0.13
-        e_s_pct: 9.1829621490092e-05
-        delta_pct: 3.733644841521482
+        e_s_pct: 9.103740467253374e-09
+        delta_pct: 2.606254224585678
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.1
-        e_s_pct: 2.1981578800023274e-07
-        delta_pct: 3.714977074924855
+        e_s_pct: 3.5618086258182303e-11
+        delta_pct: 3.648917906694601
         finite: true
       sine:
-        M_e_n: 25.970903183661704
-        mu_n: -0.8013458978743359
-        sigma_n: 5.495955074782754
+        M_e_n: 26.697120187490924
+        mu_n: -0.07905410311787364
+        sigma_n: 12.720997135753805
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 16.818708031737053
-        mu_n: -0.1239984710763265
-        sigma_n: 1.2644725461834772
+        M_e_n: 16.724869371878928
+        mu_n: -0.12381884197723758
+        sigma_n: 1.2537044981247236
         finite: true
     after:
       square:
-        t_s_s: 0.13
-        e_s_pct: 0.004784779343313176
-        delta_pct: 0.5548648704096877
+        t_s_s: 0.14
+        e_s_pct: 6.303925680640531e-05
+        delta_pct: 0.5228718816374794
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.1
-        e_s_pct: 1.1570570484309428e-06
-        delta_pct: 0.46840818400424955
+        t_s_s: 0.14
+        e_s_pct: 1.632896328374045e-09
+        delta_pct: 0.7011236278761089
         finite: true
       sine:
-        M_e_n: 20.276744239834848
-        mu_n: -1.049696949696471
-        sigma_n: 4.518091786242101
+        M_e_n: 18.552143375341174
+        mu_n: -0.07995820451813382
+        sigma_n: 1.0359342901480786
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 19.102730380944926
-        mu_n: -0.05509598140004015
-        sigma_n: 0.8636210244593742
+        M_e_n: 19.42774493393937
+        mu_n: -0.08581435130428494
+        sigma_n: 1.0742919702786387
         finite: true
   depth_11000_m:
     before:
       square:
-        t_s_s: 0.19
-        e_s_pct: 0.0002373348408078755
-        delta_pct: 4.045308523992844
+        t_s_s: 0.21
+        e_s_pct: 5.44521313020141e-06
+        delta_pct: 0.8844351189078452
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
         t_s_s: 0.11
-        e_s_pct: 5.925793384449208e-07
-        delta_pct: 2.7184178543185453
+        e_s_pct: 1.7011902855301743e-09
+        delta_pct: 2.6110332971277104
         finite: true
       sine:
-        M_e_n: 53.99515325077337
-        mu_n: -2.2744869956862694
-        sigma_n: 15.853869638648492
+        M_e_n: 59.579645773520554
+        mu_n: 0.10281817112519388
+        sigma_n: 39.9931920708684
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.566349943401876
-        mu_n: -0.11985004940345594
-        sigma_n: 1.127698858588656
+        M_e_n: 12.566349943393353
+        mu_n: -0.11928525665893952
+        sigma_n: 1.1015449521535745
         finite: true
     after:
       square:
-        t_s_s: 0.19
-        e_s_pct: 0.014697502513000248
-        delta_pct: 1.6602550329685188
+        t_s_s: 0.21
+        e_s_pct: 1.3937891488922106e-05
+        delta_pct: 0.5185129870980859
         finite: true
         healthy: true
         health_reasons: ''
       square_estimated:
-        t_s_s: 0.12
-        e_s_pct: 3.562665825825207e-06
-        delta_pct: 1.0352093344022932
+        t_s_s: 0.15
+        e_s_pct: 3.19359969580546e-11
+        delta_pct: 1.1143442410881563
         finite: true
       sine:
-        M_e_n: 46.91419242508459
-        mu_n: -3.2227327175609917
-        sigma_n: 19.921564769473452
+        M_e_n: 42.02612634972343
+        mu_n: 0.02339646658428512
+        sigma_n: 27.092047303274615
         finite: true
         healthy: true
         health_reasons: ''
       sine_estimated:
-        M_e_n: 12.56634994344808
-        mu_n: -0.05330495757608285
-        sigma_n: 0.6577775353710289
+        M_e_n: 12.566349943279324
+        mu_n: -0.08268856908338401
+        sigma_n: 0.8711877579501633
         finite: true
   robust_validation:
     rigs: 32
@@ -266,10 +266,10 @@ metrics:
         limit: 3.0
         unit: '%'
         run: square+staircase
-        pass_rate: 0.625
-        worst_value: 3.6894341672784776
-        worst_margin: -0.6894341672784776
-        median_value: 2.8881172888895206
+        pass_rate: 0.96875
+        worst_value: 3.7224548604699974
+        worst_margin: -0.7224548604699974
+        median_value: 2.2702132624969806
         worst_rig:
           depth_m: 5758.79167357623
           temperature_c: 12.325639441129015
@@ -291,9 +291,9 @@ metrics:
         unit: s
         run: square+staircase
         pass_rate: 1.0
-        worst_value: 0.20000000000000107
-        worst_margin: 0.09999999999999892
-        median_value: 0.13000000000000078
+        worst_value: 0.21000000000000085
+        worst_margin: 0.08999999999999914
+        median_value: 0.15000000000000036
         worst_rig:
           depth_m: 10626.479577585633
           temperature_c: 2.0309824830908774
@@ -314,27 +314,27 @@ metrics:
         limit: 60.0
         unit: N
         run: sine
-        pass_rate: 0.59375
-        worst_value: 72.79128400462628
-        worst_margin: -12.791284004626277
-        median_value: 57.599536376075974
+        pass_rate: 0.65625
+        worst_value: 78.40085296960706
+        worst_margin: -18.400852969607058
+        median_value: 55.19920633568336
         worst_rig:
-          depth_m: 3047.0367937555293
-          temperature_c: 3.876824238118588
-          beta_scale: 1.124415438365969
-          stiffness_scale: 1.0536651778043997
-          kq_scale: 1.053631339209757
-          p_supply_pa: 15589185.437241374
+          depth_m: 1310.148293151136
+          temperature_c: 18.911094869001364
+          beta_scale: 1.163451534622923
+          stiffness_scale: 1.0666543924009115
+          kq_scale: 0.9156339242095483
+          p_supply_pa: 15243914.265373087
           line_length_m: 3.474
-          coulomb_n: 71.872338437309
-          damping_scale: 0.7954794901939529
+          coulomb_n: 241.37862796335776
+          damping_scale: 0.5002212761541801
           noise_x_p_m: 5.0e-07
           noise_p_pa: 10000.0
           quant_x_p_m: 1.0e-06
           quant_p_pa: 0.0
           filter_tau_x_p_s: 0.0
           filter_tau_p_s: 0.0
-    pass_all: 0.34375
+    pass_all: 0.625
     diverged: 0
     never_settled: 0
     zero_gradient:
