@@ -120,7 +120,7 @@ def test_zero_delay_reproduces_the_loop_before_the_delay_to_the_bit():
 
 def test_one_sample_of_delay_destabilises_the_shipped_pi_at_11000_m():
     """One full sample of delay on the shipped PI at 11,000 m: a limit cycle.  The sampled
-    linear delay margin there is 9.2 ms (docs/margins.md), the delay-free loop stable."""
+    linear delay margin there is 9.54 ms (docs/margins.md), the delay-free loop stable."""
     ctrl = gains_io.load_gains(REPO / "tuning" / "results" / "tuned_pi.yaml").params
     plant = plant_params_at_depth(11000.0)
     ref = nonlinear.step_reference()
