@@ -135,14 +135,20 @@ class SimConfig:
 def check_command_delay(delay_s, ts_s) -> None:
     """Raise ValueError unless 0 <= ``delay_s`` <= ``MAX_COMMAND_DELAY_SAMPLES`` x ``ts_s``.
 
-    The upper bound is checked where ``ts_s`` is a concrete number (a ``SimConfig`` rebuilt
-    inside ``jit`` holds a traced period; it was checked when it was made).
+    The upper bound is checked where ``ts_s`` is a concrete number: a ``SimConfig`` rebuilt
+    inside ``jit`` holds a traced period, and one rebuilt by ``jit(...).lower`` or
+    ``eval_shape`` holds a placeholder (an ``ArgInfo`` or a shape); it was checked when it
+    was made.
     """
     if isinstance(delay_s, bool) or not isinstance(delay_s, int | float):
         raise ValueError(f"command_delay_s must be a number of seconds, got {delay_s!r}")
     if not math.isfinite(delay_s) or delay_s < 0.0:
         raise ValueError(f"command_delay_s must be a finite number >= 0 s, got {delay_s!r}")
     if isinstance(ts_s, jax.core.Tracer):
+        return
+    try:
+        float(ts_s)
+    except TypeError:  # a placeholder leaf, not a number (docstring)
         return
     limit_s = MAX_COMMAND_DELAY_SAMPLES * float(ts_s)
     if delay_s > limit_s * (1.0 + 1e-12):

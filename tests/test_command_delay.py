@@ -151,3 +151,13 @@ def test_simulate_refuses_a_bad_delay_in_one_line(extra, named, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
     assert len(err) == 1 and err[0].startswith("hydrajax: error:") and named in err[0]
+
+
+def test_a_config_rebuilt_with_placeholder_leaves_is_accepted():
+    """``jit(...).lower`` rebuilds a SimConfig with placeholders (ArgInfo) for its leaves:
+    the delay's upper bound, which needs a number for Ts, is skipped there, not raised on
+    (``hydrajax bench`` lowers the tuning loss this way)."""
+    cfg = SimConfig(command_delay_s=0.005)
+    leaves, tree = jax.tree_util.tree_flatten(cfg)
+    rebuilt = jax.tree_util.tree_unflatten(tree, [object()] * len(leaves))
+    assert rebuilt.command_delay_s == 0.005  # static, kept as given
