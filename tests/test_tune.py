@@ -317,7 +317,8 @@ def test_robust_config_file_is_the_builtin_main_job():
     # `hydrajax tune` without --config runs default_config(); tuning/robust.yaml is it.
     assert cfg.load_config(ROOT / "tuning" / "robust.yaml") == cfg.default_config()
     c = cfg.default_config("pi")
-    assert c.robust is not None and c.freeze == ()  # the robust job tunes PI's w0 too
+    # the robust job tunes PI's w0 too; the line-drop terms stay off for PI (ROBUST_FREEZE)
+    assert c.robust is not None and c.freeze == ("line_drop_weight", "line_drop_rad_per_s")
     assert cfg.config_from_dict(yaml.safe_load(cfg.dump_config(c))) == c
 
 
