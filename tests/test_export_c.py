@@ -58,7 +58,7 @@ _EXPORTS = {}
 
 
 def _export(tmp_path_factory, kind, rig=None, params=None):
-    """(CController, ExportTables, folder) of a controller, exported once per test session;
+    """(CController, ExportTables, folder) of a controller, exported once per pytest run;
     ``kind`` may carry a ``_label`` naming a variant ``params`` of that kind."""
     key = (kind, None if rig is None else rig.name, params is None)
     kind = kind.split("_")[0]
